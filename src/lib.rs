@@ -1,0 +1,14 @@
+//! Fivebar: the configuration space of a parallel five-bar manipulator, its singularities,
+//! and motion planning that switches output modes while keeping clear of input singularities.
+//!
+//! Layers, each importing only those above it in this list:
+//! - [`poly`]: sparse real polynomials (algebra only).
+//! - [`model`]: the five-bar (design, frames, FK/IK, F and g, singularities, ellipses).
+//!
+//! The homotopy engine (`nag`), feature size and sampling (`manifold`), roadmap and planner
+//! (`roadmap`), GPU rendering (`render`) and the app (`app`) come on top; see
+//! `docs/ARCHITECTURE.md`.
+#![warn(missing_docs)]
+
+pub mod model;
+pub mod poly;

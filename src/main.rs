@@ -1,0 +1,319 @@
+//! `fivebar`: the command-line front end.
+//!
+//! Every command takes a DESIGN: a path to a design TOML file, or the name of a built-in design
+//! (`case1`, `case2`). Angles are radians, positions are base-frame. `--json` prints one JSON
+//! document whose schema is in `docs/cli-json.md`.
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use serde::Serialize;
+
+use fivebar::model::{
+    BUILTIN_DESIGNS, ConfigReport, Design, DesignParams, FiveBarSystem, system::VAR_NAMES,
+};
+
+/// Configuration spaces and mode-switching motion planning for parallel five-bar manipulators.
+#[derive(Parser)]
+#[command(name = "fivebar", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Describe a design: dimensions, frames, reach, and its polynomial system F, g.
+    Info {
+        /// Design file (TOML) or built-in name (case1, case2).
+        design: String,
+        /// Also print every polynomial in full.
+        #[arg(long)]
+        polys: bool,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Forward kinematics: both assembly branches at input angles (φ, ψ).
+    Fk {
+        /// Design file (TOML) or built-in name (case1, case2).
+        design: String,
+        /// φ, angle of link AC from the base +x axis, radians.
+        #[arg(long, allow_hyphen_values = true)]
+        phi: f64,
+        /// ψ, angle of link BD from the base +x axis, radians.
+        #[arg(long, allow_hyphen_values = true)]
+        psi: f64,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Inverse kinematics: every working mode reaching the end-effector point (x, y).
+    Ik {
+        /// Design file (TOML) or built-in name (case1, case2).
+        design: String,
+        /// End effector x, base frame.
+        #[arg(long, allow_hyphen_values = true)]
+        x: f64,
+        /// End effector y, base frame.
+        #[arg(long, allow_hyphen_values = true)]
+        y: f64,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// Loads a design by path, or by built-in name when no such file exists.
+fn load_design(arg: &str) -> Result<Design> {
+    let path = Path::new(arg);
+    if path.exists() || arg.ends_with(".toml") {
+        return Design::load(path).map_err(Into::into);
+    }
+    if BUILTIN_DESIGNS.iter().any(|(n, _)| *n == arg) {
+        return Design::builtin(arg).map_err(Into::into);
+    }
+    anyhow::bail!(
+        "`{arg}` is neither a design file nor a built-in design (built-ins: {})",
+        BUILTIN_DESIGNS
+            .iter()
+            .map(|(n, _)| *n)
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
+
+#[derive(Serialize)]
+struct PolyInfo {
+    name: &'static str,
+    degree: u32,
+    terms: usize,
+    text: String,
+}
+
+#[derive(Serialize)]
+struct InfoReport<'a> {
+    name: &'a str,
+    params: &'a DesignParams,
+    canonical_angle_rad: f64,
+    ground_length: f64,
+    coupler_radius: f64,
+    cd_range: [f64; 2],
+    dyad_range: [f64; 2],
+    variables: [&'static str; 6],
+    polynomials: Vec<PolyInfo>,
+}
+
+#[derive(Serialize)]
+struct FkEntry {
+    branch: i8,
+    configuration: ConfigReport,
+}
+
+#[derive(Serialize)]
+struct FkReport<'a> {
+    design: &'a str,
+    phi: f64,
+    psi: f64,
+    solutions: Vec<FkEntry>,
+}
+
+#[derive(Serialize)]
+struct IkEntry {
+    left: i8,
+    right: i8,
+    configuration: ConfigReport,
+}
+
+#[derive(Serialize)]
+struct IkReport<'a> {
+    design: &'a str,
+    x: f64,
+    y: f64,
+    solutions: Vec<IkEntry>,
+}
+
+fn print_json(value: &impl Serialize) -> Result<()> {
+    println!("{}", serde_json::to_string_pretty(value)?);
+    Ok(())
+}
+
+fn config_text(r: &ConfigReport) -> String {
+    let ellipse = match &r.ellipse {
+        Some(e) => format!(
+            "ellipse σ1 = {:.6}, σ2 = {:.6}, major axis {:.4} rad, aspect {}",
+            e.semi_major,
+            e.semi_minor,
+            e.major_axis_angle_rad,
+            e.aspect_ratio
+                .map_or_else(|| "∞".to_owned(), |a| format!("{a:.4}"))
+        ),
+        None => "ellipse: unbounded (input singular)".to_owned(),
+    };
+    format!(
+        "  P = ({:.9}, {:.9})  φ = {:.9}  ψ = {:.9}\n  g = {:.6e}  ACP = {:.6e}  BDF = {:.6e}  \
+         CDF = {:.6e}  residual = {:.1e}\n  {ellipse}",
+        r.x, r.y, r.phi, r.psi, r.g, r.output_acp, r.output_bdf, r.input_cdf, r.residual
+    )
+}
+
+fn info(design: &Design, polys: bool, json: bool) -> Result<()> {
+    let sys = FiveBarSystem::new(design);
+    let names = ["F1", "F2", "F3", "F4"];
+    let mut poly_infos: Vec<PolyInfo> = sys
+        .f
+        .iter()
+        .zip(names)
+        .map(|(p, name)| PolyInfo {
+            name,
+            degree: p.degree(),
+            terms: p.n_terms(),
+            text: p.display_with(&VAR_NAMES),
+        })
+        .collect();
+    poly_infos.push(PolyInfo {
+        name: "g",
+        degree: sys.g.degree(),
+        terms: sys.g.n_terms(),
+        text: sys.g.display_with(&VAR_NAMES),
+    });
+    let d = design.params();
+    let (cd_min, cd_max) = design.cd_range();
+    let report = InfoReport {
+        name: design.name(),
+        params: d,
+        canonical_angle_rad: design.frame().angle_rad,
+        ground_length: design.ground_length(),
+        coupler_radius: design.coupler_radius(),
+        cd_range: [cd_min, cd_max],
+        dyad_range: [(d.l2 - d.l4).abs(), d.l2 + d.l4],
+        variables: VAR_NAMES,
+        polynomials: poly_infos,
+    };
+    if json {
+        return print_json(&report);
+    }
+    println!("design {}", report.name);
+    println!(
+        "  A = ({}, {})  B = ({}, {})  (base frame)",
+        d.a_x, d.a_y, d.b_x, d.b_y
+    );
+    println!(
+        "  l1 = {}  l2 = {}  l3 = {}  l4 = {}  p = {}  q = {}",
+        d.l1, d.l2, d.l3, d.l4, d.p, d.q
+    );
+    println!(
+        "  canonical frame: origin A, +x at {:.9} rad from base +x; |AB| = {:.9}",
+        report.canonical_angle_rad, report.ground_length
+    );
+    println!("  |CP| = {:.9}", report.coupler_radius);
+    println!(
+        "  |CD| ranges over [{:.6}, {:.6}]; the dyad C-F-D closes for |CD| in [{:.6}, {:.6}]",
+        cd_min, cd_max, report.dyad_range[0], report.dyad_range[1]
+    );
+    println!("  polynomial system in z = (x, y, c_phi, s_phi, c_psi, s_psi), canonical frame:");
+    for p in &report.polynomials {
+        println!("    {}: degree {}, {} terms", p.name, p.degree, p.terms);
+        if polys {
+            println!("      {}", p.text);
+        }
+    }
+    Ok(())
+}
+
+fn fk(design: &Design, phi: f64, psi: f64, json: bool) -> Result<()> {
+    let sys = FiveBarSystem::new(design);
+    let sols = design.forward_kinematics(phi, psi).with_context(|| {
+        format!(
+            "forward kinematics of {} at φ = {phi}, ψ = {psi}",
+            design.name()
+        )
+    })?;
+    let report = FkReport {
+        design: design.name(),
+        phi,
+        psi,
+        solutions: sols
+            .iter()
+            .map(|s| FkEntry {
+                branch: s.branch,
+                configuration: ConfigReport::new(design, &sys, &s.config),
+            })
+            .collect(),
+    };
+    if json {
+        return print_json(&report);
+    }
+    println!(
+        "forward kinematics of {} at φ = {phi}, ψ = {psi}",
+        design.name()
+    );
+    for e in &report.solutions {
+        println!("branch {:+}", e.branch);
+        println!("{}", config_text(&e.configuration));
+    }
+    Ok(())
+}
+
+fn ik(design: &Design, x: f64, y: f64, json: bool) -> Result<()> {
+    let sys = FiveBarSystem::new(design);
+    let sols = design
+        .inverse_kinematics(x, y)
+        .with_context(|| format!("inverse kinematics of {} at ({x}, {y})", design.name()))?;
+    let report = IkReport {
+        design: design.name(),
+        x,
+        y,
+        solutions: sols
+            .iter()
+            .map(|s| IkEntry {
+                left: s.left,
+                right: s.right,
+                configuration: ConfigReport::new(design, &sys, &s.config),
+            })
+            .collect(),
+    };
+    if json {
+        return print_json(&report);
+    }
+    println!(
+        "inverse kinematics of {} at ({x}, {y}): {} working mode(s)",
+        design.name(),
+        report.solutions.len()
+    );
+    for e in &report.solutions {
+        println!("working mode (ACP {:+}, BDF {:+})", e.left, e.right);
+        println!("{}", config_text(&e.configuration));
+    }
+    Ok(())
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Info {
+            design,
+            polys,
+            json,
+        } => info(&load_design(&design)?, polys, json),
+        Command::Fk {
+            design,
+            phi,
+            psi,
+            json,
+        } => fk(&load_design(&design)?, phi, psi, json),
+        Command::Ik { design, x, y, json } => ik(&load_design(&design)?, x, y, json),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

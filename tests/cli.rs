@@ -1,0 +1,137 @@
+//! The `fivebar` binary: JSON schemas and error handling, as a user meets them.
+
+use std::process::Command;
+
+use serde_json::Value;
+
+fn fivebar(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_fivebar"))
+        .args(args)
+        .output()
+        .expect("run fivebar");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn json(args: &[&str]) -> Value {
+    let (ok, stdout, stderr) = fivebar(args);
+    assert!(ok, "fivebar {args:?} failed: {stderr}");
+    serde_json::from_str(&stdout).expect("valid JSON")
+}
+
+/// Every configuration object carries the documented fields.
+fn assert_configuration_schema(c: &Value) {
+    let z = c["z"].as_array().expect("z");
+    assert_eq!(z.len(), 6);
+    for key in [
+        "phi",
+        "psi",
+        "x",
+        "y",
+        "g",
+        "output_acp",
+        "output_bdf",
+        "input_cdf",
+        "residual",
+    ] {
+        assert!(c[key].is_number(), "missing number `{key}` in {c}");
+    }
+    assert_eq!(c["x"], z[0]);
+    assert_eq!(c["y"], z[1]);
+    let e = &c["ellipse"];
+    assert!(e.is_null() || (e["semi_major"].is_number() && e["major_axis_angle_rad"].is_number()));
+}
+
+#[test]
+fn fk_json_has_two_branches_on_c() {
+    let v = json(&["fk", "case1", "--phi", "1.0", "--psi", "2.0", "--json"]);
+    let sols = v["solutions"].as_array().unwrap();
+    assert_eq!(sols.len(), 2);
+    for s in sols {
+        assert_configuration_schema(&s["configuration"]);
+        assert!(s["configuration"]["residual"].as_f64().unwrap() < 1e-12);
+        // The branch label is the sign of g.
+        let g = s["configuration"]["g"].as_f64().unwrap();
+        assert_eq!(s["branch"].as_i64().unwrap(), g.signum() as i64);
+    }
+}
+
+#[test]
+fn ik_json_round_trips_through_fk() {
+    // Take an FK point, ask IK for it, and find the same inputs among the working modes.
+    let fk = json(&["fk", "case2", "--phi", "-1.2", "--psi", "-0.4", "--json"]);
+    let c = &fk["solutions"][0]["configuration"];
+    let (x, y) = (c["x"].as_f64().unwrap(), c["y"].as_f64().unwrap());
+    let ik = json(&[
+        "ik",
+        "case2",
+        "--x",
+        &x.to_string(),
+        "--y",
+        &y.to_string(),
+        "--json",
+    ]);
+    let sols = ik["solutions"].as_array().unwrap();
+    assert!(!sols.is_empty() && sols.len() <= 4);
+    let best = sols
+        .iter()
+        .map(|s| {
+            let d = &s["configuration"];
+            (d["phi"].as_f64().unwrap() - c["phi"].as_f64().unwrap()).abs()
+                + (d["psi"].as_f64().unwrap() - c["psi"].as_f64().unwrap()).abs()
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(best < 1e-9, "{best}");
+    for s in sols {
+        assert_configuration_schema(&s["configuration"]);
+        assert!(s["left"].is_i64() && s["right"].is_i64());
+    }
+}
+
+#[test]
+fn info_json_describes_the_system() {
+    let v = json(&["info", "case1", "--json"]);
+    assert_eq!(v["name"], "case1");
+    assert_eq!(v["params"]["l4"], 0.411);
+    let polys = v["polynomials"].as_array().unwrap();
+    let names: Vec<&str> = polys.iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["F1", "F2", "F3", "F4", "g"]);
+    assert!(polys.iter().all(|p| p["degree"] == 2));
+}
+
+#[test]
+fn design_files_load_and_errors_are_plain() {
+    let dir = std::env::temp_dir().join(format!("fivebar-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = dir.join("good.toml");
+    std::fs::write(
+        &good,
+        "a_x = 0\na_y = 0\nb_x = 1\nb_y = 0\nl1 = 1\nl2 = 1\nl3 = 1\nl4 = 1\np = 0.5\nq = 0.2\n",
+    )
+    .unwrap();
+    let (ok, out, _) = fivebar(&["info", good.to_str().unwrap()]);
+    assert!(ok && out.contains("F2"));
+
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "a_x = 0\na_y = 0\nb_x = 1\nb_y = 0\nl1 = -1\nl2 = 1\nl3 = 1\nl4 = 1\np = 0.5\nq = 0\n",
+    )
+    .unwrap();
+    let (ok, _, err) = fivebar(&["info", bad.to_str().unwrap()]);
+    assert!(!ok);
+    assert!(err.contains("`l1` must be positive"), "{err}");
+
+    let (ok, _, err) = fivebar(&["info", "/nonexistent/x.toml"]);
+    assert!(!ok && err.contains("cannot read design file"), "{err}");
+    let (ok, _, err) = fivebar(&["info", "case7"]);
+    assert!(!ok && err.contains("built-in"), "{err}");
+    let (ok, _, err) = fivebar(&["ik", "case1", "--x", "5", "--y", "5"]);
+    assert!(!ok && err.contains("out of reach"), "{err}");
+    let (ok, _, err) = fivebar(&["fk", "case1", "--phi", "NaN", "--psi", "0"]);
+    assert!(!ok && err.contains("not finite"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

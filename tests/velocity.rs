@@ -1,0 +1,155 @@
+//! The Jacobian d(x,y)/d(φ,ψ) against finite differences of closed-form FK, and the velocity
+//! ellipse against nalgebra's SVD.
+//!
+//! Central differences with step h have truncation error ≈ h²/6 · |∂³P| and rounding error
+//! ≈ ε ℓ / h; with h = 1e-5 both are ~1e-11 ℓ for a well-conditioned configuration. Derivatives
+//! grow near singularities, so the check is restricted to κ = ℓ²/min(|ACP|,|BDF|,|CDF|) ≤ 20,
+//! where 1e-6 relative (to |J|) is a wide margin over both errors.
+
+mod common;
+
+use common::{Rng, nearest, random_design, test_designs};
+use fivebar::model::{Config, Design, Mat2, VelocityEllipse};
+use nalgebra::Matrix2;
+use proptest::prelude::*;
+
+fn kappa(design: &Design, c: &Config) -> f64 {
+    let s = design.singularities(c);
+    let l = design.length_scale();
+    l * l
+        / s.output_acp
+            .abs()
+            .min(s.output_bdf.abs())
+            .min(s.input_cdf.abs())
+}
+
+fn fd_jacobian(design: &Design, c: &Config, h: f64) -> Mat2 {
+    let (phi, psi) = (c.phi_rad(), c.psi_rad());
+    let at = |dphi: f64, dpsi: f64| {
+        let fks = design.forward_kinematics(phi + dphi, psi + dpsi).unwrap();
+        let cands: Vec<Config> = fks.iter().map(|s| s.config).collect();
+        nearest(&cands, c).p_in_base()
+    };
+    let (p1, m1) = (at(h, 0.0), at(-h, 0.0));
+    let (p2, m2) = (at(0.0, h), at(0.0, -h));
+    [
+        [(p1[0] - m1[0]) / (2.0 * h), (p2[0] - m2[0]) / (2.0 * h)],
+        [(p1[1] - m1[1]) / (2.0 * h), (p2[1] - m2[1]) / (2.0 * h)],
+    ]
+}
+
+fn check(design: &Design, rng: &mut Rng, n: usize) -> usize {
+    let sys = design.system();
+    let mut checked = 0;
+    for _ in 0..n {
+        let (phi, psi) = (rng.uniform(-3.2, 3.2), rng.uniform(-3.2, 3.2));
+        let Ok(sols) = design.forward_kinematics(phi, psi) else {
+            continue;
+        };
+        for s in sols {
+            if kappa(design, &s.config) > 20.0 {
+                continue;
+            }
+            let j = design.jacobian(&sys, &s.config).unwrap();
+            let fd = fd_jacobian(design, &s.config, 1e-5);
+            let norm = j.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+            let err = j
+                .iter()
+                .flatten()
+                .zip(fd.iter().flatten())
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            assert!(err <= 1e-6 * norm, "|J − J_fd| = {err:e}, |J| = {norm:e}");
+
+            let e = design.velocity_ellipse(&sys, &s.config).unwrap();
+            let m = Matrix2::new(j[0][0], j[0][1], j[1][0], j[1][1]);
+            let svd = m.svd(true, false);
+            let mut sv = [svd.singular_values[0], svd.singular_values[1]];
+            sv.sort_by(|a, b| b.total_cmp(a));
+            assert!((e.semi_major - sv[0]).abs() <= 1e-12 * sv[0]);
+            assert!((e.semi_minor - sv[1]).abs() <= 1e-12 * sv[0]);
+            // Major axis = left singular vector of σ1 (up to sign).
+            let u = svd.u.unwrap();
+            let k = if svd.singular_values[0] >= svd.singular_values[1] {
+                0
+            } else {
+                1
+            };
+            let axis = [e.major_axis_angle_rad.cos(), e.major_axis_angle_rad.sin()];
+            let dot = (axis[0] * u[(0, k)] + axis[1] * u[(1, k)]).abs();
+            if sv[0] - sv[1] > 1e-6 * sv[0] {
+                assert!((dot - 1.0).abs() < 1e-9, "axis misaligned: |cos| = {dot}");
+            }
+            assert!(e.major_axis_angle_rad > -std::f64::consts::FRAC_PI_2);
+            assert!(e.major_axis_angle_rad <= std::f64::consts::FRAC_PI_2);
+            checked += 1;
+        }
+    }
+    checked
+}
+
+#[test]
+fn paper_designs_jacobian_and_ellipse() {
+    let mut rng = Rng::new(5);
+    for d in test_designs(3, 0) {
+        let n = check(&d, &mut rng, 400);
+        assert!(n > 50, "{}: only {n} configurations checked", d.name());
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+    #[test]
+    fn random_designs_jacobian_and_ellipse(seed in any::<u64>()) {
+        let mut rng = Rng::new(seed);
+        let d = random_design(&mut rng);
+        check(&d, &mut rng, 20);
+    }
+}
+
+#[test]
+fn the_ellipse_is_the_image_of_the_unit_circle() {
+    let d = test_designs(1, 0).remove(0);
+    let sys = d.system();
+    let c = d.forward_kinematics(1.0, 2.0).unwrap()[0].config;
+    let j = d.jacobian(&sys, &c).unwrap();
+    let e = VelocityEllipse::from_jacobian(&j);
+    // Every image point J u, |u| = 1, lies on the ellipse with these axes.
+    let (ca, sa) = (e.major_axis_angle_rad.cos(), e.major_axis_angle_rad.sin());
+    let mut max_speed: f64 = 0.0;
+    for k in 0..360 {
+        let t = f64::from(k).to_radians();
+        let v = [
+            j[0][0] * t.cos() + j[0][1] * t.sin(),
+            j[1][0] * t.cos() + j[1][1] * t.sin(),
+        ];
+        let along = v[0] * ca + v[1] * sa;
+        let across = -v[0] * sa + v[1] * ca;
+        let q = (along / e.semi_major).powi(2) + (across / e.semi_minor).powi(2);
+        assert!((q - 1.0).abs() < 1e-10, "{q}");
+        max_speed = max_speed.max(v[0].hypot(v[1]));
+    }
+    assert!((max_speed - e.semi_major).abs() < 1e-3 * e.semi_major);
+}
+
+#[test]
+fn jacobian_is_refused_exactly_on_i() {
+    let d = test_designs(1, 0).remove(0);
+    let sys = d.system();
+    // Far from I the Jacobian exists; its failure mode is a typed error, never NaN.
+    let c = d.forward_kinematics(1.0, 2.0).unwrap()[0].config;
+    assert!(d.jacobian(&sys, &c).is_ok());
+    let mut rng = Rng::new(9);
+    let design = random_design(&mut rng);
+    if let Some(on_i) = common::config_on_input_singularity(&design, 0.0) {
+        match design.jacobian(&design.system(), &on_i) {
+            Ok(j) => {
+                // Rounding leaves g ≈ 1e-17 instead of 0: the Jacobian is then huge.
+                let norm = j.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
+                assert!(norm > 1e6, "|J| = {norm:e} at an input singularity");
+            }
+            Err(e) => assert!(e.to_string().contains("input-singular")),
+        }
+    }
+}
