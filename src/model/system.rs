@@ -195,7 +195,8 @@ mod tests {
         assert_eq!(sys.f[2].degree(), 2);
         assert_eq!(sys.f[3].degree(), 2);
         assert_eq!(sys.g.degree(), 2);
-        assert_eq!(sys.loop_closure.degree(), 4);
+        // s = p² + q² is a number, so v is affine in z and L = |v|² − l4² s² is quadratic.
+        assert_eq!(sys.loop_closure.degree(), 2);
     }
 
     #[test]
