@@ -11,4 +11,5 @@
 #![warn(missing_docs)]
 
 pub mod model;
+pub mod nag;
 pub mod poly;

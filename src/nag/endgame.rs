@@ -1,0 +1,130 @@
+//! The Cauchy endgame for end points where the path meets a singular solution (or infinity in
+//! a projective chart).
+//!
+//! Near t = 0 a path is x(t) = Σ a_k t^{k/c} with c the winding (cycle) number. Tracking it
+//! once around the circle |t| = r comes back to the start after exactly c loops, and by
+//! Cauchy's integral formula x(0) = (1/2πi)∮ x(t)/t dt is the mean of x over equally spaced
+//! samples of the c loops (the trapezoidal rule, which converges geometrically in the number of
+//! samples for this periodic analytic integrand). The radius then shrinks by `radius_ratio`
+//! and the estimate is recomputed; two successive estimates that agree to `agreement_tol`
+//! end the endgame (Bertini's and HomotopyContinuation.jl's Cauchy endgames work alike).
+
+use super::C64;
+use super::homotopy::Homotopy;
+use super::linalg::{dist_inf, norm_inf};
+use super::tracker::{TrackFailure, Tracker};
+
+/// Cauchy endgame settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CauchyOptions {
+    /// Samples (chords) per loop around the circle.
+    pub samples_per_loop: usize,
+    /// Largest winding number tried before giving up.
+    pub max_winding: usize,
+    /// Factor by which the radius shrinks between estimates.
+    pub radius_ratio: f64,
+    /// Most estimates (radii).
+    pub max_rounds: usize,
+    /// Relative agreement of two successive estimates that ends the endgame.
+    pub agreement_tol: f64,
+    /// Relative distance under which a loop is considered closed.
+    pub loop_closed_tol: f64,
+}
+
+impl Default for CauchyOptions {
+    fn default() -> Self {
+        Self {
+            samples_per_loop: 8,
+            max_winding: 16,
+            radius_ratio: 0.25,
+            max_rounds: 10,
+            agreement_tol: 1e-9,
+            loop_closed_tol: 1e-7,
+        }
+    }
+}
+
+/// Why the endgame did not produce an estimate.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum EndgameFailure {
+    /// Tracking around or towards the origin failed.
+    #[error("endgame tracking failed: {0}")]
+    Track(TrackFailure),
+    /// No loop closed within `max_winding` turns.
+    #[error("no loop closed within the maximum winding number")]
+    LoopNotClosed,
+    /// Successive estimates never agreed.
+    #[error("Cauchy estimates did not converge (last change {last_change:e})")]
+    NotConverged {
+        /// Relative change between the last two estimates.
+        last_change: f64,
+    },
+}
+
+/// The endgame's result.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EndgameEstimate {
+    /// Estimate of x(0).
+    pub x: Vec<C64>,
+    /// The winding number c.
+    pub winding: usize,
+    /// Smallest radius used.
+    pub radius: f64,
+}
+
+/// Runs the Cauchy endgame from `x` on the path at real t = `r0` > 0.
+pub fn cauchy_endgame<H: Homotopy>(
+    tracker: &mut Tracker<'_, H>,
+    x: &mut [C64],
+    r0: f64,
+    options: &CauchyOptions,
+) -> Result<EndgameEstimate, EndgameFailure> {
+    let n = x.len();
+    let m = options.samples_per_loop.max(3);
+    let mut r = r0;
+    let mut previous: Option<Vec<C64>> = None;
+    let mut last_change = f64::INFINITY;
+    for _round in 0..options.max_rounds {
+        let start = x.to_vec();
+        let mut sum = vec![C64::default(); n];
+        let mut count = 0usize;
+        let mut winding = 0;
+        loop {
+            for k in 0..m {
+                let a = C64::from_polar(r, std::f64::consts::TAU * k as f64 / m as f64);
+                let b = C64::from_polar(r, std::f64::consts::TAU * (k + 1) as f64 / m as f64);
+                tracker.track(x, a, b).map_err(EndgameFailure::Track)?;
+                for (s, v) in sum.iter_mut().zip(x.iter()) {
+                    *s += v;
+                }
+                count += 1;
+            }
+            winding += 1;
+            let scale = 1.0 + norm_inf(x);
+            if dist_inf(x, &start) <= options.loop_closed_tol * scale {
+                break;
+            }
+            if winding >= options.max_winding {
+                return Err(EndgameFailure::LoopNotClosed);
+            }
+        }
+        let estimate: Vec<C64> = sum.iter().map(|s| s / count as f64).collect();
+        if let Some(prev) = &previous {
+            last_change = dist_inf(prev, &estimate) / (1.0 + norm_inf(&estimate));
+            if last_change <= options.agreement_tol {
+                return Ok(EndgameEstimate {
+                    x: estimate,
+                    winding,
+                    radius: r,
+                });
+            }
+        }
+        previous = Some(estimate);
+        let r_next = r * options.radius_ratio;
+        tracker
+            .track(x, C64::new(r, 0.0), C64::new(r_next, 0.0))
+            .map_err(EndgameFailure::Track)?;
+        r = r_next;
+    }
+    Err(EndgameFailure::NotConverged { last_change })
+}

@@ -1,0 +1,149 @@
+//! Small dense complex linear algebra: LU with partial pivoting into reusable buffers, and an
+//! ∞-norm condition number.
+
+use super::C64;
+
+/// An LU factorisation with partial pivoting of an n × n complex matrix (row-major), reusing
+/// its buffers between factorisations.
+#[derive(Clone, Debug)]
+pub struct Lu {
+    n: usize,
+    lu: Vec<C64>,
+    piv: Vec<usize>,
+    norm_inf: f64,
+}
+
+impl Lu {
+    /// Buffers for n × n matrices.
+    pub fn new(n: usize) -> Self {
+        Self {
+            n,
+            lu: vec![C64::new(0.0, 0.0); n * n],
+            piv: vec![0; n],
+            norm_inf: 0.0,
+        }
+    }
+
+    /// Factors `a` (row-major). Returns `false` if a pivot is exactly zero or not finite.
+    pub fn factor(&mut self, a: &[C64]) -> bool {
+        let n = self.n;
+        self.lu.copy_from_slice(&a[..n * n]);
+        self.norm_inf = (0..n)
+            .map(|r| a[r * n..(r + 1) * n].iter().map(|v| v.norm()).sum::<f64>())
+            .fold(0.0, f64::max);
+        for k in 0..n {
+            // pivot: largest |a_ik| (1-norm of the complex entry, cheaper than the modulus)
+            let mut p = k;
+            let mut best = self.lu[k * n + k].l1_norm();
+            for i in k + 1..n {
+                let v = self.lu[i * n + k].l1_norm();
+                if v > best {
+                    best = v;
+                    p = i;
+                }
+            }
+            self.piv[k] = p;
+            if best <= 0.0 || !best.is_finite() {
+                return false;
+            }
+            if p != k {
+                for j in 0..n {
+                    self.lu.swap(k * n + j, p * n + j);
+                }
+            }
+            let inv = C64::new(1.0, 0.0) / self.lu[k * n + k];
+            for i in k + 1..n {
+                let m = self.lu[i * n + k] * inv;
+                self.lu[i * n + k] = m;
+                if m != C64::new(0.0, 0.0) {
+                    for j in k + 1..n {
+                        let u = self.lu[k * n + j];
+                        self.lu[i * n + j] -= m * u;
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    /// Solves A x = b in place (after a successful [`Self::factor`]).
+    pub fn solve(&self, b: &mut [C64]) {
+        let n = self.n;
+        for k in 0..n {
+            b.swap(k, self.piv[k]);
+        }
+        for i in 1..n {
+            let mut s = b[i];
+            for j in 0..i {
+                s -= self.lu[i * n + j] * b[j];
+            }
+            b[i] = s;
+        }
+        for i in (0..n).rev() {
+            let mut s = b[i];
+            for j in i + 1..n {
+                s -= self.lu[i * n + j] * b[j];
+            }
+            b[i] = s / self.lu[i * n + i];
+        }
+    }
+
+    /// κ∞(A) = ‖A‖∞ ‖A⁻¹‖∞, computed from the explicit inverse (n solves; for end points,
+    /// not for the tracking loop).
+    pub fn condition_inf(&self) -> f64 {
+        let n = self.n;
+        let mut row_sums = vec![0.0; n];
+        let mut col = vec![C64::new(0.0, 0.0); n];
+        for j in 0..n {
+            col.fill(C64::new(0.0, 0.0));
+            col[j] = C64::new(1.0, 0.0);
+            self.solve(&mut col);
+            for (s, v) in row_sums.iter_mut().zip(&col) {
+                *s += v.norm();
+            }
+        }
+        self.norm_inf * row_sums.into_iter().fold(0.0, f64::max)
+    }
+}
+
+/// ‖v‖∞.
+pub fn norm_inf(v: &[C64]) -> f64 {
+    v.iter().map(|z| z.norm()).fold(0.0, f64::max)
+}
+
+/// ‖a − b‖∞.
+pub fn dist_inf(a: &[C64], b: &[C64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).norm())
+        .fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solves_and_estimates_condition() {
+        let a = [
+            C64::new(0.0, 0.0),
+            C64::new(2.0, 1.0),
+            C64::new(1.0, 0.0),
+            C64::new(3.0, 0.0),
+        ];
+        let mut lu = Lu::new(2);
+        assert!(lu.factor(&a));
+        let x = [C64::new(1.0, -1.0), C64::new(0.5, 2.0)];
+        let mut b = [a[0] * x[0] + a[1] * x[1], a[2] * x[0] + a[3] * x[1]];
+        lu.solve(&mut b);
+        assert!(dist_inf(&b, &x) < 1e-15);
+        assert!(lu.condition_inf() >= 1.0);
+        let singular = [
+            C64::new(1.0, 0.0),
+            C64::new(2.0, 0.0),
+            C64::new(2.0, 0.0),
+            C64::new(4.0, 0.0),
+        ];
+        assert!(!lu.factor(&singular));
+    }
+}

@@ -1,0 +1,37 @@
+//! Numerical algebraic geometry: homotopy continuation for polynomial systems over ℂ.
+//!
+//! General: it knows polynomial systems (built from [`crate::poly::Poly`]), not five-bars.
+//!
+//! - [`system`]: compiled systems with parameters, allocation-free evaluation.
+//! - [`homotopy`]: straight-line (γ-trick) and parameter homotopies, t from 1 to 0.
+//! - [`tracker`]: RK4 predictor, Newton corrector, step control.
+//! - [`endgame`]: the Cauchy endgame for singular end points.
+//! - [`solve`]: batches (sequential or rayon, identical results), end-point classification,
+//!   total-degree start systems.
+//!
+//! Conventions: complex numbers are [`C64`]; norms are ∞-norms; tolerances are relative to
+//! `1 + ‖x‖∞`. Randomness comes only from a seeded [`rng::Rng`].
+
+// Index loops over small dense vectors and matrices read best as index loops.
+#![allow(clippy::needless_range_loop)]
+
+pub mod endgame;
+pub mod homotopy;
+pub mod linalg;
+pub mod rng;
+pub mod solve;
+pub mod system;
+pub mod systems;
+pub mod tracker;
+
+/// Complex double.
+pub type C64 = nalgebra::Complex<f64>;
+
+pub use homotopy::{Homotopy, ParameterHomotopy, StraightLineHomotopy};
+pub use rng::Rng;
+pub use solve::{
+    Coordinates, Parallelism, PathCounts, PathResult, PathStatus, SolveOptions, SolveResult,
+    solve_total_degree, track_paths,
+};
+pub use system::PolySystem;
+pub use tracker::{Tracker, TrackerOptions};

@@ -1,0 +1,607 @@
+//! Tracking batches of paths to their end points, classifying every end point, and the
+//! total-degree start system.
+//!
+//! Every path ends in exactly one [`PathStatus`]: nonsingular, singular, at infinity, or failed
+//! with its reason. [`SolveResult::counts`] adds them up; nothing is dropped.
+//!
+//! Classification (documented tolerances):
+//! - a finite end point is **nonsingular** when Newton's method at t = 0 converges to
+//!   `refine_tol` and κ∞(∂H/∂x) < `singular_condition` (1e10 by default: beyond that, double
+//!   precision leaves fewer than ~6 correct digits and the point is treated as singular);
+//! - **at infinity**: in a projective chart, |x_h| ≤ `at_infinity_tol` · ‖x_group‖∞ for the
+//!   homogenising coordinate x_h of some variable group (affine norm ≳ 1e8); in affine
+//!   coordinates, the path passed the tracker's divergence bound;
+//! - **real**: a finite solution x with ‖Im x‖∞ ≤ `real_tol` · (1 + ‖x‖∞) (1e-8 by default,
+//!   well above the ~1e-14·κ accuracy of a refined nonsingular point).
+//!
+//! Paths are independent, so sequential and parallel runs give identical results.
+
+use rayon::prelude::*;
+
+use crate::poly::Poly;
+
+use super::C64;
+use super::endgame::{CauchyOptions, EndgameFailure, cauchy_endgame};
+use super::homotopy::{Homotopy, StraightLineHomotopy};
+use super::linalg::{dist_inf, norm_inf};
+use super::rng::Rng;
+use super::system::PolySystem;
+use super::tracker::{TrackFailure, Tracker, TrackerOptions};
+
+/// How many threads track paths.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Parallelism {
+    /// One path after another on the calling thread.
+    Sequential,
+    /// rayon's global pool.
+    Rayon,
+    /// A dedicated rayon pool of this many named threads.
+    Threads(usize),
+}
+
+/// Settings for tracking and classifying paths.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolveOptions {
+    /// The path tracker.
+    pub tracker: TrackerOptions,
+    /// The Cauchy endgame.
+    pub cauchy: CauchyOptions,
+    /// t at which the endgame zone begins.
+    pub endgame_start: f64,
+    /// Newton tolerance for end points (relative).
+    pub refine_tol: f64,
+    /// Newton iterations for end points.
+    pub refine_iters: usize,
+    /// κ∞ at or above which an end point is singular.
+    pub singular_condition: f64,
+    /// Relative size of the homogenising coordinate at or below which a point is at infinity.
+    pub at_infinity_tol: f64,
+    /// Relative imaginary part at or below which a solution is real.
+    pub real_tol: f64,
+    /// Relative distance under which two end points are the same solution.
+    pub same_point_tol: f64,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        Self {
+            tracker: TrackerOptions::default(),
+            cauchy: CauchyOptions::default(),
+            endgame_start: 0.1,
+            refine_tol: 1e-13,
+            refine_iters: 8,
+            singular_condition: 1e10,
+            at_infinity_tol: 1e-8,
+            real_tol: 1e-8,
+            same_point_tol: 1e-8,
+        }
+    }
+}
+
+/// How the homotopy's coordinates map to the solutions reported.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Coordinates {
+    /// The coordinates are the affine variables.
+    Affine,
+    /// Projective charts: per group, (index of the homogenising coordinate, indices of the
+    /// group's affine variables, in order). Affine variable values are x_i / x_h.
+    Projective(Vec<(usize, Vec<usize>)>),
+}
+
+impl Coordinates {
+    /// Number of affine variables.
+    fn n_affine(&self, n: usize) -> usize {
+        match self {
+            Coordinates::Affine => n,
+            Coordinates::Projective(groups) => groups.iter().map(|(_, v)| v.len()).sum(),
+        }
+    }
+
+    /// Affine solution, or `None` if at infinity.
+    fn dehomogenize(&self, x: &[C64], at_infinity_tol: f64) -> Option<Vec<C64>> {
+        match self {
+            Coordinates::Affine => Some(x.to_vec()),
+            Coordinates::Projective(groups) => {
+                let mut out = vec![C64::default(); self.n_affine(x.len())];
+                let mut k = 0;
+                for (h, vars) in groups {
+                    let scale = vars
+                        .iter()
+                        .map(|&i| x[i].norm())
+                        .fold(x[*h].norm(), f64::max);
+                    if x[*h].norm() <= at_infinity_tol * scale {
+                        return None;
+                    }
+                    for &i in vars {
+                        out[k] = x[i] / x[*h];
+                        k += 1;
+                    }
+                }
+                Some(out)
+            }
+        }
+    }
+}
+
+/// Why a path failed.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum PathFailure {
+    /// The tracker stopped before the endgame zone.
+    #[error("tracking failed: {0}")]
+    Track(TrackFailure),
+    /// The endgame did not converge.
+    #[error("endgame failed: {0}")]
+    Endgame(EndgameFailure),
+}
+
+/// Where a path ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PathStatus {
+    /// A finite, nonsingular solution.
+    Nonsingular,
+    /// A finite singular solution, with the endgame's winding number (1 if the direct track
+    /// reached it).
+    Singular {
+        /// Winding number.
+        winding: usize,
+    },
+    /// The path went to infinity.
+    AtInfinity,
+    /// The path failed.
+    Failed(PathFailure),
+}
+
+/// One tracked path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PathResult {
+    /// Index of the start solution.
+    pub index: usize,
+    /// Classification.
+    pub status: PathStatus,
+    /// End point in the homotopy's coordinates (last point reached for failed paths).
+    pub endpoint: Vec<C64>,
+    /// The affine solution for finite end points.
+    pub solution: Option<Vec<C64>>,
+    /// κ∞(∂H/∂x) at the end point.
+    pub condition: f64,
+    /// ‖H(x, 0)‖∞ at the end point.
+    pub residual: f64,
+    /// Accepted steps, all segments.
+    pub steps: usize,
+    /// Rejected steps, all segments.
+    pub rejected_steps: usize,
+    /// Whether the path was re-tracked with tighter settings (after two paths met).
+    pub retracked: bool,
+}
+
+impl PathResult {
+    /// Whether this is a finite nonsingular solution.
+    pub fn is_nonsingular(&self) -> bool {
+        matches!(self.status, PathStatus::Nonsingular)
+    }
+
+    /// Whether the solution is real (finite paths only), see the module docs.
+    pub fn is_real(&self, real_tol: f64) -> bool {
+        self.solution.as_ref().is_some_and(|x| {
+            let im = x.iter().map(|v| v.im.abs()).fold(0.0, f64::max);
+            im <= real_tol * (1.0 + norm_inf(x))
+        })
+    }
+}
+
+/// Counts of end points by class.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct PathCounts {
+    /// Paths tracked.
+    pub paths: usize,
+    /// Finite end points (nonsingular + singular).
+    pub finite: usize,
+    /// Finite nonsingular end points.
+    pub nonsingular: usize,
+    /// Finite singular end points.
+    pub singular: usize,
+    /// Real among the nonsingular ones.
+    pub real: usize,
+    /// Paths to infinity.
+    pub at_infinity: usize,
+    /// Failed paths.
+    pub failed: usize,
+    /// Paths re-tracked with tighter settings.
+    pub retracked: usize,
+}
+
+/// The outcome of tracking a batch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolveResult {
+    /// Every path, in start order.
+    pub paths: Vec<PathResult>,
+    /// The settings used.
+    pub options: SolveOptions,
+}
+
+impl SolveResult {
+    /// Counts by class.
+    pub fn counts(&self) -> PathCounts {
+        let mut c = PathCounts {
+            paths: self.paths.len(),
+            ..PathCounts::default()
+        };
+        for p in &self.paths {
+            match p.status {
+                PathStatus::Nonsingular => {
+                    c.finite += 1;
+                    c.nonsingular += 1;
+                    if p.is_real(self.options.real_tol) {
+                        c.real += 1;
+                    }
+                }
+                PathStatus::Singular { .. } => {
+                    c.finite += 1;
+                    c.singular += 1;
+                }
+                PathStatus::AtInfinity => c.at_infinity += 1,
+                PathStatus::Failed(_) => c.failed += 1,
+            }
+            if p.retracked {
+                c.retracked += 1;
+            }
+        }
+        c
+    }
+
+    /// The finite nonsingular solutions (affine), in path order.
+    pub fn nonsingular_solutions(&self) -> Vec<Vec<C64>> {
+        self.paths
+            .iter()
+            .filter(|p| p.is_nonsingular())
+            .filter_map(|p| p.solution.clone())
+            .collect()
+    }
+
+    /// Mean accepted steps per path.
+    pub fn mean_steps(&self) -> f64 {
+        if self.paths.is_empty() {
+            return 0.0;
+        }
+        self.paths.iter().map(|p| p.steps as f64).sum::<f64>() / self.paths.len() as f64
+    }
+}
+
+/// Tracks one path from t = 1 to t = 0 and classifies its end point.
+pub fn track_path<H: Homotopy>(
+    tracker: &mut Tracker<'_, H>,
+    index: usize,
+    start: &[C64],
+    coords: &Coordinates,
+    options: &SolveOptions,
+) -> PathResult {
+    let mut x = start.to_vec();
+    let mut steps = 0;
+    let mut rejected = 0;
+    let one = C64::new(1.0, 0.0);
+    let te = C64::new(options.endgame_start, 0.0);
+    let fail = |x: Vec<C64>, f: PathFailure, steps, rejected| PathResult {
+        index,
+        status: match f {
+            PathFailure::Track(TrackFailure::Diverged { .. }) => PathStatus::AtInfinity,
+            _ => PathStatus::Failed(f),
+        },
+        endpoint: x,
+        solution: None,
+        condition: f64::INFINITY,
+        residual: f64::INFINITY,
+        steps,
+        rejected_steps: rejected,
+        retracked: false,
+    };
+    match tracker.track(&mut x, one, te) {
+        Ok(s) => {
+            steps += s.accepted;
+            rejected += s.rejected;
+        }
+        Err(e) => return fail(x, PathFailure::Track(e), steps, rejected),
+    }
+    let x_endgame = x.clone();
+    let zero = C64::new(0.0, 0.0);
+    // Fast path: track straight to 0 and refine; most end points are nonsingular.
+    let direct = tracker.track(&mut x, te, zero);
+    if let Ok(s) = direct {
+        steps += s.accepted;
+        rejected += s.rejected;
+        let report = tracker.newton(&mut x, zero, options.refine_iters, options.refine_tol);
+        if report.converged && report.condition < options.singular_condition {
+            let solution = coords.dehomogenize(&x, options.at_infinity_tol);
+            return PathResult {
+                index,
+                status: if solution.is_some() {
+                    PathStatus::Nonsingular
+                } else {
+                    PathStatus::AtInfinity
+                },
+                endpoint: x,
+                solution,
+                condition: report.condition,
+                residual: report.residual,
+                steps,
+                rejected_steps: rejected,
+                retracked: false,
+            };
+        }
+    } else if let Err(TrackFailure::Diverged { .. }) = direct {
+        return fail(x, PathFailure::Track(direct.unwrap_err()), steps, rejected);
+    }
+    // In a projective chart, a path to infinity has x_h(t) ~ t^v with v > 0: estimate v.
+    if infinity_valuation(tracker, &x_endgame, coords, options).is_some() {
+        return PathResult {
+            index,
+            status: PathStatus::AtInfinity,
+            endpoint: x_endgame,
+            solution: None,
+            condition: f64::INFINITY,
+            residual: f64::INFINITY,
+            steps,
+            rejected_steps: rejected,
+            retracked: false,
+        };
+    }
+    // Singular: Cauchy endgame from the start of the zone.
+    let mut x = x_endgame;
+    match cauchy_endgame(tracker, &mut x, options.endgame_start, &options.cauchy) {
+        Ok(est) => {
+            let mut xe = est.x;
+            let report = tracker.newton(&mut xe.clone(), zero, 1, options.refine_tol);
+            let solution = coords.dehomogenize(&xe, options.at_infinity_tol);
+            let status = if solution.is_none() {
+                PathStatus::AtInfinity
+            } else if est.winding == 1 && report.condition < options.singular_condition {
+                // A nonsingular point the direct track could not reach cleanly: refine it.
+                let r = tracker.newton(&mut xe, zero, options.refine_iters, options.refine_tol);
+                if r.converged {
+                    PathStatus::Nonsingular
+                } else {
+                    PathStatus::Singular { winding: 1 }
+                }
+            } else {
+                PathStatus::Singular {
+                    winding: est.winding,
+                }
+            };
+            let solution = coords.dehomogenize(&xe, options.at_infinity_tol);
+            PathResult {
+                index,
+                status,
+                endpoint: xe,
+                solution,
+                condition: report.condition,
+                residual: report.residual,
+                steps,
+                rejected_steps: rejected,
+                retracked: false,
+            }
+        }
+        Err(e) => fail(x, PathFailure::Endgame(e), steps, rejected),
+    }
+}
+
+/// min over groups of |x_h| / ‖x_group‖∞ (1 in affine coordinates).
+fn homogenizing_size(x: &[C64], coords: &Coordinates) -> f64 {
+    match coords {
+        Coordinates::Affine => 1.0,
+        Coordinates::Projective(groups) => groups
+            .iter()
+            .map(|(h, vars)| {
+                let scale = vars
+                    .iter()
+                    .map(|&i| x[i].norm())
+                    .fold(x[*h].norm(), f64::max);
+                x[*h].norm() / scale
+            })
+            .fold(f64::INFINITY, f64::min),
+    }
+}
+
+/// Walks the path radially from t_e towards 0 by decades and estimates the valuation v of the
+/// homogenising coordinate, x_h ~ t^v. Returns `Some(v)` when the last two estimates agree to
+/// 0.05 and v > 0.02: the path goes to infinity. (A finite end point has v → 0 like t.)
+fn infinity_valuation<H: Homotopy>(
+    tracker: &mut Tracker<'_, H>,
+    x_endgame: &[C64],
+    coords: &Coordinates,
+    options: &SolveOptions,
+) -> Option<f64> {
+    if matches!(coords, Coordinates::Affine) {
+        return None;
+    }
+    let mut x = x_endgame.to_vec();
+    let mut t = options.endgame_start;
+    let mut prev_log_h = homogenizing_size(&x, coords).ln();
+    let mut vals: Vec<f64> = Vec::new();
+    for _ in 0..8 {
+        let t_next = t * 0.1;
+        if tracker
+            .track(&mut x, C64::new(t, 0.0), C64::new(t_next, 0.0))
+            .is_err()
+        {
+            break;
+        }
+        let log_h = homogenizing_size(&x, coords).ln();
+        vals.push((log_h - prev_log_h) / (0.1f64).ln());
+        prev_log_h = log_h;
+        t = t_next;
+        if let [.., a, b] = vals[..]
+            && (a - b).abs() < 0.05
+            && b > 0.02
+        {
+            return Some(b);
+        }
+    }
+    None
+}
+
+fn run_pool<T: Send>(par: Parallelism, f: impl FnOnce() -> T + Send) -> T {
+    match par {
+        Parallelism::Threads(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .thread_name(|i| format!("fivebar-nag-{i}"))
+            .build()
+            .map(|pool| pool.install(f))
+            .unwrap_or_else(|e| panic!("cannot build a rayon pool of {n} threads: {e}")),
+        _ => f(),
+    }
+}
+
+/// Tracks every start solution and classifies every end point. Two nonsingular end points that
+/// coincide mean that a path jumped: both are re-tracked once with a quarter of the step size
+/// and a tighter corrector, and marked `retracked`.
+pub fn track_paths<H: Homotopy>(
+    homotopy: &H,
+    starts: &[Vec<C64>],
+    coords: &Coordinates,
+    options: &SolveOptions,
+    par: Parallelism,
+) -> SolveResult {
+    let track_all = |opts: SolveOptions, idx: &[usize]| -> Vec<PathResult> {
+        let one = |tr: &mut Tracker<'_, H>, i: usize| track_path(tr, i, &starts[i], coords, &opts);
+        match par {
+            Parallelism::Sequential => {
+                let mut tr = Tracker::new(homotopy, opts.tracker);
+                idx.iter().map(|&i| one(&mut tr, i)).collect()
+            }
+            _ => run_pool(par, || {
+                idx.par_iter()
+                    .map_init(|| Tracker::new(homotopy, opts.tracker), |tr, &i| one(tr, i))
+                    .collect()
+            }),
+        }
+    };
+    let all: Vec<usize> = (0..starts.len()).collect();
+    let mut paths = track_all(*options, &all);
+
+    let clashes = clashing_paths(&paths, options.same_point_tol);
+    if !clashes.is_empty() {
+        let mut strict = *options;
+        strict.tracker.max_step *= 0.25;
+        strict.tracker.initial_step *= 0.25;
+        strict.tracker.corrector_tol = strict.tracker.corrector_tol.min(1e-12);
+        for mut p in track_all(strict, &clashes) {
+            p.retracked = true;
+            let i = p.index;
+            paths[i] = p;
+        }
+    }
+    SolveResult {
+        paths,
+        options: *options,
+    }
+}
+
+/// Indices of nonsingular end points that coincide with another one.
+fn clashing_paths(paths: &[PathResult], tol: f64) -> Vec<usize> {
+    let mut out = Vec::new();
+    for (i, a) in paths.iter().enumerate() {
+        if !a.is_nonsingular() {
+            continue;
+        }
+        for b in &paths[..i] {
+            if b.is_nonsingular()
+                && dist_inf(&a.endpoint, &b.endpoint) <= tol * (1.0 + norm_inf(&a.endpoint))
+            {
+                out.push(i);
+                out.push(b.index);
+            }
+        }
+    }
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+/// A total-degree homotopy for a square system of real polynomials in n variables (no
+/// parameters), in a random projective chart: the system is homogenised with x_n, the chart is
+/// a·(x_0..x_n) = 1 with random complex a, the start system is x_i^{d_i} − x_n^{d_i}, and γ is
+/// random. Returns the homotopy, its Π d_i start solutions and the coordinates.
+pub fn total_degree_homotopy(
+    polys: &[Poly],
+    rng: &mut Rng,
+) -> (StraightLineHomotopy, Vec<Vec<C64>>, Coordinates) {
+    let n = polys.len();
+    assert!(
+        polys.iter().all(|p| p.n_vars() == n),
+        "total-degree homotopy needs a square system"
+    );
+    let degrees: Vec<u32> = polys.iter().map(Poly::degree).collect();
+    let chart: Vec<C64> = (0..=n).map(|_| rng.complex_normal()).collect();
+    let mut target = PolySystem::new(n + 1, 0);
+    for p in polys {
+        target.push_poly(&homogenize(p, n));
+    }
+    target.push_linear(&chart, C64::new(-1.0, 0.0));
+    let mut start = PolySystem::new(n + 1, 0);
+    for (i, &d) in degrees.iter().enumerate() {
+        let mut ei = vec![0; n + 1];
+        ei[i] = d;
+        let mut eh = vec![0; n + 1];
+        eh[n] = d;
+        start.push_terms(&[(C64::new(1.0, 0.0), ei), (C64::new(-1.0, 0.0), eh)]);
+    }
+    start.push_linear(&chart, C64::new(-1.0, 0.0));
+    let total: usize = degrees.iter().map(|&d| d as usize).product();
+    let mut starts = Vec::with_capacity(total);
+    let mut digits = vec![0u32; n];
+    for _ in 0..total {
+        let mut x: Vec<C64> = digits
+            .iter()
+            .zip(&degrees)
+            .map(|(&k, &d)| {
+                C64::from_polar(1.0, std::f64::consts::TAU * f64::from(k) / f64::from(d))
+            })
+            .collect();
+        x.push(C64::new(1.0, 0.0));
+        let s: C64 = chart.iter().zip(&x).map(|(a, v)| a * v).sum();
+        for v in &mut x {
+            *v /= s;
+        }
+        starts.push(x);
+        for (dig, &d) in digits.iter_mut().zip(&degrees) {
+            *dig += 1;
+            if *dig < d {
+                break;
+            }
+            *dig = 0;
+        }
+    }
+    let homotopy = StraightLineHomotopy {
+        start,
+        target,
+        gamma: rng.unit_complex(),
+    };
+    (
+        homotopy,
+        starts,
+        Coordinates::Projective(vec![(n, (0..n).collect())]),
+    )
+}
+
+/// Homogenises `p` (in n variables) with a new last variable to its total degree.
+pub fn homogenize(p: &Poly, n: usize) -> Poly {
+    let d = p.degree();
+    let mut out = Poly::zero(n + 1);
+    for (e, c) in p.terms() {
+        let mut e2 = e.clone();
+        e2.push(d - e.iter().sum::<u32>());
+        out.add_term(e2, c);
+    }
+    out
+}
+
+/// Solves a square real system by the total-degree homotopy.
+pub fn solve_total_degree(
+    polys: &[Poly],
+    seed: u64,
+    options: &SolveOptions,
+    par: Parallelism,
+) -> SolveResult {
+    let mut rng = Rng::new(seed);
+    let (h, starts, coords) = total_degree_homotopy(polys, &mut rng);
+    track_paths(&h, &starts, &coords, options, par)
+}

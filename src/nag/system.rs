@@ -1,0 +1,329 @@
+//! Polynomial systems over ℂ with parameters, compiled for allocation-free evaluation.
+//!
+//! A [`PolySystem`] has `n_vars` variables x and `n_params` parameters p; each equation is a
+//! sum of terms `c · x^α · p^β`. It is built from the real [`crate::poly::Poly`] type (whose
+//! variables are x followed by p) and from complex linear forms (charts, random slices).
+//!
+//! Evaluation ([`PolySystem::evaluate`]) fills the values, the Jacobian with respect to x and,
+//! for a direction dp in parameter space, the derivative Σ_j ∂f/∂p_j · dp_j, using a
+//! precomputed table of powers and per-term prefix/suffix products: no allocation in the loop.
+
+use crate::poly::Poly;
+
+use super::C64;
+
+/// One factor `input^exp` of a term (input = variable index, or n_vars + parameter index).
+#[derive(Clone, Copy, Debug)]
+struct Factor {
+    input: u32,
+    exp: u32,
+}
+
+#[derive(Clone, Debug)]
+struct Term {
+    coeff: C64,
+    /// Range into `PolySystem::factors`.
+    start: u32,
+    len: u32,
+}
+
+/// A square or non-square polynomial system over ℂ with parameters.
+#[derive(Clone, Debug)]
+pub struct PolySystem {
+    n_vars: usize,
+    n_params: usize,
+    /// Range of terms of each equation.
+    equations: Vec<(u32, u32)>,
+    terms: Vec<Term>,
+    factors: Vec<Factor>,
+    /// Highest exponent of each input, for the power table.
+    max_exp: Vec<u32>,
+    /// Offset of each input's powers in the power table.
+    power_offset: Vec<usize>,
+    power_len: usize,
+    degrees: Vec<u32>,
+}
+
+/// Scratch space for [`PolySystem::evaluate`]; make one per thread with
+/// [`PolySystem::workspace`].
+#[derive(Clone, Debug)]
+pub struct EvalWorkspace {
+    powers: Vec<C64>,
+    prefix: Vec<C64>,
+}
+
+impl PolySystem {
+    /// An empty system (add equations with [`Self::push_poly`] and [`Self::push_linear`]).
+    pub fn new(n_vars: usize, n_params: usize) -> Self {
+        Self {
+            n_vars,
+            n_params,
+            equations: Vec::new(),
+            terms: Vec::new(),
+            factors: Vec::new(),
+            max_exp: vec![0; n_vars + n_params],
+            power_offset: Vec::new(),
+            power_len: 0,
+            degrees: Vec::new(),
+        }
+    }
+
+    /// The system whose equations are `polys`, each a polynomial in `n_vars + n_params`
+    /// variables (x first, then p).
+    pub fn from_polys(polys: &[Poly], n_vars: usize, n_params: usize) -> Self {
+        let mut s = Self::new(n_vars, n_params);
+        for p in polys {
+            s.push_poly(p);
+        }
+        s
+    }
+
+    /// Appends an equation given by a real polynomial in x ++ p.
+    pub fn push_poly(&mut self, p: &Poly) {
+        assert_eq!(
+            p.n_vars(),
+            self.n_vars + self.n_params,
+            "polynomial must live in n_vars + n_params variables"
+        );
+        let terms: Vec<(C64, Vec<u32>)> = p
+            .terms()
+            .map(|(e, c)| (C64::new(c, 0.0), e.clone()))
+            .collect();
+        self.push_terms(&terms);
+    }
+
+    /// Appends the equation Σ coeffs[i]·x_i + constant = 0 (a chart or a slice).
+    pub fn push_linear(&mut self, coeffs: &[C64], constant: C64) {
+        assert_eq!(coeffs.len(), self.n_vars, "one coefficient per variable");
+        let n = self.n_vars + self.n_params;
+        let mut terms = Vec::new();
+        for (i, c) in coeffs.iter().enumerate() {
+            let mut e = vec![0; n];
+            e[i] = 1;
+            terms.push((*c, e));
+        }
+        terms.push((constant, vec![0; n]));
+        self.push_terms(&terms);
+    }
+
+    /// Appends an equation from complex terms (exponents over x ++ p).
+    pub fn push_terms(&mut self, terms: &[(C64, Vec<u32>)]) {
+        let n = self.n_vars + self.n_params;
+        let first = self.terms.len() as u32;
+        let mut degree = 0;
+        for (coeff, exps) in terms {
+            assert_eq!(exps.len(), n, "exponent vector of wrong length");
+            if *coeff == C64::new(0.0, 0.0) {
+                continue;
+            }
+            let start = self.factors.len() as u32;
+            let mut d = 0;
+            for (input, &exp) in exps.iter().enumerate() {
+                if exp > 0 {
+                    self.factors.push(Factor {
+                        input: input as u32,
+                        exp,
+                    });
+                    self.max_exp[input] = self.max_exp[input].max(exp);
+                    if input < self.n_vars {
+                        d += exp;
+                    }
+                }
+            }
+            degree = degree.max(d);
+            self.terms.push(Term {
+                coeff: *coeff,
+                start,
+                len: self.factors.len() as u32 - start,
+            });
+        }
+        self.equations.push((first, self.terms.len() as u32));
+        self.degrees.push(degree);
+        self.rebuild_power_table();
+    }
+
+    fn rebuild_power_table(&mut self) {
+        self.power_offset.clear();
+        let mut off = 0;
+        for &m in &self.max_exp {
+            self.power_offset.push(off);
+            off += m as usize + 1;
+        }
+        self.power_len = off;
+    }
+
+    /// Number of variables.
+    pub fn n_vars(&self) -> usize {
+        self.n_vars
+    }
+
+    /// Number of parameters.
+    pub fn n_params(&self) -> usize {
+        self.n_params
+    }
+
+    /// Number of equations.
+    pub fn n_equations(&self) -> usize {
+        self.equations.len()
+    }
+
+    /// Total degree of each equation in the variables (parameters not counted).
+    pub fn degrees(&self) -> &[u32] {
+        &self.degrees
+    }
+
+    /// Number of terms, all equations together.
+    pub fn n_terms(&self) -> usize {
+        self.terms.len()
+    }
+
+    /// Scratch space for evaluation.
+    pub fn workspace(&self) -> EvalWorkspace {
+        let max_factors = self.terms.iter().map(|t| t.len as usize).max().unwrap_or(0);
+        EvalWorkspace {
+            powers: vec![C64::new(0.0, 0.0); self.power_len],
+            prefix: vec![C64::new(0.0, 0.0); max_factors + 1],
+        }
+    }
+
+    fn fill_powers(&self, x: &[C64], p: &[C64], ws: &mut EvalWorkspace) {
+        for input in 0..self.n_vars + self.n_params {
+            let v = if input < self.n_vars {
+                x[input]
+            } else {
+                p[input - self.n_vars]
+            };
+            let off = self.power_offset[input];
+            let mut acc = C64::new(1.0, 0.0);
+            ws.powers[off] = acc;
+            for k in 1..=self.max_exp[input] as usize {
+                acc *= v;
+                ws.powers[off + k] = acc;
+            }
+        }
+    }
+
+    /// Values only.
+    pub fn evaluate_values(
+        &self,
+        x: &[C64],
+        p: &[C64],
+        ws: &mut EvalWorkspace,
+        values: &mut [C64],
+    ) {
+        self.fill_powers(x, p, ws);
+        for (eq, &(a, b)) in self.equations.iter().enumerate() {
+            let mut sum = C64::new(0.0, 0.0);
+            for term in &self.terms[a as usize..b as usize] {
+                let mut prod = term.coeff;
+                for f in &self.factors[term.start as usize..(term.start + term.len) as usize] {
+                    prod *= ws.powers[self.power_offset[f.input as usize] + f.exp as usize];
+                }
+                sum += prod;
+            }
+            values[eq] = sum;
+        }
+    }
+
+    /// Values, the Jacobian ∂f/∂x (row-major, `n_equations × n_vars`) and, when `dp` is given,
+    /// the directional parameter derivative Σ_j ∂f/∂p_j dp_j.
+    #[allow(clippy::too_many_arguments)] // the hot kernel: plain slices, no allocation
+    pub fn evaluate(
+        &self,
+        x: &[C64],
+        p: &[C64],
+        dp: Option<&[C64]>,
+        ws: &mut EvalWorkspace,
+        values: &mut [C64],
+        jac_x: &mut [C64],
+        dvalues_dp: &mut [C64],
+    ) {
+        debug_assert_eq!(x.len(), self.n_vars);
+        debug_assert_eq!(p.len(), self.n_params);
+        self.fill_powers(x, p, ws);
+        let n = self.n_vars;
+        let zero = C64::new(0.0, 0.0);
+        jac_x[..self.equations.len() * n].fill(zero);
+        for (eq, &(a, b)) in self.equations.iter().enumerate() {
+            let mut sum = zero;
+            let mut dsum = zero;
+            let row = &mut jac_x[eq * n..(eq + 1) * n];
+            for term in &self.terms[a as usize..b as usize] {
+                let fs = &self.factors[term.start as usize..(term.start + term.len) as usize];
+                // prefix[k] = Π_{i<k} factor_i
+                ws.prefix[0] = term.coeff;
+                for (k, f) in fs.iter().enumerate() {
+                    let v = ws.powers[self.power_offset[f.input as usize] + f.exp as usize];
+                    ws.prefix[k + 1] = ws.prefix[k] * v;
+                }
+                sum += ws.prefix[fs.len()];
+                // Walk back with the suffix product to get each partial derivative.
+                let mut suffix = C64::new(1.0, 0.0);
+                for (k, f) in fs.iter().enumerate().rev() {
+                    let off = self.power_offset[f.input as usize];
+                    let d = ws.powers[off + f.exp as usize - 1] * f64::from(f.exp);
+                    let partial = ws.prefix[k] * d * suffix;
+                    let input = f.input as usize;
+                    if input < n {
+                        row[input] += partial;
+                    } else if let Some(dp) = dp {
+                        dsum += partial * dp[input - n];
+                    }
+                    suffix *= ws.powers[off + f.exp as usize];
+                }
+            }
+            values[eq] = sum;
+            dvalues_dp[eq] = dsum;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_jacobian_and_parameter_derivative() {
+        // f = p0 x0^2 x1 + 3 x1 - p0^2,  in (x0, x1; p0)
+        let x0 = Poly::var(3, 0);
+        let x1 = Poly::var(3, 1);
+        let p0 = Poly::var(3, 2);
+        let f = &(&(&(&p0 * &x0.pow(2)) * &x1) + &x1.scale(3.0)) - &p0.pow(2);
+        let sys = PolySystem::from_polys(&[f], 2, 1);
+        let mut ws = sys.workspace();
+        let x = [C64::new(0.5, 0.2), C64::new(-1.0, 0.3)];
+        let p = [C64::new(2.0, -0.5)];
+        let dp = [C64::new(0.1, 0.7)];
+        let (mut v, mut j, mut dv) = (
+            [C64::default(); 1],
+            [C64::default(); 2],
+            [C64::default(); 1],
+        );
+        sys.evaluate(&x, &p, Some(&dp), &mut ws, &mut v, &mut j, &mut dv);
+        let expect = p[0] * x[0] * x[0] * x[1] + 3.0 * x[1] - p[0] * p[0];
+        assert!((v[0] - expect).norm() < 1e-14);
+        let dx0 = p[0] * 2.0 * x[0] * x[1];
+        let dx1 = p[0] * x[0] * x[0] + 3.0;
+        assert!((j[0] - dx0).norm() < 1e-14 && (j[1] - dx1).norm() < 1e-14);
+        let dpp = (x[0] * x[0] * x[1] - 2.0 * p[0]) * dp[0];
+        assert!((dv[0] - dpp).norm() < 1e-14);
+        let mut v2 = [C64::default(); 1];
+        sys.evaluate_values(&x, &p, &mut ws, &mut v2);
+        assert_eq!(v2[0], v[0]);
+        assert_eq!(sys.degrees(), &[3]);
+    }
+
+    #[test]
+    fn linear_equations() {
+        let mut sys = PolySystem::new(2, 0);
+        sys.push_linear(
+            &[C64::new(1.0, 1.0), C64::new(2.0, 0.0)],
+            C64::new(-1.0, 0.0),
+        );
+        let mut ws = sys.workspace();
+        let x = [C64::new(1.0, 0.0), C64::new(0.0, 1.0)];
+        let mut v = [C64::default(); 1];
+        sys.evaluate_values(&x, &[], &mut ws, &mut v);
+        assert!((v[0] - C64::new(0.0, 3.0)).norm() < 1e-15);
+    }
+}

@@ -1,0 +1,348 @@
+//! The path tracker: a fourth-order Runge–Kutta predictor on the Davidenko equation
+//! ∂H/∂x · dx/dt = −∂H/∂t, a Newton corrector with a convergence test, and step-size
+//! control, along a straight segment t0 → t1 in the complex t plane.
+//!
+//! Defaults and why (compare HomotopyContinuation.jl's `TrackerOptions` and Bertini 1.5's
+//! `MaxStepSize`, `StepSuccessFactor`, `MaxNewtonIts`):
+//! - steps are fractions s of the segment; `max_step = 0.1`, so at least 10 steps per segment,
+//!   which with RK4 keeps the predictor error far below the corrector's basin;
+//! - at most 3 Newton iterations per step (Bertini's default is 2, HC.jl's 3): more would let
+//!   the corrector wander onto a neighbouring path;
+//! - a step is accepted only if the first Newton correction is at most a quarter of the
+//!   predicted move (the predictor was accurate), the corrections contract by at least half each
+//!   iteration, and the last one is below `corrector_tol · (1 + ‖x‖∞)`;
+//! - after 3 successes in a row the step doubles; each rejection halves it; below `min_step`
+//!   the path is declared failed (never silently dropped).
+
+use super::C64;
+use super::homotopy::{Homotopy, HomotopyWorkspace};
+use super::linalg::{Lu, norm_inf};
+
+/// Tracker settings; see the module docs for the defaults.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackerOptions {
+    /// First step, as a fraction of the segment.
+    pub initial_step: f64,
+    /// Largest step, as a fraction of the segment.
+    pub max_step: f64,
+    /// Smallest step before the path is declared failed.
+    pub min_step: f64,
+    /// Most steps (accepted + rejected) per segment.
+    pub max_steps: usize,
+    /// Newton iterations per step.
+    pub corrector_iters: usize,
+    /// Relative Newton tolerance during tracking.
+    pub corrector_tol: f64,
+    /// ‖x‖∞ beyond which an affine path is declared diverging (to infinity).
+    pub divergence_bound: f64,
+}
+
+impl Default for TrackerOptions {
+    fn default() -> Self {
+        Self {
+            initial_step: 0.05,
+            max_step: 0.1,
+            min_step: 1e-12,
+            max_steps: 20_000,
+            corrector_iters: 3,
+            corrector_tol: 1e-10,
+            divergence_bound: 1e10,
+        }
+    }
+}
+
+/// Why tracking a segment stopped short.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum TrackFailure {
+    /// Steps shrank below `min_step` (a near-singular point or a path crossing).
+    #[error("step size fell below the minimum at t = {t}")]
+    StepSizeTooSmall {
+        /// Where.
+        t: C64,
+    },
+    /// The step budget ran out.
+    #[error("step budget exhausted at t = {t}")]
+    MaxSteps {
+        /// Where.
+        t: C64,
+    },
+    /// ‖x‖ exceeded the divergence bound (the path goes to infinity).
+    #[error("path diverged (‖x‖ beyond the bound) at t = {t}")]
+    Diverged {
+        /// Where.
+        t: C64,
+    },
+    /// ∂H/∂x was exactly singular or not finite.
+    #[error("singular Jacobian at t = {t}")]
+    SingularJacobian {
+        /// Where.
+        t: C64,
+    },
+}
+
+/// Counts for one tracked segment.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SegmentStats {
+    /// Accepted steps.
+    pub accepted: usize,
+    /// Rejected steps.
+    pub rejected: usize,
+}
+
+/// Outcome of Newton's method at fixed t.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NewtonReport {
+    /// Whether the last update was below the tolerance.
+    pub converged: bool,
+    /// Iterations used.
+    pub iters: usize,
+    /// ‖last update‖∞.
+    pub last_update: f64,
+    /// ‖H(x, t)‖∞ at the result.
+    pub residual: f64,
+    /// κ∞(∂H/∂x) at the result (∞ if singular).
+    pub condition: f64,
+}
+
+/// Evaluation buffers shared by the predictor and the corrector.
+struct Scratch {
+    ws: HomotopyWorkspace,
+    lu: Lu,
+    h: Vec<C64>,
+    jac: Vec<C64>,
+    dt: Vec<C64>,
+}
+
+impl Scratch {
+    fn eval<H: Homotopy>(&mut self, homotopy: &H, x: &[C64], t: C64) {
+        homotopy.evaluate(x, t, &mut self.ws, &mut self.h, &mut self.jac, &mut self.dt);
+    }
+
+    /// dx/ds = −(∂H/∂x)⁻¹ ∂H/∂t · dt/ds at (x, t), into `out`; false if ∂H/∂x is singular.
+    fn velocity<H: Homotopy>(
+        &mut self,
+        homotopy: &H,
+        x: &[C64],
+        t: C64,
+        dt_ds: C64,
+        out: &mut [C64],
+    ) -> bool {
+        self.eval(homotopy, x, t);
+        if !self.lu.factor(&self.jac) {
+            return false;
+        }
+        for (o, d) in out.iter_mut().zip(&self.dt) {
+            *o = -d * dt_ds;
+        }
+        self.lu.solve(out);
+        out.iter().all(|v| v.re.is_finite() && v.im.is_finite())
+    }
+}
+
+/// A tracker bound to one homotopy, with its own scratch space (one per thread).
+pub struct Tracker<'h, H: Homotopy> {
+    homotopy: &'h H,
+    /// Settings.
+    pub options: TrackerOptions,
+    n: usize,
+    scratch: Scratch,
+    k: [Vec<C64>; 4],
+    x_tmp: Vec<C64>,
+    x_new: Vec<C64>,
+    delta: Vec<C64>,
+}
+
+impl<'h, H: Homotopy> Tracker<'h, H> {
+    /// A tracker for `homotopy`.
+    pub fn new(homotopy: &'h H, options: TrackerOptions) -> Self {
+        let n = homotopy.n();
+        let z = || vec![C64::default(); n];
+        Self {
+            homotopy,
+            options,
+            n,
+            scratch: Scratch {
+                ws: homotopy.workspace(),
+                lu: Lu::new(n),
+                h: z(),
+                jac: vec![C64::default(); n * n],
+                dt: z(),
+            },
+            k: [z(), z(), z(), z()],
+            x_tmp: z(),
+            x_new: z(),
+            delta: z(),
+        }
+    }
+
+    /// The homotopy.
+    pub fn homotopy(&self) -> &'h H {
+        self.homotopy
+    }
+
+    /// Tracks `x` (on the path at t0) to t1 along the straight segment. On success `x` holds
+    /// the point at t1 (to the tracking tolerance; refine with [`Self::newton`]).
+    pub fn track(&mut self, x: &mut [C64], t0: C64, t1: C64) -> Result<SegmentStats, TrackFailure> {
+        let o = self.options;
+        let n = self.n;
+        let span = t1 - t0;
+        let mut s = 0.0f64;
+        let mut ds = o.initial_step.min(o.max_step);
+        let mut stats = SegmentStats::default();
+        let mut successes = 0;
+        while s < 1.0 {
+            if stats.accepted + stats.rejected >= o.max_steps {
+                return Err(TrackFailure::MaxSteps { t: t0 + span * s });
+            }
+            ds = ds.min(1.0 - s);
+            let t = t0 + span * s;
+            let step = C64::new(ds, 0.0);
+            let half = step * 0.5;
+            let hom = self.homotopy;
+            let [k0, k1, k2, k3] = &mut self.k;
+            let sc = &mut self.scratch;
+            let xt = &mut self.x_tmp;
+            let t_mid = t + span * (ds * 0.5);
+            let ok = sc.velocity(hom, x, t, span, k0)
+                && {
+                    for i in 0..n {
+                        xt[i] = x[i] + half * k0[i];
+                    }
+                    sc.velocity(hom, xt, t_mid, span, k1)
+                }
+                && {
+                    for i in 0..n {
+                        xt[i] = x[i] + half * k1[i];
+                    }
+                    sc.velocity(hom, xt, t_mid, span, k2)
+                }
+                && {
+                    for i in 0..n {
+                        xt[i] = x[i] + step * k2[i];
+                    }
+                    sc.velocity(hom, xt, t + span * ds, span, k3)
+                };
+            let accepted = ok && {
+                for i in 0..n {
+                    self.x_new[i] = x[i]
+                        + step / 6.0
+                            * (self.k[0][i]
+                                + 2.0 * self.k[1][i]
+                                + 2.0 * self.k[2][i]
+                                + self.k[3][i]);
+                }
+                let moved = self
+                    .x_new
+                    .iter()
+                    .zip(x.iter())
+                    .map(|(a, b)| (a - b).norm())
+                    .fold(0.0, f64::max);
+                self.correct(t + span * ds, moved)
+            };
+            if accepted {
+                x.copy_from_slice(&self.x_new);
+                s += ds;
+                stats.accepted += 1;
+                successes += 1;
+                if successes >= 3 {
+                    ds = (2.0 * ds).min(o.max_step);
+                    successes = 0;
+                }
+                if norm_inf(x) > o.divergence_bound {
+                    return Err(TrackFailure::Diverged { t: t0 + span * s });
+                }
+            } else {
+                stats.rejected += 1;
+                successes = 0;
+                ds *= 0.5;
+                if ds < o.min_step {
+                    return Err(if ok {
+                        TrackFailure::StepSizeTooSmall { t }
+                    } else {
+                        TrackFailure::SingularJacobian { t }
+                    });
+                }
+            }
+        }
+        Ok(stats)
+    }
+
+    /// Newton corrector on `x_new` at t; see the module docs for the acceptance test.
+    fn correct(&mut self, t: C64, predicted_move: f64) -> bool {
+        let o = self.options;
+        let mut prev = f64::INFINITY;
+        for it in 0..o.corrector_iters {
+            self.scratch.eval(self.homotopy, &self.x_new, t);
+            if !self.scratch.lu.factor(&self.scratch.jac) {
+                return false;
+            }
+            for i in 0..self.n {
+                self.delta[i] = -self.scratch.h[i];
+            }
+            self.scratch.lu.solve(&mut self.delta);
+            let size = norm_inf(&self.delta);
+            if !size.is_finite() {
+                return false;
+            }
+            let scale = 1.0 + norm_inf(&self.x_new);
+            if it == 0 && size > 0.25 * predicted_move + o.corrector_tol * scale {
+                return false;
+            }
+            if it > 0 && size > 0.5 * prev {
+                return false;
+            }
+            for i in 0..self.n {
+                self.x_new[i] += self.delta[i];
+            }
+            if size <= o.corrector_tol * scale {
+                return true;
+            }
+            prev = size;
+        }
+        false
+    }
+
+    /// Newton's method at fixed t (refinement of end points): up to `max_iters` iterations,
+    /// stopping when the update is below `tol · (1 + ‖x‖∞)` or stops contracting.
+    pub fn newton(&mut self, x: &mut [C64], t: C64, max_iters: usize, tol: f64) -> NewtonReport {
+        let mut report = NewtonReport {
+            converged: false,
+            iters: 0,
+            last_update: f64::INFINITY,
+            residual: f64::INFINITY,
+            condition: f64::INFINITY,
+        };
+        let mut prev = f64::INFINITY;
+        for it in 0..max_iters {
+            self.scratch.eval(self.homotopy, x, t);
+            if !self.scratch.lu.factor(&self.scratch.jac) {
+                report.residual = norm_inf(&self.scratch.h);
+                return report;
+            }
+            for i in 0..self.n {
+                self.delta[i] = -self.scratch.h[i];
+            }
+            self.scratch.lu.solve(&mut self.delta);
+            let size = norm_inf(&self.delta);
+            report.iters = it + 1;
+            if !size.is_finite() || size > prev {
+                break;
+            }
+            for i in 0..self.n {
+                x[i] += self.delta[i];
+            }
+            report.last_update = size;
+            prev = size;
+            if size <= tol * (1.0 + norm_inf(x)) {
+                report.converged = true;
+                break;
+            }
+        }
+        self.scratch.eval(self.homotopy, x, t);
+        report.residual = norm_inf(&self.scratch.h);
+        if self.scratch.lu.factor(&self.scratch.jac) {
+            report.condition = self.scratch.lu.condition_inf();
+        }
+        report
+    }
+}
