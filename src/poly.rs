@@ -199,6 +199,37 @@ impl Poly {
         out
     }
 
+    /// The same polynomial in a larger variable space: variable `i` becomes variable
+    /// `var_map[i]` of `n_vars`.
+    pub fn embed(&self, n_vars: usize, var_map: &[usize]) -> Self {
+        assert_eq!(var_map.len(), self.n_vars, "one target index per variable");
+        let mut out = Self::zero(n_vars);
+        for (e, c) in &self.terms {
+            let mut e2 = vec![0; n_vars];
+            for (i, &k) in e.iter().enumerate() {
+                e2[var_map[i]] += k;
+            }
+            out.add_term(e2, *c);
+        }
+        out
+    }
+
+    /// Fixes the last `values.len()` variables at `values`: a polynomial in the remaining
+    /// `n_vars − values.len()` variables.
+    pub fn specialize_tail(&self, values: &[f64]) -> Self {
+        let keep = self.n_vars - values.len();
+        let mut out = Self::zero(keep);
+        for (e, c) in &self.terms {
+            let factor: f64 = e[keep..]
+                .iter()
+                .zip(values)
+                .map(|(k, v)| v.powi(*k as i32))
+                .product();
+            out.add_term(e[..keep].to_vec(), c * factor);
+        }
+        out
+    }
+
     /// Drops terms with `|c| <= tol`.
     pub fn prune(&self, tol: f64) -> Self {
         let mut out = Self::zero(self.n_vars);
@@ -449,6 +480,25 @@ mod tests {
                 "{lhs} vs {rhs}"
             );
         }
+    }
+
+    #[test]
+    fn embed_moves_variables() {
+        let (x, y) = xy();
+        let p = &(&x * &y.pow(2)) + &x;
+        let q = p.embed(4, &[3, 1]);
+        assert_eq!(q.coeff(&[0, 2, 0, 1]), 1.0);
+        assert_eq!(q.coeff(&[0, 0, 0, 1]), 1.0);
+        assert_eq!(q.eval(&[9.0, 2.0, 9.0, 3.0]), p.eval(&[3.0, 2.0]));
+    }
+
+    #[test]
+    fn specialize_tail_fixes_variables() {
+        let (x, y) = xy();
+        let p = &(&x * &y.pow(2)) + &y.scale(3.0);
+        let q = p.specialize_tail(&[2.0]);
+        assert_eq!(q.n_vars(), 1);
+        assert_eq!(q.eval(&[1.5]), p.eval(&[1.5, 2.0]));
     }
 
     #[test]

@@ -32,11 +32,60 @@ pub struct HomotopyWorkspace {
     buf_d: Vec<C64>,
 }
 
+/// Products of affine linear forms: equation i is Π_k (a_ik · x + b_ik). The start systems of
+/// multihomogeneous homotopies have this shape, and are evaluated in this form (never
+/// expanded).
+#[derive(Clone, Debug)]
+pub struct LinearProducts {
+    /// Number of variables.
+    pub n_vars: usize,
+    /// Per equation, its factors (coefficients, constant).
+    pub equations: Vec<Vec<(Vec<C64>, C64)>>,
+}
+
+/// Most linear factors per equation of a [`LinearProducts`] system.
+pub const MAX_FACTORS: usize = 32;
+
+impl LinearProducts {
+    fn evaluate(&self, x: &[C64], values: &mut [C64], jac: &mut [C64]) {
+        let n = self.n_vars;
+        for (i, factors) in self.equations.iter().enumerate() {
+            let row = &mut jac[i * n..(i + 1) * n];
+            row.fill(C64::default());
+            // Start systems have one factor per unit of degree: a small stack buffer suffices.
+            let mut vals = [C64::default(); MAX_FACTORS];
+            assert!(factors.len() <= MAX_FACTORS, "too many linear factors");
+            for (v, (a, b)) in vals.iter_mut().zip(factors) {
+                *v = a.iter().zip(x).map(|(ai, xi)| ai * xi).sum::<C64>() + b;
+            }
+            let vals = &vals[..factors.len()];
+            let mut prefix = C64::new(1.0, 0.0);
+            for (k, (a, _)) in factors.iter().enumerate() {
+                let rest: C64 = prefix * vals[k + 1..].iter().product::<C64>();
+                for (r, ai) in row.iter_mut().zip(a) {
+                    *r += rest * ai;
+                }
+                prefix *= vals[k];
+            }
+            values[i] = prefix;
+        }
+    }
+}
+
+/// The start system G of a [`StraightLineHomotopy`].
+#[derive(Clone, Debug)]
+pub enum StartSystem {
+    /// A polynomial system (e.g. x_i^{d_i} − x_h^{d_i}).
+    Poly(PolySystem),
+    /// Products of linear forms (multihomogeneous start systems).
+    LinearProducts(LinearProducts),
+}
+
 /// H(x, t) = γ t G(x) + (1 − t) F(x) for square parameter-free systems G (start), F (target).
 #[derive(Clone, Debug)]
 pub struct StraightLineHomotopy {
     /// The start system G.
-    pub start: PolySystem,
+    pub start: StartSystem,
     /// The target system F.
     pub target: PolySystem,
     /// γ, a random complex number (the γ-trick keeps paths away from singularities for t > 0).
@@ -51,7 +100,13 @@ impl Homotopy for StraightLineHomotopy {
     fn workspace(&self) -> HomotopyWorkspace {
         let n = self.n();
         HomotopyWorkspace {
-            eval: vec![self.start.workspace(), self.target.workspace()],
+            eval: vec![
+                match &self.start {
+                    StartSystem::Poly(p) => p.workspace(),
+                    StartSystem::LinearProducts(_) => PolySystem::new(0, 0).workspace(),
+                },
+                self.target.workspace(),
+            ],
             params: Vec::new(),
             buf_v: vec![C64::default(); n],
             buf_j: vec![C64::default(); n * n],
@@ -70,15 +125,18 @@ impl Homotopy for StraightLineHomotopy {
     ) {
         let n = self.n();
         let (ws_g, ws_f) = ws.eval.split_at_mut(1);
-        self.start.evaluate(
-            x,
-            &[],
-            None,
-            &mut ws_g[0],
-            &mut ws.buf_v,
-            &mut ws.buf_j,
-            &mut ws.buf_d,
-        );
+        match &self.start {
+            StartSystem::Poly(p) => p.evaluate(
+                x,
+                &[],
+                None,
+                &mut ws_g[0],
+                &mut ws.buf_v,
+                &mut ws.buf_j,
+                &mut ws.buf_d,
+            ),
+            StartSystem::LinearProducts(l) => l.evaluate(x, &mut ws.buf_v, &mut ws.buf_j),
+        }
         self.target.evaluate(x, &[], None, &mut ws_f[0], h, jac, dt);
         let a = self.gamma * t;
         let b = C64::new(1.0, 0.0) - t;

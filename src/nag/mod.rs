@@ -15,9 +15,12 @@
 // Index loops over small dense vectors and matrices read best as index loops.
 #![allow(clippy::needless_range_loop)]
 
+pub mod critical;
 pub mod endgame;
 pub mod homotopy;
 pub mod linalg;
+pub mod monodromy;
+pub mod multihom;
 pub mod rng;
 pub mod solve;
 pub mod system;

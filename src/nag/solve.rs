@@ -5,9 +5,12 @@
 //! with its reason. [`SolveResult::counts`] adds them up; nothing is dropped.
 //!
 //! Classification (documented tolerances):
-//! - a finite end point is **nonsingular** when Newton's method at t = 0 converges to
-//!   `refine_tol` and κ∞(∂H/∂x) < `singular_condition` (1e10 by default: beyond that, double
-//!   precision leaves fewer than ~6 correct digits and the point is treated as singular);
+//! - a finite end point is **nonsingular** when Newton's method at t = 0 brings its update
+//!   below `accept_tol` = 1e-10 relative (refinement goes on towards `refine_tol` = 1e-13 until
+//!   the update stalls at the rounding floor ε·κ) and the relative condition number
+//!   κ∞(R ∂H/∂x D) (rows equilibrated, columns scaled by max(1, |x_j|)) is below
+//!   `singular_condition` = 1e10: beyond that double precision leaves fewer than ~6 correct
+//!   digits and the point is treated as singular;
 //! - **at infinity**: in a projective chart, |x_h| ≤ `at_infinity_tol` · ‖x_group‖∞ for the
 //!   homogenising coordinate x_h of some variable group (affine norm ≳ 1e8); in affine
 //!   coordinates, the path passed the tracker's divergence bound;
@@ -22,7 +25,7 @@ use crate::poly::Poly;
 
 use super::C64;
 use super::endgame::{CauchyOptions, EndgameFailure, cauchy_endgame};
-use super::homotopy::{Homotopy, StraightLineHomotopy};
+use super::homotopy::{Homotopy, StartSystem, StraightLineHomotopy};
 use super::linalg::{dist_inf, norm_inf};
 use super::rng::Rng;
 use super::system::PolySystem;
@@ -48,8 +51,10 @@ pub struct SolveOptions {
     pub cauchy: CauchyOptions,
     /// t at which the endgame zone begins.
     pub endgame_start: f64,
-    /// Newton tolerance for end points (relative).
+    /// Newton tolerance for end points (relative): refinement stops here.
     pub refine_tol: f64,
+    /// Newton accuracy an end point must reach to count as converged (relative).
+    pub accept_tol: f64,
     /// Newton iterations for end points.
     pub refine_iters: usize,
     /// κ∞ at or above which an end point is singular.
@@ -69,6 +74,7 @@ impl Default for SolveOptions {
             cauchy: CauchyOptions::default(),
             endgame_start: 0.1,
             refine_tol: 1e-13,
+            accept_tol: 1e-10,
             refine_iters: 8,
             singular_condition: 1e10,
             at_infinity_tol: 1e-8,
@@ -84,7 +90,8 @@ pub enum Coordinates {
     /// The coordinates are the affine variables.
     Affine,
     /// Projective charts: per group, (index of the homogenising coordinate, indices of the
-    /// group's affine variables, in order). Affine variable values are x_i / x_h.
+    /// group's affine variables). Affine variable i (an index below the number of affine
+    /// variables) has the value x_i / x_h of its group.
     Projective(Vec<(usize, Vec<usize>)>),
 }
 
@@ -98,12 +105,11 @@ impl Coordinates {
     }
 
     /// Affine solution, or `None` if at infinity.
-    fn dehomogenize(&self, x: &[C64], at_infinity_tol: f64) -> Option<Vec<C64>> {
+    pub fn dehomogenize(&self, x: &[C64], at_infinity_tol: f64) -> Option<Vec<C64>> {
         match self {
             Coordinates::Affine => Some(x.to_vec()),
             Coordinates::Projective(groups) => {
                 let mut out = vec![C64::default(); self.n_affine(x.len())];
-                let mut k = 0;
                 for (h, vars) in groups {
                     let scale = vars
                         .iter()
@@ -113,8 +119,7 @@ impl Coordinates {
                         return None;
                     }
                     for &i in vars {
-                        out[k] = x[i] / x[*h];
-                        k += 1;
+                        out[i] = x[i] / x[*h];
                     }
                 }
                 Some(out)
@@ -249,6 +254,16 @@ impl SolveResult {
         c
     }
 
+    /// The nonsingular end points in the homotopy's own coordinates (chart coordinates for
+    /// projective homotopies), in path order: starts for a further homotopy.
+    pub fn nonsingular_endpoints(&self) -> Vec<Vec<C64>> {
+        self.paths
+            .iter()
+            .filter(|p| p.is_nonsingular())
+            .map(|p| p.endpoint.clone())
+            .collect()
+    }
+
     /// The finite nonsingular solutions (affine), in path order.
     pub fn nonsingular_solutions(&self) -> Vec<Vec<C64>> {
         self.paths
@@ -309,7 +324,7 @@ pub fn track_path<H: Homotopy>(
         steps += s.accepted;
         rejected += s.rejected;
         let report = tracker.newton(&mut x, zero, options.refine_iters, options.refine_tol);
-        if report.converged && report.condition < options.singular_condition {
+        if report.accuracy <= options.accept_tol && report.condition < options.singular_condition {
             let solution = coords.dehomogenize(&x, options.at_infinity_tol);
             return PathResult {
                 index,
@@ -356,7 +371,7 @@ pub fn track_path<H: Homotopy>(
             } else if est.winding == 1 && report.condition < options.singular_condition {
                 // A nonsingular point the direct track could not reach cleanly: refine it.
                 let r = tracker.newton(&mut xe, zero, options.refine_iters, options.refine_tol);
-                if r.converged {
+                if r.accuracy <= options.accept_tol {
                     PathStatus::Nonsingular
                 } else {
                     PathStatus::Singular { winding: 1 }
@@ -571,7 +586,7 @@ pub fn total_degree_homotopy(
         }
     }
     let homotopy = StraightLineHomotopy {
-        start,
+        start: StartSystem::Poly(start),
         target,
         gamma: rng.unit_complex(),
     };
@@ -604,4 +619,78 @@ pub fn solve_total_degree(
     let mut rng = Rng::new(seed);
     let (h, starts, coords) = total_degree_homotopy(polys, &mut rng);
     track_paths(&h, &starts, &coords, options, par)
+}
+
+/// Detours tried for a parameter-homotopy path that failed on the straight segment.
+pub const MAX_DETOURS: usize = 3;
+
+/// Tracks `starts` from parameters `p_start` to `p_target` along the straight segment; each
+/// path that fails is re-tracked along a detour p_start → p_mid → p_target through a random
+/// complex p_mid (seeded by the path index, so results stay deterministic), up to
+/// [`MAX_DETOURS`] times. The segment can pass close to parameters where solutions meet at
+/// infinity (for the five-bar, near isotropic directions); a different route avoids them with
+/// probability one. Re-tracked paths are marked `retracked`; paths that fail every route stay
+/// failed and are counted.
+pub fn track_parameter_paths(
+    system: &PolySystem,
+    coords: &Coordinates,
+    p_start: &[C64],
+    p_target: &[C64],
+    starts: &[Vec<C64>],
+    options: &SolveOptions,
+    par: Parallelism,
+) -> SolveResult {
+    use super::homotopy::ParameterHomotopy;
+    let direct = ParameterHomotopy {
+        system,
+        p_start: p_start.to_vec(),
+        p_target: p_target.to_vec(),
+    };
+    let mut result = track_paths(&direct, starts, coords, options, par);
+    for i in 0..result.paths.len() {
+        if !matches!(result.paths[i].status, PathStatus::Failed(_)) {
+            continue;
+        }
+        for attempt in 0..MAX_DETOURS {
+            let mut rng = Rng::new((i as u64) << 8 | attempt as u64);
+            let scale = 1.0 + norm_inf(p_target);
+            let p_mid: Vec<C64> = p_start
+                .iter()
+                .zip(p_target)
+                .map(|(a, b)| (a + b) * 0.5 + rng.complex_normal() * scale)
+                .collect();
+            let leg1 = ParameterHomotopy {
+                system,
+                p_start: p_start.to_vec(),
+                p_target: p_mid.clone(),
+            };
+            let r1 = track_paths(
+                &leg1,
+                &starts[i..=i],
+                coords,
+                options,
+                Parallelism::Sequential,
+            );
+            let Some(mid) = r1.nonsingular_endpoints().pop() else {
+                continue;
+            };
+            let leg2 = ParameterHomotopy {
+                system,
+                p_start: p_mid,
+                p_target: p_target.to_vec(),
+            };
+            let r2 = track_paths(&leg2, &[mid], coords, options, Parallelism::Sequential);
+            let mut p = r2.paths.into_iter().next().expect("one path");
+            if matches!(p.status, PathStatus::Failed(_)) {
+                continue;
+            }
+            p.index = i;
+            p.retracked = true;
+            p.steps += r1.paths[0].steps;
+            p.rejected_steps += r1.paths[0].rejected_steps;
+            result.paths[i] = p;
+            break;
+        }
+    }
+    result
 }

@@ -9,8 +9,11 @@
 //! - at most 3 Newton iterations per step (Bertini's default is 2, HC.jl's 3): more would let
 //!   the corrector wander onto a neighbouring path;
 //! - a step is accepted only if the first Newton correction is at most a quarter of the
-//!   predicted move (the predictor was accurate), the corrections contract by at least half each
-//!   iteration, and the last one is below `corrector_tol · (1 + ‖x‖∞)`;
+//!   predicted move (the predictor was accurate; plus the known error of the current point),
+//!   the corrections contract by at least half each iteration, and the last one is below
+//!   `corrector_tol · (1 + ‖x‖∞)` = 1e-8 (Bertini tracks at 1e-5 before its endgame; end
+//!   points are refined separately) — or, where Newton stalls at the rounding floor of an
+//!   ill-conditioned point, below `corrector_floor` = 1e-6;
 //! - after 3 successes in a row the step doubles; each rejection halves it; below `min_step`
 //!   the path is declared failed (never silently dropped).
 
@@ -33,6 +36,9 @@ pub struct TrackerOptions {
     pub corrector_iters: usize,
     /// Relative Newton tolerance during tracking.
     pub corrector_tol: f64,
+    /// Relative accuracy at which a stalled corrector (rounding floor of an ill-conditioned
+    /// point) is still accepted.
+    pub corrector_floor: f64,
     /// ‖x‖∞ beyond which an affine path is declared diverging (to infinity).
     pub divergence_bound: f64,
 }
@@ -45,7 +51,8 @@ impl Default for TrackerOptions {
             min_step: 1e-12,
             max_steps: 20_000,
             corrector_iters: 3,
-            corrector_tol: 1e-10,
+            corrector_tol: 1e-8,
+            corrector_floor: 1e-6,
             divergence_bound: 1e10,
         }
     }
@@ -94,13 +101,17 @@ pub struct SegmentStats {
 pub struct NewtonReport {
     /// Whether the last update was below the tolerance.
     pub converged: bool,
+    /// Smallest update seen, relative to 1 + ‖x‖∞ (the accuracy reached when convergence
+    /// stalls at the rounding floor ≈ ε·κ).
+    pub accuracy: f64,
     /// Iterations used.
     pub iters: usize,
     /// ‖last update‖∞.
     pub last_update: f64,
     /// ‖H(x, t)‖∞ at the result.
     pub residual: f64,
-    /// κ∞(∂H/∂x) at the result (∞ if singular).
+    /// κ∞(R ∂H/∂x D) at the result, with D = diag(max(1, |x_j|)) and R equilibrating the rows
+    /// (∞ if singular): the relative condition, blind to the scale of the coordinates.
     pub condition: f64,
 }
 
@@ -139,6 +150,29 @@ impl Scratch {
     }
 }
 
+/// κ∞(R J D) with D = diag(max(1, |x_j|)) and R scaling each row of J D to unit ∞-norm.
+pub fn scaled_condition(jac: &[C64], x: &[C64], lu: &mut Lu) -> f64 {
+    let n = x.len();
+    let mut m = jac[..n * n].to_vec();
+    for r in 0..n {
+        let row = &mut m[r * n..(r + 1) * n];
+        for (v, xj) in row.iter_mut().zip(x) {
+            *v *= xj.norm().max(1.0);
+        }
+        let norm = row.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        if norm > 0.0 {
+            for v in row.iter_mut() {
+                *v /= norm;
+            }
+        }
+    }
+    if lu.factor(&m) {
+        lu.condition_inf()
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// A tracker bound to one homotopy, with its own scratch space (one per thread).
 pub struct Tracker<'h, H: Homotopy> {
     homotopy: &'h H,
@@ -150,6 +184,8 @@ pub struct Tracker<'h, H: Homotopy> {
     x_tmp: Vec<C64>,
     x_new: Vec<C64>,
     delta: Vec<C64>,
+    /// Size of the last Newton update of the last accepted point.
+    point_accuracy: f64,
 }
 
 impl<'h, H: Homotopy> Tracker<'h, H> {
@@ -172,6 +208,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
             x_tmp: z(),
             x_new: z(),
             delta: z(),
+            point_accuracy: 0.0,
         }
     }
 
@@ -190,6 +227,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
         let mut ds = o.initial_step.min(o.max_step);
         let mut stats = SegmentStats::default();
         let mut successes = 0;
+        self.point_accuracy = 0.0;
         while s < 1.0 {
             if stats.accepted + stats.rejected >= o.max_steps {
                 return Err(TrackFailure::MaxSteps { t: t0 + span * s });
@@ -271,6 +309,9 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
     fn correct(&mut self, t: C64, predicted_move: f64) -> bool {
         let o = self.options;
         let mut prev = f64::INFINITY;
+        // The current point is known only to `point_accuracy`; a first correction of that size
+        // says nothing about the predictor.
+        let noise = 4.0 * self.point_accuracy;
         for it in 0..o.corrector_iters {
             self.scratch.eval(self.homotopy, &self.x_new, t);
             if !self.scratch.lu.factor(&self.scratch.jac) {
@@ -285,16 +326,23 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                 return false;
             }
             let scale = 1.0 + norm_inf(&self.x_new);
-            if it == 0 && size > 0.25 * predicted_move + o.corrector_tol * scale {
+            if it == 0 && size > 0.25 * predicted_move + o.corrector_tol * scale + noise {
                 return false;
             }
             if it > 0 && size > 0.5 * prev {
+                // Stalled: accept only at the rounding floor of an ill-conditioned point, and
+                // only if that floor is still an accurate point for tracking.
+                if size <= o.corrector_floor * scale && prev <= o.corrector_floor * scale {
+                    self.point_accuracy = prev;
+                    return true;
+                }
                 return false;
             }
             for i in 0..self.n {
                 self.x_new[i] += self.delta[i];
             }
             if size <= o.corrector_tol * scale {
+                self.point_accuracy = size;
                 return true;
             }
             prev = size;
@@ -307,6 +355,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
     pub fn newton(&mut self, x: &mut [C64], t: C64, max_iters: usize, tol: f64) -> NewtonReport {
         let mut report = NewtonReport {
             converged: false,
+            accuracy: f64::INFINITY,
             iters: 0,
             last_update: f64::INFINITY,
             residual: f64::INFINITY,
@@ -333,16 +382,16 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
             }
             report.last_update = size;
             prev = size;
-            if size <= tol * (1.0 + norm_inf(x)) {
+            let rel = size / (1.0 + norm_inf(x));
+            report.accuracy = report.accuracy.min(rel);
+            if rel <= tol {
                 report.converged = true;
                 break;
             }
         }
         self.scratch.eval(self.homotopy, x, t);
         report.residual = norm_inf(&self.scratch.h);
-        if self.scratch.lu.factor(&self.scratch.jac) {
-            report.condition = self.scratch.lu.condition_inf();
-        }
+        report.condition = scaled_condition(&self.scratch.jac, x, &mut self.scratch.lu);
         report
     }
 }

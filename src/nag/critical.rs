@@ -1,0 +1,480 @@
+//! Critical points of the Euclidean distance from a point, or from a line, to a real variety
+//! V = {f_1 = … = f_k = 0} ⊂ ℝⁿ, by parameter homotopy from a generic solve.
+//!
+//! Systems (Lagrange form of the Fritz John conditions with λ_0 = 1, i.e. at smooth points of
+//! V; the paper's slack multipliers λ_{d+2}, λ_{d+3} split the segment problem into its two end
+//! points and its interior, which are solved separately here):
+//! - **end point**: unknowns (w, λ) ∈ ℂⁿ × ℂᵏ, parameters c ∈ ℂⁿ:
+//!   f(w) = 0, c − w − Σ_j λ_j ∇f_j(w) = 0. Square: n + k equations.
+//! - **line**: unknowns (w, λ, s), parameters (c0, u) ∈ ℂⁿ × ℂⁿ, the line c(s) = c0 + s·u
+//!   with |u| = 1 for real targets: f(w) = 0, c(s) − w − Σ_j λ_j ∇f_j(w) = 0,
+//!   (c(s) − w)·u = 0. A segment c0 → c1 has u = (c1 − c0)/|c1 − c0| and its interior is
+//!   0 < s < |c1 − c0| (arc-length s keeps the system well scaled for short edges).
+//!
+//! The generic solve is by monodromy from constructed solutions: each point w of a witness set
+//! of V (so every component of V is represented), random λ (and s, u), and the parameters that
+//! make it a solution, carried to common generic parameters. Every later target is one parameter homotopy with as many paths as
+//! generic solutions.
+
+use crate::poly::Poly;
+
+use super::C64;
+use super::homotopy::ParameterHomotopy;
+use super::monodromy::{MonodromyOptions, MonodromyResult, monodromy_solve};
+use super::rng::Rng;
+use super::solve::{
+    Coordinates, Parallelism, PathCounts, SolveOptions, SolveResult, solve_total_degree,
+    track_parameter_paths, track_paths,
+};
+use super::system::PolySystem;
+
+/// Which distance problem.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum DistanceKind {
+    /// From a point.
+    Endpoint,
+    /// From a line (the interior of a segment).
+    Line,
+}
+
+/// Why a distance solver could not be set up.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CriticalError {
+    /// The witness-set solve found no point of V (V is empty or of the wrong dimension).
+    #[error("no point of the variety found on a random slice")]
+    NoPointOnVariety,
+    /// The variety is not of positive dimension.
+    #[error("need fewer equations ({k}) than variables ({n})")]
+    NotUnderdetermined {
+        /// Equations.
+        k: usize,
+        /// Variables.
+        n: usize,
+    },
+}
+
+/// A distance problem with its generic solutions, ready for parameter homotopies.
+#[derive(Clone, Debug)]
+pub struct DistanceSolver {
+    kind: DistanceKind,
+    n: usize,
+    k: usize,
+    system: PolySystem,
+    coords: Coordinates,
+    generic: MonodromyResult,
+    options: SolveOptions,
+}
+
+/// One real critical point.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct RealCritical {
+    /// The point w of V.
+    pub w: Vec<f64>,
+    /// Arc-length parameter along the line (0 for end points).
+    pub s: f64,
+    /// Distance ‖c(s) − w‖.
+    pub distance: f64,
+}
+
+/// The critical points for one real target.
+#[derive(Clone, Debug)]
+pub struct CriticalPoints {
+    /// Path counts by class.
+    pub counts: PathCounts,
+    /// Real nonsingular critical points.
+    pub real: Vec<RealCritical>,
+    /// The full tracking result.
+    pub result: SolveResult,
+}
+
+impl CriticalPoints {
+    /// The real critical point closest to the target (for lines: with s in [s_lo, s_hi]).
+    pub fn min_distance(&self, s_range: Option<(f64, f64)>) -> Option<&RealCritical> {
+        self.real
+            .iter()
+            .filter(|r| s_range.is_none_or(|(a, b)| r.s > a && r.s < b))
+            .min_by(|a, b| a.distance.total_cmp(&b.distance))
+    }
+}
+
+fn embed_all(eqs: &[Poly], total: usize, n: usize) -> Vec<Poly> {
+    let map: Vec<usize> = (0..n).collect();
+    eqs.iter().map(|f| f.embed(total, &map)).collect()
+}
+
+/// The distance system as polynomials in its variables followed by its parameters.
+fn distance_polys_with_params(eqs: &[Poly], kind: DistanceKind) -> (Vec<Poly>, usize, usize) {
+    let n = eqs[0].n_vars();
+    let k = eqs.len();
+    let (n_vars, n_params) = match kind {
+        DistanceKind::Endpoint => (n + k, n),
+        DistanceKind::Line => (n + k + 1, 2 * n),
+    };
+    let total = n_vars + n_params;
+    let var = |i: usize| Poly::var(total, i);
+    let w = |i: usize| var(i);
+    let lambda = |j: usize| var(n + j);
+    let s = var(n + k);
+    // c_i (end point) or c0_i + s u_i (line)
+    let point = |i: usize| match kind {
+        DistanceKind::Endpoint => var(n_vars + i),
+        DistanceKind::Line => &var(n_vars + i) + &(&s * &var(n_vars + n + i)),
+    };
+    let f = embed_all(eqs, total, n);
+    let mut polys = f.clone();
+    let mut residuals = Vec::with_capacity(n);
+    for i in 0..n {
+        let mut e = &point(i) - &w(i);
+        for (j, fj) in f.iter().enumerate() {
+            e = &e - &(&lambda(j) * &fj.derivative(i));
+        }
+        polys.push(e);
+        residuals.push(&point(i) - &w(i));
+    }
+    if kind == DistanceKind::Line {
+        let mut e = Poly::zero(total);
+        for (i, r) in residuals.iter().enumerate() {
+            e = &e + &(r * &var(n_vars + n + i));
+        }
+        polys.push(e);
+    }
+    (polys, n_vars, n_params)
+}
+
+/// The variable groups of the distance system: (w, s) and λ.
+pub fn variable_groups(n: usize, k: usize, kind: DistanceKind) -> Vec<Vec<usize>> {
+    let mut first: Vec<usize> = (0..n).collect();
+    if kind == DistanceKind::Line {
+        first.push(n + k);
+    }
+    vec![first, (n..n + k).collect()]
+}
+
+/// The distance system in a random 2-homogeneous projective chart: each group gets a
+/// homogenising variable (numbered after the variables, before the parameters) and a random
+/// complex chart equation. Solutions that wander towards infinity in affine coordinates (large
+/// λ or s on the way to a real target) stay bounded here.
+fn projective_system(
+    eqs: &[Poly],
+    kind: DistanceKind,
+    rng: &mut Rng,
+) -> (PolySystem, Coordinates, Vec<Vec<C64>>) {
+    let (polys, n_vars, n_params) = distance_polys_with_params(eqs, kind);
+    let n = eqs[0].n_vars();
+    let groups = variable_groups(n, eqs.len(), kind);
+    let n_groups = groups.len();
+    let big_n = n_vars + n_groups;
+    let mut system = PolySystem::new(big_n, n_params);
+    for p in &polys {
+        let degrees: Vec<u32> = groups
+            .iter()
+            .map(|g| {
+                p.terms()
+                    .map(|(e, _)| g.iter().map(|&i| e[i]).sum::<u32>())
+                    .max()
+                    .unwrap_or(0)
+            })
+            .collect();
+        let mut h = Poly::zero(big_n + n_params);
+        for (e, coeff) in p.terms() {
+            let mut e2 = e[..n_vars].to_vec();
+            for (g, d) in groups.iter().zip(&degrees) {
+                e2.push(d - g.iter().map(|&i| e[i]).sum::<u32>());
+            }
+            e2.extend_from_slice(&e[n_vars..]);
+            h.add_term(e2, coeff);
+        }
+        system.push_poly(&h);
+    }
+    let charts: Vec<Vec<C64>> = groups
+        .iter()
+        .enumerate()
+        .map(|(j, g)| {
+            let mut a = vec![C64::default(); big_n];
+            for &i in g.iter().chain([&(n_vars + j)]) {
+                a[i] = rng.complex_normal();
+            }
+            a
+        })
+        .collect();
+    for a in &charts {
+        system.push_linear(a, C64::new(-1.0, 0.0));
+    }
+    let coords = Coordinates::Projective(
+        groups
+            .into_iter()
+            .enumerate()
+            .map(|(j, g)| (n_vars + j, g))
+            .collect(),
+    );
+    (system, coords, charts)
+}
+
+/// An affine solution in the chart coordinates of [`projective_system`].
+fn to_chart(x: &[C64], coords: &Coordinates, charts: &[Vec<C64>]) -> Vec<C64> {
+    let Coordinates::Projective(groups) = coords else {
+        return x.to_vec();
+    };
+    let mut big = x.to_vec();
+    big.extend(std::iter::repeat_n(C64::new(1.0, 0.0), groups.len()));
+    for ((h, vars), a) in groups.iter().zip(charts) {
+        let scale: C64 = vars.iter().chain([h]).map(|&i| a[i] * big[i]).sum();
+        for &i in vars.iter().chain([h]) {
+            big[i] /= scale;
+        }
+    }
+    big
+}
+
+/// The distance system at fixed real parameters (`c`, or `c0 ++ u`), as polynomials in its
+/// variables only: for independent solves (total-degree or multihomogeneous) of one instance.
+pub fn distance_polys(eqs: &[Poly], kind: DistanceKind, params: &[f64]) -> Vec<Poly> {
+    let (polys, _, n_params) = distance_polys_with_params(eqs, kind);
+    assert_eq!(params.len(), n_params, "wrong number of parameters");
+    polys.iter().map(|p| p.specialize_tail(params)).collect()
+}
+
+/// A witness point set of V = {f = 0} ⊂ ℂⁿ: its intersection with n − k random real affine
+/// hyperplanes, by the total-degree homotopy. It meets every component of V of dimension
+/// n − k (deg V points in all), so seeds taken from it reach every component.
+pub fn witness_points(eqs: &[Poly], rng: &mut Rng, options: &SolveOptions) -> Vec<Vec<C64>> {
+    let n = eqs[0].n_vars();
+    let mut polys = eqs.to_vec();
+    for _ in eqs.len()..n {
+        let mut slice = Poly::constant(n, rng.normal());
+        for i in 0..n {
+            slice = &slice + &Poly::var(n, i).scale(rng.normal());
+        }
+        polys.push(slice);
+    }
+    let seed = rng.next_u64();
+    solve_total_degree(&polys, seed, options, Parallelism::Sequential).nonsingular_solutions()
+}
+
+/// One solution of the distance system with the parameters that make it one: a point w of V,
+/// random multipliers λ (and s, u), then c (or c0 and u) from the equations.
+fn seed_pair(eqs: &[Poly], kind: DistanceKind, w: Vec<C64>, rng: &mut Rng) -> (Vec<C64>, Vec<C64>) {
+    let n = eqs[0].n_vars();
+    let k = eqs.len();
+    let lambda: Vec<C64> = (0..k).map(|_| rng.complex_normal()).collect();
+    // r = Σ λ_j ∇f_j(w)
+    let sys_f = PolySystem::from_polys(eqs, n, 0);
+    let mut ws = sys_f.workspace();
+    let mut fv = vec![C64::default(); k];
+    let mut jac = vec![C64::default(); k * n];
+    let mut dummy = vec![C64::default(); k];
+    sys_f.evaluate(&w, &[], None, &mut ws, &mut fv, &mut jac, &mut dummy);
+    let r: Vec<C64> = (0..n)
+        .map(|i| (0..k).map(|j| lambda[j] * jac[j * n + i]).sum())
+        .collect();
+    match kind {
+        DistanceKind::Endpoint => {
+            let mut x = w.clone();
+            x.extend(&lambda);
+            let c: Vec<C64> = w.iter().zip(&r).map(|(a, b)| a + b).collect();
+            (x, c)
+        }
+        DistanceKind::Line => {
+            // u ⊥ r in the bilinear sense, c0 = w + r − s u.
+            let u0: Vec<C64> = (0..n).map(|_| rng.complex_normal()).collect();
+            let rr: C64 = r.iter().map(|v| v * v).sum();
+            let ur: C64 = u0.iter().zip(&r).map(|(a, b)| a * b).sum();
+            let u: Vec<C64> = u0.iter().zip(&r).map(|(a, b)| a - ur / rr * b).collect();
+            let s = rng.complex_normal();
+            let c0: Vec<C64> = (0..n).map(|i| w[i] + r[i] - s * u[i]).collect();
+            let mut x = w.clone();
+            x.extend(&lambda);
+            x.push(s);
+            let mut p = c0;
+            p.extend(&u);
+            (x, p)
+        }
+    }
+}
+
+impl DistanceSolver {
+    /// Sets up the problem for V = {eqs = 0} ⊂ ℝⁿ and solves it at generic parameters by
+    /// monodromy (stopping at `expected_count` if given, else at saturation).
+    pub fn new(
+        eqs: &[Poly],
+        kind: DistanceKind,
+        expected_count: Option<usize>,
+        seed: u64,
+        options: &SolveOptions,
+        par: Parallelism,
+    ) -> Result<Self, CriticalError> {
+        let n = eqs[0].n_vars();
+        let k = eqs.len();
+        if k >= n {
+            return Err(CriticalError::NotUnderdetermined { k, n });
+        }
+        // Scale each equation to unit largest coefficient: V is unchanged, the multipliers λ_j
+        // rescale, and the Lagrange system is far better conditioned (the five-bar's g has
+        // coefficients ~1e-2 next to F3's 1).
+        let scaled: Vec<Poly> = eqs
+            .iter()
+            .map(|f| f.scale(1.0 / f.max_abs_coeff()))
+            .collect();
+        let eqs = &scaled[..];
+        let mut rng = Rng::new(seed);
+        let (system, coords, charts) = projective_system(eqs, kind, &mut rng);
+        // V may be reducible (the five-bar's I is two curves), and monodromy never leaves the
+        // component it starts on: seed from several random points of V, each a solution at
+        // its own parameters, carried to common parameters p0 by a parameter homotopy.
+        let witness = witness_points(eqs, &mut rng, options);
+        let mut points = witness.into_iter();
+        let first = points.next().ok_or(CriticalError::NoPointOnVariety)?;
+        let (x0, p0) = seed_pair(eqs, kind, first, &mut rng);
+        let mut seeds = vec![to_chart(&x0, &coords, &charts)];
+        for w in points {
+            let (x, p) = seed_pair(eqs, kind, w, &mut rng);
+            let h = ParameterHomotopy {
+                system: &system,
+                p_start: p,
+                p_target: p0.clone(),
+            };
+            let start = to_chart(&x, &coords, &charts);
+            let r = track_paths(&h, &[start], &coords, options, Parallelism::Sequential);
+            seeds.extend(r.nonsingular_endpoints());
+        }
+        let mono = MonodromyOptions {
+            target_count: expected_count,
+            solve: *options,
+            ..MonodromyOptions::default()
+        };
+        let generic = monodromy_solve(&system, &coords, p0, seeds, &mut rng, &mono, par);
+        Ok(Self {
+            kind,
+            n,
+            k,
+            system,
+            coords,
+            generic,
+            options: *options,
+        })
+    }
+
+    /// The problem kind.
+    pub fn kind(&self) -> DistanceKind {
+        self.kind
+    }
+
+    /// Number of paths of each parameter homotopy (the generic count found).
+    pub fn n_paths(&self) -> usize {
+        self.generic.solutions.len()
+    }
+
+    /// The monodromy bookkeeping of the generic solve.
+    pub fn generic(&self) -> &MonodromyResult {
+        &self.generic
+    }
+
+    /// The compiled system.
+    pub fn system(&self) -> &PolySystem {
+        &self.system
+    }
+
+    /// Critical points for real parameters: `c` (end point) or `c0 ++ u` (line).
+    pub fn solve(&self, params: &[f64], par: Parallelism) -> CriticalPoints {
+        let target: Vec<C64> = params.iter().map(|&v| C64::new(v, 0.0)).collect();
+        let result = track_parameter_paths(
+            &self.system,
+            &self.coords,
+            &self.generic.params,
+            &target,
+            &self.generic.solutions,
+            &self.options,
+            par,
+        );
+        let n = self.n;
+        let mut real = Vec::new();
+        for p in &result.paths {
+            if !p.is_nonsingular() || !p.is_real(self.options.real_tol) {
+                continue;
+            }
+            let x = p
+                .solution
+                .as_ref()
+                .expect("nonsingular paths carry a solution");
+            let w: Vec<f64> = x[..n].iter().map(|v| v.re).collect();
+            let s = match self.kind {
+                DistanceKind::Endpoint => 0.0,
+                DistanceKind::Line => x[n + self.k].re,
+            };
+            let distance = (0..n)
+                .map(|i| {
+                    let ci = match self.kind {
+                        DistanceKind::Endpoint => params[i],
+                        DistanceKind::Line => params[i] + s * params[n + i],
+                    };
+                    (ci - w[i]).powi(2)
+                })
+                .sum::<f64>()
+                .sqrt();
+            real.push(RealCritical { w, s, distance });
+        }
+        CriticalPoints {
+            counts: result.counts(),
+            real,
+            result,
+        }
+    }
+
+    /// Critical points of the distance from the segment c0 → c1: the line solve with
+    /// u = (c1 − c0)/|c1 − c0|; interior critical points have 0 < s < |c1 − c0|.
+    pub fn solve_segment(&self, c0: &[f64], c1: &[f64], par: Parallelism) -> (CriticalPoints, f64) {
+        assert_eq!(
+            self.kind,
+            DistanceKind::Line,
+            "segment solve needs the line system"
+        );
+        let len = c0
+            .iter()
+            .zip(c1)
+            .map(|(a, b)| (b - a) * (b - a))
+            .sum::<f64>()
+            .sqrt();
+        let mut params = c0.to_vec();
+        params.extend(c0.iter().zip(c1).map(|(a, b)| (b - a) / len));
+        (self.solve(&params, par), len)
+    }
+}
+
+/// The paper's Fritz John system J(w, t, λ) for the segment c(t) = (1 − t)c0 + t c1, with
+/// λ = (λ_0, λ_1..λ_k, λ_{k+1}, λ_{k+2}) ∈ ℙ^{k+2} dehomogenised at λ_0 = 1. Variables in
+/// order: w (n), t, λ_1..λ_{k+2}; equations: f(w) = 0, the n + 1 gradient equations
+/// λ_0 ∇_{w,t}‖c(t) − w‖² + Σ_j λ_j ∇_{w,t} f_j + λ_{k+1} ∇t + λ_{k+2} ∇(1 − t), and the
+/// complementarity conditions λ_{k+1} t = 0, λ_{k+2} (1 − t) = 0. Used to check the paper's
+/// 2-homogeneous Bézout count (groups (w, t) and λ); the solver itself splits the problem into
+/// end points and interior.
+pub fn paper_fritz_john_system(eqs: &[Poly], c0: &[f64], c1: &[f64]) -> Vec<Poly> {
+    let n = eqs[0].n_vars();
+    let k = eqs.len();
+    let total = n + 1 + k + 2;
+    let var = |i: usize| Poly::var(total, i);
+    let t = var(n);
+    let lam = |j: usize| var(n + j); // j = 1..=k+2
+    let f = embed_all(eqs, total, n);
+    let mut polys = f.clone();
+    // c(t) − w
+    let diff: Vec<Poly> = (0..n)
+        .map(|i| &(&Poly::constant(total, c0[i]) + &t.scale(c1[i] - c0[i])) - &var(i))
+        .collect();
+    // ∂/∂w_i: −2 (c_i(t) − w_i) + Σ λ_j ∂_i f_j
+    for i in 0..n {
+        let mut e = diff[i].scale(-2.0);
+        for (j, fj) in f.iter().enumerate() {
+            e = &e + &(&lam(j + 1) * &fj.derivative(i));
+        }
+        polys.push(e);
+    }
+    // ∂/∂t: 2 (c(t) − w)·(c1 − c0) + λ_{k+1} − λ_{k+2}
+    let mut et = &lam(k + 1) - &lam(k + 2);
+    for i in 0..n {
+        et = &et + &diff[i].scale(2.0 * (c1[i] - c0[i]));
+    }
+    polys.push(et);
+    polys.push(&lam(k + 1) * &t);
+    polys.push(&lam(k + 2) * &(&Poly::constant(total, 1.0) - &t));
+    polys
+}

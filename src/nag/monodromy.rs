@@ -1,0 +1,135 @@
+//! Monodromy solving: populate the solutions of F(x; p0) = 0 at generic parameters p0 by
+//! tracking known solutions around random loops p0 → p1 → p2 → p0 in parameter space.
+//!
+//! Each loop permutes the solutions (the monodromy action), so new ones appear. It stops when
+//! a known count is reached, or after `max_stale_loops` consecutive loops that found nothing
+//! new (the count is then a lower bound, reported as such), or after `max_loops`.
+
+use super::C64;
+use super::linalg::{dist_inf, norm_inf};
+use super::rng::Rng;
+use super::solve::{Coordinates, Parallelism, SolveOptions, track_parameter_paths};
+use super::system::PolySystem;
+
+/// Monodromy settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MonodromyOptions {
+    /// Stop as soon as this many solutions are known.
+    pub target_count: Option<usize>,
+    /// Stop after this many loops in a row without a new solution.
+    pub max_stale_loops: usize,
+    /// Most loops.
+    pub max_loops: usize,
+    /// Tracking settings.
+    pub solve: SolveOptions,
+}
+
+impl Default for MonodromyOptions {
+    fn default() -> Self {
+        Self {
+            target_count: None,
+            max_stale_loops: 12,
+            max_loops: 200,
+            solve: SolveOptions::default(),
+        }
+    }
+}
+
+/// Why monodromy stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum MonodromyStop {
+    /// The target count was reached.
+    TargetReached,
+    /// `max_stale_loops` loops found nothing new.
+    Saturated,
+    /// `max_loops` ran out.
+    LoopLimit,
+}
+
+/// The solutions at the generic parameters, with bookkeeping.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MonodromyResult {
+    /// The generic parameters p0.
+    pub params: Vec<C64>,
+    /// Distinct nonsingular solutions at p0 (in the system's coordinates).
+    pub solutions: Vec<Vec<C64>>,
+    /// Loops run.
+    pub loops: usize,
+    /// Path segments tracked.
+    pub paths_tracked: usize,
+    /// Path segments that did not end nonsingular (failed, diverged or singular).
+    pub paths_lost: usize,
+    /// Why it stopped.
+    pub stop: MonodromyStop,
+}
+
+fn is_new(known: &[Vec<C64>], x: &[C64], tol: f64) -> bool {
+    !known
+        .iter()
+        .any(|k| dist_inf(k, x) <= tol * (1.0 + norm_inf(x)))
+}
+
+fn random_params(n: usize, rng: &mut Rng) -> Vec<C64> {
+    (0..n).map(|_| rng.complex_normal()).collect()
+}
+
+/// Runs monodromy from `seeds` (solutions at `p0`, in the coordinates `coords` of `system`).
+pub fn monodromy_solve(
+    system: &PolySystem,
+    coords: &Coordinates,
+    p0: Vec<C64>,
+    seeds: Vec<Vec<C64>>,
+    rng: &mut Rng,
+    options: &MonodromyOptions,
+    par: Parallelism,
+) -> MonodromyResult {
+    let tol = options.solve.same_point_tol;
+    let mut solutions: Vec<Vec<C64>> = Vec::new();
+    for s in seeds {
+        if is_new(&solutions, &s, tol) {
+            solutions.push(s);
+        }
+    }
+    let mut result = MonodromyResult {
+        params: p0.clone(),
+        solutions: Vec::new(),
+        loops: 0,
+        paths_tracked: 0,
+        paths_lost: 0,
+        stop: MonodromyStop::LoopLimit,
+    };
+    let mut stale = 0;
+    let reached = |n: usize| options.target_count.is_some_and(|t| n >= t);
+    while result.loops < options.max_loops && !reached(solutions.len()) {
+        result.loops += 1;
+        let p1 = random_params(p0.len(), rng);
+        let p2 = random_params(p0.len(), rng);
+        let mut current = solutions.clone();
+        for (a, b) in [(&p0, &p1), (&p1, &p2), (&p2, &p0)] {
+            let r = track_parameter_paths(system, coords, a, b, &current, &options.solve, par);
+            result.paths_tracked += current.len();
+            current = r.nonsingular_endpoints();
+            result.paths_lost += r.paths.len() - current.len();
+        }
+        let before = solutions.len();
+        for s in current {
+            if is_new(&solutions, &s, tol) {
+                solutions.push(s);
+            }
+        }
+        if solutions.len() == before {
+            stale += 1;
+            if stale >= options.max_stale_loops {
+                result.stop = MonodromyStop::Saturated;
+                break;
+            }
+        } else {
+            stale = 0;
+        }
+    }
+    if reached(solutions.len()) {
+        result.stop = MonodromyStop::TargetReached;
+    }
+    result.solutions = solutions;
+    result
+}

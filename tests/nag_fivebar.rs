@@ -1,0 +1,375 @@
+//! The five-bar's distance-to-I problems: generic critical-point counts (24 from a point, 36
+//! from a line), their independent check by a multihomogeneous homotopy, the paper's Bézout
+//! count, degenerate designs, parameter homotopies to many points of C, and the minimum
+//! distance against brute force over a dense sample of I.
+
+mod common;
+
+use common::{Rng, random_design};
+use fivebar::model::{Design, DesignParams};
+use fivebar::nag::critical::{
+    DistanceKind, DistanceSolver, distance_polys, paper_fritz_john_system, witness_points,
+};
+use fivebar::nag::multihom::{bezout_number, multidegrees, solve_multihomogeneous};
+use fivebar::nag::{Parallelism, SolveOptions};
+use fivebar::poly::Poly;
+
+/// F1..F4 and g, canonical frame: the equations of I.
+fn i_equations(d: &Design) -> Vec<Poly> {
+    let s = d.system();
+    let mut e = s.f.to_vec();
+    e.push(s.g.clone());
+    e
+}
+
+fn solvers(d: &Design) -> (DistanceSolver, DistanceSolver) {
+    let eqs = i_equations(d);
+    let o = SolveOptions::default();
+    let ep = DistanceSolver::new(
+        &eqs,
+        DistanceKind::Endpoint,
+        None,
+        1,
+        &o,
+        Parallelism::Rayon,
+    )
+    .expect("endpoint solver");
+    let ln = DistanceSolver::new(&eqs, DistanceKind::Line, None, 2, &o, Parallelism::Rayon)
+        .expect("line solver");
+    (ep, ln)
+}
+
+/// A dense sample of I (canonical frame): C, D, F collinear, built from φ (then ψ) and from ψ
+/// (then φ) on fine grids, for the stretched (|CD| = l2 + l4) and folded (|CD| = |l2 − l4|)
+/// dyad. Sampling from both angles keeps the spacing bounded where one of them turns.
+fn sample_i(d: &Design, per_angle: usize) -> Vec<[f64; 6]> {
+    let p = *d.params();
+    let b = [d.ground_length(), 0.0];
+    let mut out = Vec::new();
+    let circles = |c0: [f64; 2], r0: f64, c1: [f64; 2], r1: f64| common::circles(c0, r0, c1, r1);
+    for (len, sign) in [
+        (p.l2 + p.l4, 1.0),
+        ((p.l2 - p.l4).abs(), (p.l2 - p.l4).signum()),
+    ] {
+        if len == 0.0 {
+            continue;
+        }
+        let mut push = |c: [f64; 2], dj: [f64; 2]| {
+            let n = common::dist2(c, dj);
+            let f = [
+                c[0] + sign * p.l2 * (dj[0] - c[0]) / n,
+                c[1] + sign * p.l2 * (dj[1] - c[1]) / n,
+            ];
+            let u = [(f[0] - c[0]) / p.l2, (f[1] - c[1]) / p.l2];
+            let pp = [
+                c[0] + p.p * u[0] - p.q * u[1],
+                c[1] + p.q * u[0] + p.p * u[1],
+            ];
+            let (cf, sf) = (c[0] / p.l1, c[1] / p.l1);
+            let (cs, ss) = ((dj[0] - b[0]) / p.l3, (dj[1] - b[1]) / p.l3);
+            out.push([pp[0], pp[1], cf, sf, cs, ss]);
+        };
+        for k in 0..per_angle {
+            let a = std::f64::consts::TAU * k as f64 / per_angle as f64;
+            let c = [p.l1 * a.cos(), p.l1 * a.sin()];
+            if let Some(ds) = circles(c, len, b, p.l3) {
+                for dj in ds {
+                    push(c, dj);
+                }
+            }
+            let dj = [b[0] + p.l3 * a.cos(), p.l3 * a.sin()];
+            if let Some(cs) = circles([0.0, 0.0], p.l1, dj, len) {
+                for c in cs {
+                    push(c, dj);
+                }
+            }
+        }
+    }
+    out
+}
+
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+#[test]
+fn generic_counts_are_24_from_a_point_and_36_from_a_line() {
+    let mut rng = Rng::new(77);
+    let mut designs = common::test_designs(1, 0);
+    designs.push(random_design(&mut rng));
+    designs.push(random_design(&mut rng));
+    for d in &designs {
+        let (ep, ln) = solvers(d);
+        println!(
+            "{}: endpoint {} ({} loops, {} of {} segments lost), line {} ({} loops, {} of {} lost)",
+            d.name(),
+            ep.n_paths(),
+            ep.generic().loops,
+            ep.generic().paths_lost,
+            ep.generic().paths_tracked,
+            ln.n_paths(),
+            ln.generic().loops,
+            ln.generic().paths_lost,
+            ln.generic().paths_tracked
+        );
+        assert_eq!(ep.n_paths(), 24, "{}", d.name());
+        assert_eq!(ln.n_paths(), 36, "{}", d.name());
+        // I has degree 12 (two degree-6 curves): a witness set has 12 points.
+        let scaled: Vec<Poly> = i_equations(d)
+            .iter()
+            .map(|f| f.scale(1.0 / f.max_abs_coeff()))
+            .collect();
+        let w = witness_points(
+            &scaled,
+            &mut fivebar::nag::Rng::new(3),
+            &SolveOptions::default(),
+        );
+        assert_eq!(w.len(), 12, "{}: deg I", d.name());
+    }
+}
+
+#[test]
+fn the_papers_fritz_john_system_has_bezout_number_1152() {
+    let d = Design::builtin("case1").unwrap();
+    let eqs = i_equations(&d);
+    let c0 = [0.1, 0.8, 0.6, 0.8, -0.6, 0.8];
+    let c1 = [0.2, 0.7, 0.8, 0.6, -0.8, 0.6];
+    let j = paper_fritz_john_system(&eqs, &c0, &c1);
+    assert_eq!(j.len(), 14);
+    let groups = vec![(0..7).collect::<Vec<_>>(), (7..14).collect::<Vec<_>>()];
+    let degrees = multidegrees(&j, &groups);
+    assert_eq!(bezout_number(&degrees, &[7, 7]), 1152);
+}
+
+#[test]
+fn multihomogeneous_solve_confirms_the_parameter_homotopy() {
+    // One real target, solved twice independently: by the 2-homogeneous homotopy (groups w and
+    // λ, Bézout 192) from scratch, and by the 24-path parameter homotopy. Same critical points.
+    let d = Design::builtin("case1").unwrap();
+    let (ep, _) = solvers(&d);
+    let cfg = d.forward_kinematics(1.0, 2.0).unwrap()[1].config;
+    let c = d.frame().z_to_canonical(&cfg.z);
+    let eqs = i_equations(&d);
+    let polys = distance_polys(&eqs, DistanceKind::Endpoint, &c);
+    let groups = vec![(0..6).collect::<Vec<_>>(), (6..11).collect::<Vec<_>>()];
+    assert_eq!(bezout_number(&multidegrees(&polys, &groups), &[6, 5]), 192);
+    let mh = solve_multihomogeneous(
+        &polys,
+        &groups,
+        11,
+        &SolveOptions::default(),
+        Parallelism::Rayon,
+    );
+    let counts = mh.counts();
+    println!("multihomogeneous: {counts:?}");
+    assert_eq!(counts.paths, 192);
+    assert_eq!(counts.nonsingular, 24, "{counts:?}");
+    let ph = ep.solve(&c, Parallelism::Sequential);
+    assert_eq!(ph.counts.nonsingular, 24);
+    // Same w's (λ differ by the solver's equation scaling).
+    let w_mh: Vec<Vec<_>> = mh
+        .nonsingular_solutions()
+        .iter()
+        .map(|x| x[..6].to_vec())
+        .collect();
+    for p in ph.result.paths.iter().filter(|p| p.is_nonsingular()) {
+        let w = &p.solution.as_ref().unwrap()[..6];
+        let best = w_mh
+            .iter()
+            .map(|v| {
+                v.iter()
+                    .zip(w)
+                    .map(|(a, b)| (a - b).norm())
+                    .fold(0.0, f64::max)
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            best < 1e-8,
+            "critical point not found by the multihomogeneous solve: {best:e}"
+        );
+    }
+}
+
+#[test]
+fn equal_distal_links_change_the_counts() {
+    // l2 = l4: the folded dyad closes only with C = D, which happens at two input pairs, each
+    // with F free on a circle: I = the degree-6 stretched curve + two circles (degree 2 each),
+    // degree 10, and the point count drops to 12 + 2 + 2 = 16. Found by monodromy, confirmed
+    // by the multihomogeneous homotopy.
+    let base = *Design::builtin("case1").unwrap().params();
+    let d = Design::new(
+        "equal-distal",
+        DesignParams {
+            l4: base.l2,
+            ..base
+        },
+    )
+    .unwrap();
+    let eqs = i_equations(&d);
+    let scaled: Vec<Poly> = eqs
+        .iter()
+        .map(|f| f.scale(1.0 / f.max_abs_coeff()))
+        .collect();
+    let w = witness_points(
+        &scaled,
+        &mut fivebar::nag::Rng::new(3),
+        &SolveOptions::default(),
+    );
+    assert_eq!(w.len(), 10, "deg I");
+    let (ep, ln) = solvers(&d);
+    println!(
+        "equal distal links: endpoint {}, line {}",
+        ep.n_paths(),
+        ln.n_paths()
+    );
+    assert_eq!(ep.n_paths(), 16);
+    let cfg = d.forward_kinematics(0.9, 2.1).unwrap()[0].config;
+    let c = d.frame().z_to_canonical(&cfg.z);
+    let polys = distance_polys(&eqs, DistanceKind::Endpoint, &c);
+    let groups = vec![(0..6).collect::<Vec<_>>(), (6..11).collect::<Vec<_>>()];
+    let mh = solve_multihomogeneous(
+        &polys,
+        &groups,
+        5,
+        &SolveOptions::default(),
+        Parallelism::Rayon,
+    );
+    assert_eq!(mh.counts().nonsingular, 16, "{:?}", mh.counts());
+    // Lines: 18 for the sextic and 4 for each circle.
+    let mut lp = c.to_vec();
+    lp.extend([0.5, -0.1, 0.3, 0.6, -0.2, 0.5].map(|v: f64| v / 1.0198039027185568));
+    let polys = distance_polys(&eqs, DistanceKind::Line, &lp);
+    let groups = vec![
+        (0..6).chain([11]).collect::<Vec<_>>(),
+        (6..11).collect::<Vec<_>>(),
+    ];
+    let mh = solve_multihomogeneous(
+        &polys,
+        &groups,
+        6,
+        &SolveOptions::default(),
+        Parallelism::Rayon,
+    );
+    println!(
+        "equal distal links, line, multihomogeneous: {:?}",
+        mh.counts()
+    );
+    assert_eq!(mh.counts().nonsingular, 26, "{:?}", mh.counts());
+    assert_eq!(ln.n_paths(), 26);
+}
+
+#[test]
+fn parameter_homotopy_recovers_the_full_count_at_points_of_c() {
+    for name in ["case1", "case2"] {
+        let d = Design::builtin(name).unwrap();
+        let (ep, _) = solvers(&d);
+        let mut rng = Rng::new(13);
+        let mut targets = 0;
+        let mut total_failed = 0;
+        while targets < 150 {
+            let (phi, psi) = (rng.uniform(-3.2, 3.2), rng.uniform(-3.2, 3.2));
+            let Ok(sols) = d.forward_kinematics(phi, psi) else {
+                continue;
+            };
+            for s in sols {
+                let c = d.frame().z_to_canonical(&s.config.z);
+                let r = ep.solve(&c, Parallelism::Sequential);
+                total_failed += r.counts.failed;
+                assert_eq!(r.counts.nonsingular, 24, "{name} at {c:?}: {:?}", r.counts);
+                // Every real critical point lies on I.
+                for rc in &r.real {
+                    let w: [f64; 6] = rc.w.clone().try_into().unwrap();
+                    let res = d.system().relative_residual(&w);
+                    assert!(res < 1e-9, "critical point off C: {res:e}");
+                }
+                targets += 1;
+            }
+        }
+        assert_eq!(total_failed, 0, "{name}: failed paths");
+    }
+}
+
+#[test]
+fn minimum_distance_matches_brute_force_over_dense_i() {
+    for name in ["case1", "case2"] {
+        let d = Design::builtin(name).unwrap();
+        let (ep, ln) = solvers(&d);
+        let samples = sample_i(&d, 40_000);
+        // Spacing of the sample: the brute-force minimum exceeds the true one by at most about
+        // half the largest gap between neighbouring samples.
+        let tol = 2e-4;
+        let mut rng = Rng::new(99);
+        let mut checked = 0;
+        while checked < 12 {
+            let (phi, psi) = (rng.uniform(-3.2, 3.2), rng.uniform(-3.2, 3.2));
+            let Ok(sols) = d.forward_kinematics(phi, psi) else {
+                continue;
+            };
+            let c = d.frame().z_to_canonical(&sols[0].config.z);
+            let brute = samples
+                .iter()
+                .map(|s| dist(s, &c))
+                .fold(f64::INFINITY, f64::min);
+            let r = ep.solve(&c, Parallelism::Sequential);
+            let best = r
+                .min_distance(None)
+                .expect("a real critical point")
+                .distance;
+            assert!(
+                best <= brute + 1e-9,
+                "{name}: HC {best} above brute force {brute}"
+            );
+            assert!(
+                brute - best <= tol,
+                "{name}: HC {best} vs brute force {brute}"
+            );
+
+            // A short segment from here: interior minimum against brute force along it.
+            let Ok(sols2) = d.forward_kinematics(phi + 0.05, psi - 0.04) else {
+                continue;
+            };
+            let c1 = d.frame().z_to_canonical(&sols2[0].config.z);
+            let (seg, len) = ln.solve_segment(&c, &c1, Parallelism::Sequential);
+            assert_eq!(seg.counts.nonsingular, 36, "{:?}", seg.counts);
+            let interior = seg.min_distance(Some((0.0, len))).map(|r| r.distance);
+            let r1 = ep.solve(&c1, Parallelism::Sequential);
+            let end1 = r1.min_distance(None).unwrap().distance;
+            let hc_segment = interior.unwrap_or(f64::INFINITY).min(best).min(end1);
+            let brute_segment = (0..=200)
+                .map(|k| {
+                    let t = k as f64 / 200.0;
+                    let p: Vec<f64> = c.iter().zip(&c1).map(|(a, b)| a + t * (b - a)).collect();
+                    samples
+                        .iter()
+                        .map(|s| dist(s, &p))
+                        .fold(f64::INFINITY, f64::min)
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                hc_segment <= brute_segment + 1e-9,
+                "{name}: segment {hc_segment} > {brute_segment}"
+            );
+            assert!(
+                brute_segment - hc_segment <= tol + len / 200.0,
+                "{name}: segment {hc_segment} vs {brute_segment}"
+            );
+            checked += 1;
+        }
+    }
+}
+
+#[test]
+fn distance_solves_are_identical_sequential_and_parallel() {
+    let d = Design::builtin("case2").unwrap();
+    let (ep, _) = solvers(&d);
+    let c = d
+        .frame()
+        .z_to_canonical(&d.forward_kinematics(0.3, 1.1).unwrap()[0].config.z);
+    let a = ep.solve(&c, Parallelism::Sequential);
+    let b = ep.solve(&c, Parallelism::Threads(2));
+    assert_eq!(a.result, b.result);
+}
