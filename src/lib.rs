@@ -4,12 +4,14 @@
 //! Layers, each importing only those above it in this list:
 //! - [`poly`]: sparse real polynomials (algebra only).
 //! - [`model`]: the five-bar (design, frames, FK/IK, F and g, singularities, ellipses).
+//! - [`nag`]: homotopy continuation (general: polynomial systems, not five-bars).
+//! - [`roadmap`]: clearance to the input singularities (so far).
 //!
-//! The homotopy engine (`nag`), feature size and sampling (`manifold`), roadmap and planner
-//! (`roadmap`), GPU rendering (`render`) and the app (`app`) come on top; see
-//! `docs/ARCHITECTURE.md`.
+//! Feature size and sampling (`manifold`), the rest of the roadmap, GPU rendering (`render`)
+//! and the app (`app`) come on top; see `docs/ARCHITECTURE.md`.
 #![warn(missing_docs)]
 
 pub mod model;
 pub mod nag;
 pub mod poly;
+pub mod roadmap;

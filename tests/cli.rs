@@ -135,3 +135,81 @@ fn design_files_load_and_errors_are_plain() {
     assert!(!ok && err.contains("not finite"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+fn config_arg(design: &str, phi: f64, psi: f64) -> String {
+    let v = json(&[
+        "fk",
+        design,
+        "--phi",
+        &phi.to_string(),
+        "--psi",
+        &psi.to_string(),
+        "--json",
+    ]);
+    let z = v["solutions"][0]["configuration"]["z"]
+        .as_array()
+        .unwrap()
+        .clone();
+    z.iter()
+        .map(|x| x.to_string())
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+#[test]
+fn solve_distance_json_reports_counts_and_the_nearest_point() {
+    let z = config_arg("case1", 1.0, 2.0);
+    let v = json(&["solve-distance", "case1", "--point", &z, "--json"]);
+    for key in [
+        "paths",
+        "finite",
+        "nonsingular",
+        "real",
+        "at_infinity",
+        "failed",
+    ] {
+        assert!(v[key].is_u64(), "missing `{key}`: {v}");
+    }
+    assert_eq!(v["paths"], 24);
+    assert_eq!(v["failed"], 0);
+    let d = v["min_distance"].as_f64().unwrap();
+    let w: Vec<f64> = v["argmin"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(w.len(), 6);
+    // The reported distance is the distance to the reported point.
+    let p: Vec<f64> = z.split(',').map(|s| s.parse().unwrap()).collect();
+    let dd = p
+        .iter()
+        .zip(&w)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!((dd - d).abs() < 1e-9, "{dd} vs {d}");
+
+    let z2 = config_arg("case1", 1.05, 1.95);
+    let v = json(&[
+        "solve-distance",
+        "case1",
+        "--point",
+        &z,
+        "--to",
+        &z2,
+        "--json",
+    ]);
+    assert_eq!(v["interior"]["paths"], 36);
+    let t = v["t_min"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&t));
+    assert!(v["min_distance"].as_f64().unwrap() <= d + 1e-12);
+}
+
+#[test]
+fn solve_distance_rejects_malformed_points() {
+    let (ok, _, err) = fivebar(&["solve-distance", "case1", "--point", "1,2,3"]);
+    assert!(!ok && err.contains("expected 6"), "{err}");
+    let (ok, _, err) = fivebar(&["solve-distance", "case1", "--point", "1,2,3,4,5,inf"]);
+    assert!(!ok && err.contains("not finite"), "{err}");
+}

@@ -6,8 +6,9 @@
 //!
 //! Classification (documented tolerances):
 //! - a finite end point is **nonsingular** when Newton's method at t = 0 brings its update
-//!   below `accept_tol` = 1e-10 relative (refinement goes on towards `refine_tol` = 1e-13 until
-//!   the update stalls at the rounding floor ε·κ) and the relative condition number
+//!   below `accept_tol` = 1e-10 relative, or below 100·ε·κ where the condition κ makes 1e-10
+//!   unreachable in double precision (refinement goes on towards `refine_tol` = 1e-13 until
+//!   the update stalls at that floor), and the relative condition number
 //!   κ∞(R ∂H/∂x D) (rows equilibrated, columns scaled by max(1, |x_j|)) is below
 //!   `singular_condition` = 1e10: beyond that double precision leaves fewer than ~6 correct
 //!   digits and the point is treated as singular;
@@ -29,7 +30,7 @@ use super::homotopy::{Homotopy, StartSystem, StraightLineHomotopy};
 use super::linalg::{dist_inf, norm_inf};
 use super::rng::Rng;
 use super::system::PolySystem;
-use super::tracker::{TrackFailure, Tracker, TrackerOptions};
+use super::tracker::{NewtonReport, TrackFailure, Tracker, TrackerOptions};
 
 /// How many threads track paths.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -324,7 +325,7 @@ pub fn track_path<H: Homotopy>(
         steps += s.accepted;
         rejected += s.rejected;
         let report = tracker.newton(&mut x, zero, options.refine_iters, options.refine_tol);
-        if report.accuracy <= options.accept_tol && report.condition < options.singular_condition {
+        if converged(&report, options) {
             let solution = coords.dehomogenize(&x, options.at_infinity_tol);
             return PathResult {
                 index,
@@ -371,7 +372,7 @@ pub fn track_path<H: Homotopy>(
             } else if est.winding == 1 && report.condition < options.singular_condition {
                 // A nonsingular point the direct track could not reach cleanly: refine it.
                 let r = tracker.newton(&mut xe, zero, options.refine_iters, options.refine_tol);
-                if r.accuracy <= options.accept_tol {
+                if converged(&r, options) {
                     PathStatus::Nonsingular
                 } else {
                     PathStatus::Singular { winding: 1 }
@@ -396,6 +397,15 @@ pub fn track_path<H: Homotopy>(
         }
         Err(e) => fail(x, PathFailure::Endgame(e), steps, rejected),
     }
+}
+
+/// A refined end point is nonsingular when κ is below `singular_condition` and Newton's
+/// update reached `accept_tol`, or the accuracy ε·κ that double precision allows for a point
+/// of that condition (with a factor 100 of slack), whichever is larger.
+fn converged(report: &NewtonReport, options: &SolveOptions) -> bool {
+    let achievable = 100.0 * f64::EPSILON * report.condition;
+    report.condition < options.singular_condition
+        && report.accuracy <= options.accept_tol.max(achievable)
 }
 
 /// min over groups of |x_h| / ‖x_group‖∞ (1 in affine coordinates).

@@ -4,7 +4,7 @@
 //!
 //! Defaults and why (compare HomotopyContinuation.jl's `TrackerOptions` and Bertini 1.5's
 //! `MaxStepSize`, `StepSuccessFactor`, `MaxNewtonIts`):
-//! - steps are fractions s of the segment; `max_step = 0.1`, so at least 10 steps per segment,
+//! - step sizes are in units of |t|; `max_step = 0.1`, so at least 10 steps from t = 1 to 0,
 //!   which with RK4 keeps the predictor error far below the corrector's basin;
 //! - at most 3 Newton iterations per step (Bertini's default is 2, HC.jl's 3): more would let
 //!   the corrector wander onto a neighbouring path;
@@ -24,11 +24,11 @@ use super::linalg::{Lu, norm_inf};
 /// Tracker settings; see the module docs for the defaults.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TrackerOptions {
-    /// First step, as a fraction of the segment.
+    /// First step, in units of |t|.
     pub initial_step: f64,
-    /// Largest step, as a fraction of the segment.
+    /// Largest step, in units of |t|.
     pub max_step: f64,
-    /// Smallest step before the path is declared failed.
+    /// Smallest step (units of |t|) before the path is declared failed.
     pub min_step: f64,
     /// Most steps (accepted + rejected) per segment.
     pub max_steps: usize,
@@ -48,7 +48,7 @@ impl Default for TrackerOptions {
         Self {
             initial_step: 0.05,
             max_step: 0.1,
-            min_step: 1e-12,
+            min_step: 1e-14,
             max_steps: 20_000,
             corrector_iters: 3,
             corrector_tol: 1e-8,
@@ -223,8 +223,15 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
         let o = self.options;
         let n = self.n;
         let span = t1 - t0;
+        // Step sizes are options in units of |t|; s runs over [0, 1] along the segment.
+        let len = span.norm();
+        if len == 0.0 {
+            return Ok(SegmentStats::default());
+        }
+        let max_ds = (o.max_step / len).min(1.0);
+        let min_ds = o.min_step / len;
         let mut s = 0.0f64;
-        let mut ds = o.initial_step.min(o.max_step);
+        let mut ds = (o.initial_step / len).min(max_ds);
         let mut stats = SegmentStats::default();
         let mut successes = 0;
         self.point_accuracy = 0.0;
@@ -283,7 +290,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                 stats.accepted += 1;
                 successes += 1;
                 if successes >= 3 {
-                    ds = (2.0 * ds).min(o.max_step);
+                    ds = (2.0 * ds).min(max_ds);
                     successes = 0;
                 }
                 if norm_inf(x) > o.divergence_bound {
@@ -293,7 +300,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                 stats.rejected += 1;
                 successes = 0;
                 ds *= 0.5;
-                if ds < o.min_step {
+                if ds < min_ds {
                     return Err(if ok {
                         TrackFailure::StepSizeTooSmall { t }
                     } else {

@@ -1,0 +1,144 @@
+//! Exact Euclidean clearance of configurations and segments to the input-singularity curve
+//! I = {F = 0, g = 0} ⊂ ℝ⁶, by parameter homotopies (24 paths from a point, 36 for the interior
+//! of a segment, as in the paper).
+//!
+//! Conventions: inputs and outputs are base-frame configurations; the homotopies run in the
+//! canonical frame, which is an isometry of ℝ⁶ (see [`crate::model::frame`]), so distances are
+//! the same and arg-mins are mapped back. A segment c0 → c1 is parametrised by
+//! t ∈ [0, 1], c(t) = (1 − t)c0 + t c1; its clearance is the least of the end-point clearances
+//! and the interior critical values with 0 < t < 1.
+
+use serde::Serialize;
+
+use crate::model::{Config, Design};
+use crate::nag::critical::{CriticalError, DistanceKind, DistanceSolver};
+use crate::nag::{Parallelism, PathCounts, SolveOptions};
+use crate::poly::Poly;
+
+/// Generic solution counts expected for a non-degenerate five-bar (checked, not assumed: the
+/// solvers report what monodromy found).
+pub const GENERIC_ENDPOINT_PATHS: usize = 24;
+/// See [`GENERIC_ENDPOINT_PATHS`].
+pub const GENERIC_SEGMENT_PATHS: usize = 36;
+
+/// Clearance solvers for one design.
+#[derive(Clone, Debug)]
+pub struct ClearanceSolver {
+    design: Design,
+    endpoint: DistanceSolver,
+    line: DistanceSolver,
+}
+
+/// Clearance of one configuration.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PointClearance {
+    /// Path counts.
+    pub counts: PathCounts,
+    /// Number of real critical points.
+    pub real_critical_points: usize,
+    /// Distance to I; `None` if no real critical point was found (I empty, or failures).
+    pub min_distance: Option<f64>,
+    /// The nearest point of I, base frame.
+    pub argmin: Option<[f64; 6]>,
+}
+
+/// Clearance of a segment.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SegmentClearance {
+    /// The start point.
+    pub start: PointClearance,
+    /// The end point.
+    pub end: PointClearance,
+    /// Path counts of the interior (line) system.
+    pub interior: PathCounts,
+    /// Smallest interior critical distance with 0 < t < 1, if any.
+    pub interior_min: Option<f64>,
+    /// min(start, end, interior).
+    pub min_distance: Option<f64>,
+    /// Where on I it is attained, base frame.
+    pub argmin: Option<[f64; 6]>,
+    /// The segment parameter t ∈ [0, 1] of the closest point of the segment.
+    pub t_min: Option<f64>,
+}
+
+/// F1..F4 and g of a design (canonical frame): the equations of I.
+pub fn input_singularity_equations(design: &Design) -> Vec<Poly> {
+    let s = design.system();
+    let mut e = s.f.to_vec();
+    e.push(s.g);
+    e
+}
+
+impl ClearanceSolver {
+    /// Solves the end-point and line problems at generic parameters (monodromy to saturation).
+    pub fn new(design: &Design, seed: u64, options: &SolveOptions) -> Result<Self, CriticalError> {
+        let eqs = input_singularity_equations(design);
+        let par = Parallelism::Rayon;
+        let endpoint = DistanceSolver::new(&eqs, DistanceKind::Endpoint, None, seed, options, par)?;
+        let line =
+            DistanceSolver::new(&eqs, DistanceKind::Line, None, seed ^ 0x5eed, options, par)?;
+        Ok(Self {
+            design: design.clone(),
+            endpoint,
+            line,
+        })
+    }
+
+    /// The end-point solver.
+    pub fn endpoint_solver(&self) -> &DistanceSolver {
+        &self.endpoint
+    }
+
+    /// The line solver.
+    pub fn line_solver(&self) -> &DistanceSolver {
+        &self.line
+    }
+
+    fn to_base(&self, w: &[f64]) -> [f64; 6] {
+        let w6: [f64; 6] = w.try_into().expect("six coordinates");
+        self.design.frame().z_to_base(&w6)
+    }
+
+    /// Clearance of a configuration (base frame).
+    pub fn point(&self, config: &Config, par: Parallelism) -> PointClearance {
+        let c = self.design.frame().z_to_canonical(&config.z);
+        let r = self.endpoint.solve(&c, par);
+        let best = r.min_distance(None);
+        PointClearance {
+            counts: r.counts,
+            real_critical_points: r.real.len(),
+            min_distance: best.map(|b| b.distance),
+            argmin: best.map(|b| self.to_base(&b.w)),
+        }
+    }
+
+    /// Clearance of the segment c0 → c1 (base frame).
+    pub fn segment(&self, c0: &Config, c1: &Config, par: Parallelism) -> SegmentClearance {
+        let start = self.point(c0, par);
+        let end = self.point(c1, par);
+        let a = self.design.frame().z_to_canonical(&c0.z);
+        let b = self.design.frame().z_to_canonical(&c1.z);
+        let (r, len) = self.line.solve_segment(&a, &b, par);
+        let inner = r.min_distance(Some((0.0, len)));
+        let mut candidates: Vec<(f64, [f64; 6], f64)> = Vec::new();
+        if let (Some(d), Some(w)) = (start.min_distance, start.argmin) {
+            candidates.push((d, w, 0.0));
+        }
+        if let (Some(d), Some(w)) = (end.min_distance, end.argmin) {
+            candidates.push((d, w, 1.0));
+        }
+        if let Some(i) = inner {
+            candidates.push((i.distance, self.to_base(&i.w), i.s / len));
+        }
+        let best = candidates.into_iter().min_by(|x, y| x.0.total_cmp(&y.0));
+        SegmentClearance {
+            interior: r.counts,
+            interior_min: inner.map(|i| i.distance),
+            min_distance: best.map(|b| b.0),
+            argmin: best.map(|b| b.1),
+            t_min: best.map(|b| b.2),
+            start,
+            end,
+        }
+    }
+}

@@ -1,0 +1,4 @@
+//! The roadmap layer: radius graph, clearance to the input singularities I, modes and
+//! planning. So far: exact clearance by homotopy continuation ([`clearance`]).
+
+pub mod clearance;
