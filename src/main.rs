@@ -86,6 +86,15 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Print the distance-to-I system at one point (end-point critical points, Lagrange form)
+    /// as a Bertini input file, for comparisons with other solvers.
+    ExportDistanceSystem {
+        /// Design file (TOML) or built-in name (case1, case2).
+        design: String,
+        /// The point z: six comma-separated numbers, base frame.
+        #[arg(long, allow_hyphen_values = true)]
+        point: String,
+    },
     /// Benchmarks.
     Bench {
         /// What to benchmark (`nag`).
@@ -93,6 +102,9 @@ enum Command {
         /// Smaller systems, fewer targets.
         #[arg(long)]
         quick: bool,
+        /// The systems of scripts/bench-vs-bertini.sh instead.
+        #[arg(long)]
+        compare: bool,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
@@ -438,9 +450,43 @@ fn solve_distance(
     Ok(())
 }
 
-fn bench(what: &str, quick: bool, json: bool) -> Result<()> {
+fn export_distance_system(design: &Design, point: &str) -> Result<()> {
+    use fivebar::nag::critical::{DistanceKind, distance_polys};
+    let p = Config::parse(point).context("--point")?;
+    let c = design.frame().z_to_canonical(&p.z);
+    let eqs: Vec<_> = fivebar::roadmap::clearance::input_singularity_equations(design)
+        .iter()
+        .map(|f| f.scale(1.0 / f.max_abs_coeff()))
+        .collect();
+    let polys = distance_polys(&eqs, DistanceKind::Endpoint, &c);
+    let names: Vec<String> = (0..6)
+        .map(|i| format!("w{i}"))
+        .chain((1..=5).map(|j| format!("lam{j}")))
+        .collect();
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    println!(
+        "% critical points of the distance from z (canonical frame) to I for {}",
+        design.name()
+    );
+    println!("% z = {:?}", c);
+    println!("CONFIG\nTRACKTYPE: 0;\nEND;\nINPUT");
+    println!("variable_group {};", refs.join(","));
+    let fnames: Vec<String> = (0..polys.len()).map(|i| format!("f{i}")).collect();
+    println!("function {};", fnames.join(","));
+    for (n, p) in fnames.iter().zip(&polys) {
+        println!("{n} = {};", p.display_with(&refs));
+    }
+    println!("END;");
+    Ok(())
+}
+
+fn bench(what: &str, quick: bool, compare: bool, json: bool) -> Result<()> {
     anyhow::ensure!(what == "nag", "unknown benchmark `{what}` (available: nag)");
-    let rows = cli::bench::run(quick)?;
+    let rows = if compare {
+        cli::bench::run_compare()?
+    } else {
+        cli::bench::run(quick)?
+    };
     if json {
         return print_json(&rows);
     }
@@ -484,7 +530,15 @@ fn run(cli: Cli) -> Result<()> {
             seed,
             json,
         } => solve_distance(&load_design(&design)?, &point, to.as_deref(), seed, json),
-        Command::Bench { what, quick, json } => bench(&what, quick, json),
+        Command::Bench {
+            what,
+            quick,
+            compare,
+            json,
+        } => bench(&what, quick, compare, json),
+        Command::ExportDistanceSystem { design, point } => {
+            export_distance_system(&load_design(&design)?, &point)
+        }
     }
 }
 

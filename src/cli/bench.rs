@@ -140,6 +140,27 @@ fn fivebar_rows(n_targets: usize) -> Result<Vec<BenchRow>> {
     Ok(vec![row_e, row_s])
 }
 
+/// The systems of `scripts/bench-vs-bertini.sh`: katsura-6/8/10, cyclic-6, and the five-bar's
+/// end-point distance system at Case 1's configuration (φ, ψ) = (1, 2), solved from scratch by
+/// the total-degree homotopy (2048 paths), as Bertini solves it there.
+pub fn run_compare() -> Result<Vec<BenchRow>> {
+    use fivebar::nag::critical::{DistanceKind, distance_polys};
+    let mut rows = Vec::new();
+    for n in [6, 8, 10] {
+        rows.push(total_degree_row(&format!("katsura{n}"), &katsura(n)));
+    }
+    rows.push(total_degree_row("cyclic6", &cyclic(6)));
+    let d = Design::builtin("case1")?;
+    let z = d.forward_kinematics(1.0, 2.0)?[0].config.z;
+    let eqs: Vec<_> = fivebar::roadmap::clearance::input_singularity_equations(&d)
+        .iter()
+        .map(|f| f.scale(1.0 / f.max_abs_coeff()))
+        .collect();
+    let polys = distance_polys(&eqs, DistanceKind::Endpoint, &d.frame().z_to_canonical(&z));
+    rows.push(total_degree_row("fivebar_endpoint_total_degree", &polys));
+    Ok(rows)
+}
+
 /// Runs the benchmarks; `quick` swaps katsura-10 and cyclic-7 for katsura-8 and cyclic-6 and
 /// uses fewer five-bar targets.
 pub fn run(quick: bool) -> Result<Vec<BenchRow>> {

@@ -81,7 +81,7 @@ pub struct RealCritical {
 pub struct CriticalPoints {
     /// Path counts by class.
     pub counts: PathCounts,
-    /// Real nonsingular critical points.
+    /// Real critical points (finite end points, nonsingular or singular).
     pub real: Vec<RealCritical>,
     /// The full tracking result.
     pub result: SolveResult,

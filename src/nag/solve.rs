@@ -6,9 +6,8 @@
 //!
 //! Classification (documented tolerances):
 //! - a finite end point is **nonsingular** when Newton's method at t = 0 brings its update
-//!   below `accept_tol` = 1e-10 relative, or below 100·ε·κ where the condition κ makes 1e-10
-//!   unreachable in double precision (refinement goes on towards `refine_tol` = 1e-13 until
-//!   the update stalls at that floor), and the relative condition number
+//!   below `accept_tol` = 1e-10 relative (refinement goes on towards `refine_tol` = 1e-13
+//!   until the update stalls at the rounding floor ε·κ), and the relative condition number
 //!   κ∞(R ∂H/∂x D) (rows equilibrated, columns scaled by max(1, |x_j|)) is below
 //!   `singular_condition` = 1e10: beyond that double precision leaves fewer than ~6 correct
 //!   digits and the point is treated as singular;
@@ -400,12 +399,11 @@ pub fn track_path<H: Homotopy>(
 }
 
 /// A refined end point is nonsingular when κ is below `singular_condition` and Newton's
-/// update reached `accept_tol`, or the accuracy ε·κ that double precision allows for a point
-/// of that condition (with a factor 100 of slack), whichever is larger.
+/// update reached `accept_tol`. (Accepting the floor 100 ε κ instead, for ill-conditioned
+/// points, was tried and let slowly converging points at infinity of cyclic-5 pass as 20 extra
+/// "solutions"; ill-conditioned finite points are reported as singular instead.)
 fn converged(report: &NewtonReport, options: &SolveOptions) -> bool {
-    let achievable = 100.0 * f64::EPSILON * report.condition;
-    report.condition < options.singular_condition
-        && report.accuracy <= options.accept_tol.max(achievable)
+    report.condition < options.singular_condition && report.accuracy <= options.accept_tol
 }
 
 /// min over groups of |x_h| / ‖x_group‖∞ (1 in affine coordinates).
