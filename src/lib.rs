@@ -11,6 +11,7 @@
 //! and the app (`app`) come on top; see `docs/ARCHITECTURE.md`.
 #![warn(missing_docs)]
 
+pub mod manifold;
 pub mod model;
 pub mod nag;
 pub mod poly;

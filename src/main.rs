@@ -86,6 +86,24 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// An ε-sample of the configuration space (closed-form charts, greedy subsampling).
+    Sample {
+        /// Design file (TOML) or built-in name (case1, case2).
+        design: String,
+        /// ε: every configuration is within ε of a sample point. Required for now: the
+        /// weak-feature-size estimate that would choose it is not implemented yet.
+        #[arg(long, allow_hyphen_values = true)]
+        eps: Option<f64>,
+        /// Write the sample as CSV (one configuration per line: the six z coordinates, base frame).
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+        /// Also measure the coverage radius against an independent check set (slower).
+        #[arg(long)]
+        check: bool,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
     /// Print the distance-to-I system at one point (end-point critical points, Lagrange form)
     /// as a Bertini input file, for comparisons with other solvers.
     ExportDistanceSystem {
@@ -450,6 +468,110 @@ fn solve_distance(
     Ok(())
 }
 
+#[derive(Serialize)]
+struct SampleReport {
+    design: String,
+    w: Option<f64>,
+    epsilon: f64,
+    points: usize,
+    fine_points: usize,
+    fine_by_chart: [usize; 3],
+    max_relative_residual: f64,
+    coverage_radius: Option<f64>,
+    check_points: Option<usize>,
+    sample_ms: f64,
+    check_ms: Option<f64>,
+    path_failures: usize,
+    out: Option<String>,
+}
+
+fn sample(
+    design: &Design,
+    eps: Option<f64>,
+    out: Option<&Path>,
+    check: bool,
+    json: bool,
+) -> Result<()> {
+    use fivebar::manifold::sample::{check_set, coverage_radius, epsilon_sample};
+    let Some(eps) = eps else {
+        anyhow::bail!(
+            "the weak-feature-size estimate (geometric 2-bottlenecks) is not implemented yet, \
+             so ε cannot be derived; pass --eps E"
+        );
+    };
+    let t0 = std::time::Instant::now();
+    let s = epsilon_sample(design, eps)?;
+    let sample_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let sys = design.system();
+    let max_relative_residual = s
+        .points
+        .iter()
+        .map(|z| sys.relative_residual(&design.frame().z_to_canonical(z)))
+        .fold(0.0, f64::max);
+    let (coverage, check_points, check_ms) = if check {
+        let t1 = std::time::Instant::now();
+        let set = check_set(design, eps / 6.0);
+        let r = coverage_radius(&s.points, &set);
+        (
+            Some(r),
+            Some(set.len()),
+            Some(t1.elapsed().as_secs_f64() * 1e3),
+        )
+    } else {
+        (None, None, None)
+    };
+    if let Some(path) = out {
+        use std::io::Write;
+        let file = std::fs::File::create(path)
+            .with_context(|| format!("cannot create {}", path.display()))?;
+        let mut w = std::io::BufWriter::new(file);
+        writeln!(w, "x,y,cos_phi,sin_phi,cos_psi,sin_psi")?;
+        for z in &s.points {
+            writeln!(w, "{},{},{},{},{},{}", z[0], z[1], z[2], z[3], z[4], z[5])?;
+        }
+        w.flush()?;
+    }
+    let report = SampleReport {
+        design: design.name().to_owned(),
+        w: None,
+        epsilon: eps,
+        points: s.points.len(),
+        fine_points: s.fine_points,
+        fine_by_chart: s.fine_by_chart,
+        max_relative_residual,
+        coverage_radius: coverage,
+        check_points,
+        sample_ms,
+        check_ms,
+        path_failures: 0,
+        out: out.map(|p| p.display().to_string()),
+    };
+    if json {
+        return print_json(&report);
+    }
+    println!(
+        "ε-sample of {}: ε = {eps}, {} points (from a fine cover of {}: FK {}, IK {}, along I {}) in {:.0} ms",
+        report.design,
+        report.points,
+        report.fine_points,
+        s.fine_by_chart[0],
+        s.fine_by_chart[1],
+        s.fine_by_chart[2],
+        sample_ms
+    );
+    println!("largest relative residual of F on the sample: {max_relative_residual:.1e}");
+    if let (Some(r), Some(n)) = (coverage, check_points) {
+        println!(
+            "coverage: every one of {n} check points is within {r:.5} of the sample ({:.2} ε)",
+            r / eps
+        );
+    }
+    if let Some(p) = &report.out {
+        println!("wrote {p}");
+    }
+    Ok(())
+}
+
 fn export_distance_system(design: &Design, point: &str) -> Result<()> {
     use fivebar::nag::critical::{DistanceKind, distance_polys};
     let p = Config::parse(point).context("--point")?;
@@ -536,6 +658,13 @@ fn run(cli: Cli) -> Result<()> {
             compare,
             json,
         } => bench(&what, quick, compare, json),
+        Command::Sample {
+            design,
+            eps,
+            out,
+            check,
+            json,
+        } => sample(&load_design(&design)?, eps, out.as_deref(), check, json),
         Command::ExportDistanceSystem { design, point } => {
             export_distance_system(&load_design(&design)?, &point)
         }
