@@ -90,10 +90,13 @@ enum Command {
     Sample {
         /// Design file (TOML) or built-in name (case1, case2).
         design: String,
-        /// ε: every configuration is within ε of a sample point. Required for now: the
-        /// weak-feature-size estimate that would choose it is not implemented yet.
+        /// ε: every configuration is within ε of a sample point. Default: ε = factor · W / 2
+        /// with W the weak-feature-size estimate from geometric 2-bottlenecks (slow: minutes).
         #[arg(long, allow_hyphen_values = true)]
         eps: Option<f64>,
+        /// Safety factor on ε = factor · W / 2 (≤ 1 keeps 2ε ≤ W).
+        #[arg(long, default_value_t = 1.0)]
+        factor: f64,
         /// Write the sample as CSV (one configuration per line: the six z coordinates, base frame).
         #[arg(long)]
         out: Option<std::path::PathBuf>,
@@ -472,6 +475,8 @@ fn solve_distance(
 struct SampleReport {
     design: String,
     w: Option<f64>,
+    wfs: Option<fivebar::manifold::wfs::WfsEstimate>,
+    wfs_ms: Option<f64>,
     epsilon: f64,
     points: usize,
     fine_points: usize,
@@ -488,16 +493,43 @@ struct SampleReport {
 fn sample(
     design: &Design,
     eps: Option<f64>,
+    factor: f64,
     out: Option<&Path>,
     check: bool,
     json: bool,
 ) -> Result<()> {
     use fivebar::manifold::sample::{check_set, coverage_radius, epsilon_sample};
-    let Some(eps) = eps else {
-        anyhow::bail!(
-            "the weak-feature-size estimate (geometric 2-bottlenecks) is not implemented yet, \
-             so ε cannot be derived; pass --eps E"
-        );
+    use fivebar::manifold::wfs::{WfsOptions, estimate_wfs};
+    anyhow::ensure!(
+        factor.is_finite() && factor > 0.0,
+        "--factor must be positive, got {factor}"
+    );
+    let (eps, wfs, wfs_ms) = match eps {
+        Some(e) => (e, None, None),
+        None => {
+            let t = std::time::Instant::now();
+            let est = estimate_wfs(design, &WfsOptions::default(), &mut |e| {
+                eprintln!(
+                    "wfs: round {:>2}: {} generic solutions, {} real bottlenecks ({} geometric), shortest {}",
+                    e.rounds,
+                    e.generic_solutions,
+                    e.real_bottlenecks,
+                    e.geometric_bottlenecks,
+                    e.shortest
+                        .as_ref()
+                        .map_or_else(|| "none yet".to_owned(), |b| format!("{:.6}", b.length))
+                );
+            })
+            .context("weak feature size estimate")?;
+            let w = est.w.context(
+                "no geometric bottleneck was found, so W and ε are undefined; pass --eps",
+            )?;
+            (
+                factor * w / 2.0,
+                Some(est),
+                Some(t.elapsed().as_secs_f64() * 1e3),
+            )
+        }
     };
     let t0 = std::time::Instant::now();
     let s = epsilon_sample(design, eps)?;
@@ -531,9 +563,14 @@ fn sample(
         }
         w.flush()?;
     }
+    let path_failures = wfs
+        .as_ref()
+        .map_or(0, |w| w.target_failures + w.monodromy_lost);
     let report = SampleReport {
         design: design.name().to_owned(),
-        w: None,
+        w: wfs.as_ref().and_then(|w| w.w),
+        wfs,
+        wfs_ms,
         epsilon: eps,
         points: s.points.len(),
         fine_points: s.fine_points,
@@ -543,11 +580,24 @@ fn sample(
         check_points,
         sample_ms,
         check_ms,
-        path_failures: 0,
+        path_failures,
         out: out.map(|p| p.display().to_string()),
     };
     if json {
         return print_json(&report);
+    }
+    if let (Some(w), Some(est), Some(ms)) = (report.w, &report.wfs, report.wfs_ms) {
+        println!(
+            "weak feature size estimate W = {w:.6} (half the shortest of {} geometric \
+             bottlenecks among {} real ones; {} generic solutions, {} rounds, stopped: {}; \
+             {} target paths failed) in {ms:.0} ms",
+            est.geometric_bottlenecks,
+            est.real_bottlenecks,
+            est.generic_solutions,
+            est.rounds,
+            est.stop,
+            est.target_failures
+        );
     }
     println!(
         "ε-sample of {}: ε = {eps}, {} points (from a fine cover of {}: FK {}, IK {}, along I {}) in {:.0} ms",
@@ -661,10 +711,18 @@ fn run(cli: Cli) -> Result<()> {
         Command::Sample {
             design,
             eps,
+            factor,
             out,
             check,
             json,
-        } => sample(&load_design(&design)?, eps, out.as_deref(), check, json),
+        } => sample(
+            &load_design(&design)?,
+            eps,
+            factor,
+            out.as_deref(),
+            check,
+            json,
+        ),
         Command::ExportDistanceSystem { design, point } => {
             export_distance_system(&load_design(&design)?, &point)
         }

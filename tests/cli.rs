@@ -215,13 +215,19 @@ fn solve_distance_rejects_malformed_points() {
 }
 
 #[test]
-fn sample_writes_csv_and_demands_epsilon_until_wfs_exists() {
-    let (ok, _, err) = fivebar(&["sample", "case1"]);
-    assert!(!ok && err.contains("not implemented") && err.contains("--eps"), "{err}");
+fn sample_writes_csv() {
     let dir = std::env::temp_dir().join(format!("fivebar-sample-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let csv = dir.join("s.csv");
-    let v = json(&["sample", "case1", "--eps", "0.1", "--out", csv.to_str().unwrap(), "--json"]);
+    let v = json(&[
+        "sample",
+        "case1",
+        "--eps",
+        "0.1",
+        "--out",
+        csv.to_str().unwrap(),
+        "--json",
+    ]);
     let n = v["points"].as_u64().unwrap() as usize;
     assert!(n > 100);
     assert!(v["max_relative_residual"].as_f64().unwrap() < 1e-12);
@@ -229,7 +235,12 @@ fn sample_writes_csv_and_demands_epsilon_until_wfs_exists() {
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some("x,y,cos_phi,sin_phi,cos_psi,sin_psi"));
     assert_eq!(lines.clone().count(), n);
-    let first: Vec<f64> = lines.next().unwrap().split(',').map(|s| s.parse().unwrap()).collect();
+    let first: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|s| s.parse().unwrap())
+        .collect();
     assert_eq!(first.len(), 6);
     let (ok, _, err) = fivebar(&["sample", "case1", "--eps", "-1"]);
     assert!(!ok && err.contains("positive"), "{err}");

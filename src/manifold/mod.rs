@@ -3,3 +3,4 @@
 
 pub mod kdtree;
 pub mod sample;
+pub mod wfs;

@@ -1,0 +1,348 @@
+//! The weak-feature-size estimate of C from its geometric 2-bottlenecks.
+//!
+//! A **2-bottleneck** of C ⊂ ℝⁿ is a pair z1 ≠ z2 on C with z1 − z2 normal to C at both ends:
+//! F(z1) = F(z2) = 0, z1 − z2 = J_F(z1)ᵀλ = J_F(z2)ᵀμ (for the five-bar a square system of 20
+//! equations in z1, z2 ∈ ℝ⁶, λ, μ ∈ ℝ⁴). It is **geometric** when no point of C is closer to
+//! the midpoint m than half the length, i.e. z1 and z2 are nearest points of C to m. Then m is a
+//! critical point of the distance function to C with critical value |z1 − z2|/2, so
+//! wfs(C) ≤ |z1 − z2|/2 for every geometric bottleneck: **W = half the length of the shortest
+//! geometric 2-bottleneck** is an upper estimate of wfs(C), exact when the smallest critical
+//! value of the distance function is attained at a 2-bottleneck (not at a k-bottleneck with
+//! k ≥ 3, whose midpoint is a centre of k nearest points; those are not computed, as in the
+//! paper). The paper then takes an ε-sample with 2ε = W, i.e. ε = W/2; a safety factor below 1
+//! shrinks ε further.
+//!
+//! Computation: the system is given generic complex parameters (F(z1) = a, F(z2) = b, and
+//! the two normal conditions shifted by c and e), so that the diagonal z1 = z2 (a surface of
+//! singular solutions at a = b = c = e = 0) disappears; its generic solutions are populated by
+//! monodromy from one random solution, round by round, and after every round the new ones are
+//! tracked by parameter homotopy to the real target (all shifts zero). Real end points with
+//! z1 ≠ z2 are bottlenecks; each is tested for being geometric by the exact distance from its
+//! midpoint to C (the end-point distance solver of [`crate::nag::critical`], applied to C).
+//! **Early stop**: after `stale_rounds` rounds in a row without a shorter geometric bottleneck
+//! (or when monodromy saturates, or after `max_rounds`), the shortest so far is the estimate.
+
+use serde::Serialize;
+
+use crate::model::Design;
+use crate::nag::critical::{DistanceKind, DistanceSolver};
+use crate::nag::monodromy::{MonodromyOptions, monodromy_solve};
+use crate::nag::solve::track_parameter_paths;
+use crate::nag::{C64, Coordinates, Parallelism, PolySystem, Rng, SolveOptions};
+use crate::poly::Poly;
+
+/// Settings of the bottleneck search.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct WfsOptions {
+    /// Stop after this many rounds in a row without a shorter geometric bottleneck.
+    pub stale_rounds: usize,
+    /// Most monodromy rounds.
+    pub max_rounds: usize,
+    /// Seed of every random choice.
+    pub seed: u64,
+}
+
+impl Default for WfsOptions {
+    fn default() -> Self {
+        Self {
+            stale_rounds: 4,
+            max_rounds: 30,
+            seed: 1,
+        }
+    }
+}
+
+/// A real 2-bottleneck (base frame for designs; the equations' frame for
+/// [`estimate_wfs_of`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Bottleneck {
+    /// One end.
+    pub z1: Vec<f64>,
+    /// The other end.
+    pub z2: Vec<f64>,
+    /// |z1 − z2|.
+    pub length: f64,
+    /// Distance from the midpoint to C.
+    pub midpoint_clearance: f64,
+    /// Whether it is geometric (midpoint clearance = half the length, to 1e-9 relative).
+    pub geometric: bool,
+}
+
+/// The estimate and how it was reached.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WfsEstimate {
+    /// W: half the shortest geometric bottleneck; `None` if none was found.
+    pub w: Option<f64>,
+    /// The shortest geometric bottleneck.
+    pub shortest: Option<Bottleneck>,
+    /// Real bottlenecks found (each pair once), geometric or not.
+    pub real_bottlenecks: usize,
+    /// Of those, geometric.
+    pub geometric_bottlenecks: usize,
+    /// Generic (complex) solutions of the parametrised system found by monodromy.
+    pub generic_solutions: usize,
+    /// Monodromy rounds run.
+    pub rounds: usize,
+    /// Paths tracked to the real target.
+    pub target_paths: usize,
+    /// Of those, failed.
+    pub target_failures: usize,
+    /// Monodromy path segments that did not end nonsingular.
+    pub monodromy_lost: usize,
+    /// Why the search stopped.
+    pub stop: &'static str,
+}
+
+// Index loops over the equations read best as index loops.
+#[allow(clippy::needless_range_loop)]
+/// The bottleneck system with its parameters: variables z1 (n), z2 (n), λ (k), μ (k);
+/// parameters a (k), b (k), c (n), e (n).
+fn bottleneck_system(f: &[Poly]) -> PolySystem {
+    let n = f[0].n_vars();
+    let k = f.len();
+    let nv = 2 * n + 2 * k;
+    let np = 2 * k + 2 * n;
+    let tot = nv + np;
+    let var = |i: usize| Poly::var(tot, i);
+    let z1: Vec<usize> = (0..n).collect();
+    let z2: Vec<usize> = (n..2 * n).collect();
+    let f1: Vec<Poly> = f.iter().map(|p| p.embed(tot, &z1)).collect();
+    let f2: Vec<Poly> = f.iter().map(|p| p.embed(tot, &z2)).collect();
+    let mut polys = Vec::with_capacity(nv);
+    for j in 0..k {
+        polys.push(&f1[j] - &var(nv + j));
+    }
+    for j in 0..k {
+        polys.push(&f2[j] - &var(nv + k + j));
+    }
+    for i in 0..n {
+        let mut e = &var(i) - &var(n + i);
+        for j in 0..k {
+            e = &e - &(&var(2 * n + j) * &f1[j].derivative(i));
+        }
+        polys.push(&e - &var(nv + 2 * k + i));
+    }
+    for i in 0..n {
+        let mut e = &var(i) - &var(n + i);
+        for j in 0..k {
+            e = &e - &(&var(2 * n + k + j) * &f2[j].derivative(n + i));
+        }
+        polys.push(&e - &var(nv + 2 * k + n + i));
+    }
+    PolySystem::from_polys(&polys, nv, np)
+}
+
+/// Estimates wfs(C) for a design (see the module docs); bottlenecks in the base frame.
+pub fn estimate_wfs(
+    design: &Design,
+    options: &WfsOptions,
+    progress: &mut dyn FnMut(&WfsEstimate),
+) -> Result<WfsEstimate, crate::nag::critical::CriticalError> {
+    let sys = design.system();
+    let mut est = estimate_wfs_of(&sys.f, design.length_scale(), options, progress)?;
+    let frame = *design.frame();
+    let to_base = |z: &[f64]| {
+        frame
+            .z_to_base(&z.try_into().expect("six coordinates"))
+            .to_vec()
+    };
+    if let Some(b) = est.shortest.as_mut() {
+        b.z1 = to_base(&b.z1);
+        b.z2 = to_base(&b.z2);
+    }
+    Ok(est)
+}
+
+/// Estimates wfs of the real variety {f = 0} ⊂ ℝⁿ (a complete intersection, smooth where it
+/// is real), with `length_scale` its size (bottlenecks shorter than 1e-6 of it are the
+/// diagonal).
+/// `progress` is called after every round.
+pub fn estimate_wfs_of(
+    f_in: &[Poly],
+    length_scale: f64,
+    options: &WfsOptions,
+    progress: &mut dyn FnMut(&WfsEstimate),
+) -> Result<WfsEstimate, crate::nag::critical::CriticalError> {
+    let f: Vec<Poly> = f_in
+        .iter()
+        .map(|p| p.scale(1.0 / p.max_abs_coeff()))
+        .collect();
+    let n = f[0].n_vars();
+    let system = bottleneck_system(&f);
+    let (nv, np) = (system.n_vars(), system.n_params());
+    let solve = SolveOptions::default();
+    let mut rng = Rng::new(options.seed);
+    // One random solution: parameters are what the equations leave over at a random x.
+    let x0: Vec<C64> = (0..nv).map(|_| rng.complex_normal()).collect();
+    let mut ws = system.workspace();
+    let mut v = vec![C64::default(); nv];
+    system.evaluate_values(&x0, &vec![C64::default(); np], &mut ws, &mut v);
+    // Equation i carries parameter i with coefficient −1, so p_i = value at p = 0.
+    let p0 = v.clone();
+    // The distance solver of C itself, for the midpoint test.
+    let to_c = DistanceSolver::new(
+        &f,
+        DistanceKind::Endpoint,
+        None,
+        options.seed ^ 0xC,
+        &solve,
+        Parallelism::Rayon,
+    )?;
+
+    let target = vec![C64::default(); np];
+    let mut known: Vec<Vec<C64>> = vec![x0];
+    let mut tracked = 0usize; // known[..tracked] already tracked to the target
+    let mut est = WfsEstimate {
+        w: None,
+        shortest: None,
+        real_bottlenecks: 0,
+        geometric_bottlenecks: 0,
+        generic_solutions: 1,
+        rounds: 0,
+        target_paths: 0,
+        target_failures: 0,
+        monodromy_lost: 0,
+        stop: "max_rounds",
+    };
+    let mut pairs: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
+    let mut stale = 0;
+    let mono = MonodromyOptions {
+        max_loops: 1,
+        max_stale_loops: 1,
+        solve,
+        ..MonodromyOptions::default()
+    };
+    while est.rounds < options.max_rounds {
+        est.rounds += 1;
+        let r = monodromy_solve(
+            &system,
+            &Coordinates::Affine,
+            p0.clone(),
+            known.clone(),
+            &mut rng,
+            &mono,
+            Parallelism::Rayon,
+        );
+        est.monodromy_lost += r.paths_lost;
+        let grew = r.solutions.len() > known.len();
+        known = r.solutions;
+        est.generic_solutions = known.len();
+        // New solutions to the real target.
+        let fresh = &known[tracked..];
+        let res = track_parameter_paths(
+            &system,
+            &Coordinates::Affine,
+            &p0,
+            &target,
+            fresh,
+            &solve,
+            Parallelism::Rayon,
+        );
+        tracked = known.len();
+        let counts = res.counts();
+        est.target_paths += counts.paths;
+        est.target_failures += counts.failed;
+        let mut improved = false;
+        for p in &res.paths {
+            let finite = matches!(
+                p.status,
+                crate::nag::PathStatus::Nonsingular | crate::nag::PathStatus::Singular { .. }
+            );
+            if !finite || !p.is_real(solve.real_tol) {
+                continue;
+            }
+            let x = p.solution.as_ref().expect("finite");
+            let z1: Vec<f64> = x[..n].iter().map(|v| v.re).collect();
+            let z2: Vec<f64> = x[n..2 * n].iter().map(|v| v.re).collect();
+            let length = z1
+                .iter()
+                .zip(&z2)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            if length <= 1e-6 * length_scale {
+                continue; // the diagonal
+            }
+            let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(p, q)| (p - q).abs() <= 1e-7);
+            if pairs
+                .iter()
+                .any(|(a, b)| (same(a, &z1) && same(b, &z2)) || (same(a, &z2) && same(b, &z1)))
+            {
+                continue;
+            }
+            pairs.push((z1.clone(), z2.clone()));
+            est.real_bottlenecks += 1;
+            let mid: Vec<f64> = z1.iter().zip(&z2).map(|(a, b)| 0.5 * (a + b)).collect();
+            let crit = to_c.solve(&mid, Parallelism::Sequential);
+            let clearance = crit
+                .min_distance(None)
+                .map_or(f64::INFINITY, |c| c.distance);
+            let geometric = clearance >= 0.5 * length * (1.0 - 1e-9);
+            let b = Bottleneck {
+                z1,
+                z2,
+                length,
+                midpoint_clearance: clearance,
+                geometric,
+            };
+            if geometric {
+                est.geometric_bottlenecks += 1;
+                if est.shortest.as_ref().is_none_or(|s| length < s.length) {
+                    est.shortest = Some(b);
+                    improved = true;
+                }
+            }
+        }
+        if improved {
+            stale = 0;
+        } else {
+            stale += 1;
+        }
+        progress(&est);
+        if !grew {
+            est.stop = "monodromy_saturated";
+            break;
+        }
+        if stale >= options.stale_rounds && est.shortest.is_some() {
+            est.stop = "no_shorter_bottleneck";
+            break;
+        }
+    }
+    est.w = est.shortest.as_ref().map(|s| 0.5 * s.length);
+    Ok(est)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_nearly_touching_curves_have_the_gap_as_bottleneck() {
+        // C = {x² + y²/4 = 1, z² = (h + c x)²} ⊂ ℝ³: an elliptic cylinder cut by the planes
+        // z = ±(h + c x), two ellipses whose vertical gap 2(h + c x) is smallest at x = −1.
+        // There the tangents are (0, 1, 0) on both, so the vertical segment from
+        // (−1, 0, −(h − c)) to (−1, 0, h − c) is a geometric bottleneck (its midpoint is at
+        // distance h − c from both curves and farther from every other point), the shortest
+        // one: W = h − c by construction. (No continuous symmetry, so bottlenecks are isolated.)
+        let (h, c) = (0.1, 0.05);
+        let x = Poly::var(3, 0);
+        let y = Poly::var(3, 1);
+        let z = Poly::var(3, 2);
+        let plane = &Poly::constant(3, h) + &x.scale(c);
+        let f = vec![
+            &(&(&x * &x) + &(&y * &y).scale(0.25)) - &Poly::constant(3, 1.0),
+            &(&z * &z) - &(&plane * &plane),
+        ];
+        let est = estimate_wfs_of(&f, 2.0, &WfsOptions::default(), &mut |_| {}).unwrap();
+        let w = est
+            .w
+            .unwrap_or_else(|| panic!("no geometric bottleneck: {est:?}"));
+        assert!(
+            (w - (h - c)).abs() < 1e-8,
+            "W = {w}, expected {}: {est:?}",
+            h - c
+        );
+        let b = est.shortest.unwrap();
+        assert!((b.z1[0] + 1.0).abs() < 1e-8 && b.z1[1].abs() < 1e-8);
+    }
+}
