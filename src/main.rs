@@ -107,6 +107,23 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Build the roadmap: W, ε-sample, radius graph, clearances, pruning, modes (no cache yet).
+    Build {
+        /// Design file (TOML) or built-in name (case1, case2).
+        design: String,
+        /// ε (default: factor · W / 2 from the wfs estimate).
+        #[arg(long, allow_hyphen_values = true)]
+        eps: Option<f64>,
+        /// Safety factor on ε.
+        #[arg(long, default_value_t = 1.0)]
+        factor: f64,
+        /// Pruning threshold T (default: r(ε)).
+        #[arg(long, allow_hyphen_values = true)]
+        threshold: Option<f64>,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
     /// Print the distance-to-I system at one point (end-point critical points, Lagrange form)
     /// as a Bertini input file, for comparisons with other solvers.
     ExportDistanceSystem {
@@ -622,6 +639,60 @@ fn sample(
     Ok(())
 }
 
+fn build(
+    design: &Design,
+    eps: Option<f64>,
+    factor: f64,
+    threshold: Option<f64>,
+    json: bool,
+) -> Result<()> {
+    use fivebar::roadmap::build::{BuildOptions, build_roadmap};
+    if let Some(t) = threshold {
+        anyhow::ensure!(
+            t.is_finite() && t >= 0.0,
+            "--threshold must be a non-negative number, got {t}"
+        );
+    }
+    let opts = BuildOptions {
+        epsilon: eps,
+        factor,
+        threshold,
+        ..BuildOptions::default()
+    };
+    let (report, ..) = build_roadmap(design, &opts, &mut |line| eprintln!("build: {line}"))?;
+    if json {
+        return print_json(&report);
+    }
+    println!(
+        "{}: ε = {:.6}, r = {:.6}, T = {:.6}; {} nodes, {} edges, {} pruned",
+        report.design,
+        report.epsilon,
+        report.radius,
+        report.threshold,
+        report.nodes,
+        report.edges,
+        report.edges_pruned
+    );
+    println!(
+        "input modes {}, output modes {}, input/output modes {} (components of ≥ {} nodes)",
+        report.input_modes, report.output_modes, report.io_modes, report.min_mode_size
+    );
+    println!(
+        "component sizes: input {:?}",
+        &report.component_sizes.input[..report.component_sizes.input.len().min(12)]
+    );
+    println!(
+        "                 output {:?}",
+        &report.component_sizes.output[..report.component_sizes.output.len().min(12)]
+    );
+    println!(
+        "                 io {:?}",
+        &report.component_sizes.io[..report.component_sizes.io.len().min(12)]
+    );
+    println!("times: {:?}", report.times);
+    Ok(())
+}
+
 fn export_distance_system(design: &Design, point: &str) -> Result<()> {
     use fivebar::nag::critical::{DistanceKind, distance_polys};
     let p = Config::parse(point).context("--point")?;
@@ -723,6 +794,13 @@ fn run(cli: Cli) -> Result<()> {
             check,
             json,
         ),
+        Command::Build {
+            design,
+            eps,
+            factor,
+            threshold,
+            json,
+        } => build(&load_design(&design)?, eps, factor, threshold, json),
         Command::ExportDistanceSystem { design, point } => {
             export_distance_system(&load_design(&design)?, &point)
         }

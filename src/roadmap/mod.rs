@@ -1,4 +1,6 @@
 //! The roadmap layer: radius graph, clearance to the input singularities I, modes and
 //! planning. So far: exact clearance by homotopy continuation ([`clearance`]).
 
+pub mod build;
 pub mod clearance;
+pub mod graph;

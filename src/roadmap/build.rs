@@ -1,0 +1,240 @@
+//! The whole pipeline of the paper for one design: W → ε → sample → radius graph → node and
+//! edge clearances → pruning at T → input, output and input/output modes.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::manifold::sample::epsilon_sample;
+use crate::manifold::wfs::{WfsEstimate, WfsOptions, estimate_wfs};
+use crate::model::Design;
+use crate::nag::SolveOptions;
+
+use super::clearance::ClearanceSolver;
+use super::graph::{
+    Components, EdgeStats, RadiusGraph, components, crosses_output_singularity, node_clearances,
+    prune_edges, radius_for_epsilon,
+};
+
+/// Build settings.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct BuildOptions {
+    /// ε; `None` derives it from the wfs estimate as `factor · W / 2`.
+    pub epsilon: Option<f64>,
+    /// Safety factor on ε.
+    pub factor: f64,
+    /// Pruning threshold T; `None` means T = r(ε), the paper's choice.
+    pub threshold: Option<f64>,
+    /// Components smaller than this fraction of the nodes are listed but not counted as modes.
+    pub min_mode_fraction: f64,
+    /// Seed.
+    pub seed: u64,
+}
+
+impl Default for BuildOptions {
+    fn default() -> Self {
+        Self {
+            epsilon: None,
+            factor: 1.0,
+            threshold: None,
+            min_mode_fraction: 0.01,
+            seed: 1,
+        }
+    }
+}
+
+/// Time per stage, milliseconds.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct StageTimes {
+    /// wfs estimate (0 with a given ε).
+    pub wfs_ms: f64,
+    /// ε-sample.
+    pub sample_ms: f64,
+    /// Radius graph.
+    pub graph_ms: f64,
+    /// Generic solves of the clearance homotopies.
+    pub clearance_setup_ms: f64,
+    /// Node clearances.
+    pub node_clearance_ms: f64,
+    /// Edge pruning.
+    pub edge_clearance_ms: f64,
+    /// Components.
+    pub modes_ms: f64,
+}
+
+/// What a build produced (the `fivebar build --json` schema).
+#[derive(Clone, Debug, Serialize)]
+pub struct BuildReport {
+    /// Design name.
+    pub design: String,
+    /// W (when estimated).
+    pub w: Option<f64>,
+    /// The wfs search.
+    pub wfs: Option<WfsEstimate>,
+    /// ε.
+    pub epsilon: f64,
+    /// r(ε).
+    pub radius: f64,
+    /// T.
+    pub threshold: f64,
+    /// Nodes of the radius graph.
+    pub nodes: usize,
+    /// Undirected edges of the radius graph.
+    pub edges: usize,
+    /// Edges removed at T.
+    pub edges_pruned: usize,
+    /// Nodes left without an edge after pruning (removed).
+    pub isolated_nodes_removed: usize,
+    /// How edge clearances were settled.
+    pub edge_stats: EdgeStats,
+    /// Smallest, median and largest node clearance.
+    pub node_clearance_min_median_max: [f64; 3],
+    /// Failed paths in node clearances.
+    pub node_clearance_failures: usize,
+    /// Input modes (components of the pruned graph of at least `min_mode_size` nodes).
+    pub input_modes: usize,
+    /// Output modes (components after removing output-singularity crossings).
+    pub output_modes: usize,
+    /// Input/output modes (both removals).
+    pub io_modes: usize,
+    /// The size threshold for counting a component as a mode.
+    pub min_mode_size: usize,
+    /// Every component's size, per kind.
+    pub component_sizes: ComponentSizes,
+    /// Stage times.
+    pub times: StageTimes,
+}
+
+/// Component sizes, largest first.
+#[derive(Clone, Debug, Serialize)]
+pub struct ComponentSizes {
+    /// Of the pruned graph.
+    pub input: Vec<usize>,
+    /// Of the output-mode graph.
+    pub output: Vec<usize>,
+    /// Of the input/output graph.
+    pub io: Vec<usize>,
+}
+
+/// Why a build failed.
+#[derive(Debug, thiserror::Error)]
+pub enum BuildError {
+    /// No geometric bottleneck, so no ε.
+    #[error("no geometric bottleneck was found, so W and ε are undefined; give ε explicitly")]
+    NoBottleneck,
+    /// The homotopy set-up failed.
+    #[error(transparent)]
+    Critical(#[from] crate::nag::critical::CriticalError),
+    /// Sampling was refused.
+    #[error(transparent)]
+    Sample(#[from] crate::manifold::sample::SampleError),
+}
+
+fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+/// Runs the pipeline; `progress` receives one line per stage.
+pub fn build_roadmap(
+    design: &Design,
+    options: &BuildOptions,
+    progress: &mut dyn FnMut(&str),
+) -> Result<(BuildReport, RadiusGraph, Vec<f64>, Components), BuildError> {
+    let mut times = StageTimes::default();
+    let t = Instant::now();
+    let (epsilon, wfs) = match options.epsilon {
+        Some(e) => (e, None),
+        None => {
+            let est = estimate_wfs(
+                design,
+                &WfsOptions {
+                    seed: options.seed,
+                    ..WfsOptions::default()
+                },
+                &mut |e| {
+                    progress(&format!(
+                        "wfs round {}: {} generic solutions, {} geometric bottlenecks",
+                        e.rounds, e.generic_solutions, e.geometric_bottlenecks
+                    ))
+                },
+            )?;
+            let w = est.w.ok_or(BuildError::NoBottleneck)?;
+            (options.factor * w / 2.0, Some(est))
+        }
+    };
+    times.wfs_ms = ms(t);
+    let t = Instant::now();
+    let sample = epsilon_sample(design, epsilon)?;
+    times.sample_ms = ms(t);
+    progress(&format!(
+        "sample: {} points (ε = {epsilon:.6})",
+        sample.points.len()
+    ));
+    let radius = radius_for_epsilon(epsilon);
+    let threshold = options.threshold.unwrap_or(radius);
+    let t = Instant::now();
+    let graph = RadiusGraph::build(sample.points, radius);
+    times.graph_ms = ms(t);
+    progress(&format!(
+        "radius graph: {} edges (r = {radius:.6})",
+        graph.n_edges()
+    ));
+    let t = Instant::now();
+    let solver = ClearanceSolver::new(design, options.seed, &SolveOptions::default())?;
+    times.clearance_setup_ms = ms(t);
+    let t = Instant::now();
+    let (dn, node_failures) = node_clearances(&solver, &graph.nodes);
+    times.node_clearance_ms = ms(t);
+    progress("node clearances done");
+    let t = Instant::now();
+    let (keep, edge_stats) = prune_edges(&solver, &graph, &dn, threshold);
+    times.edge_clearance_ms = ms(t);
+    progress(&format!(
+        "edges: {} kept by bound, {} pruned by bound, {} solved",
+        edge_stats.kept_by_bound, edge_stats.pruned_by_bound, edge_stats.solved
+    ));
+    let t = Instant::now();
+    let undirected = graph.undirected_edges();
+    let crossing: Vec<bool> = undirected
+        .iter()
+        .map(|&(i, j, _)| {
+            crosses_output_singularity(design, &graph.nodes[i as usize], &graph.nodes[j as usize])
+        })
+        .collect();
+    let input = components(&graph, &keep, true);
+    let output_keep: Vec<bool> = crossing.iter().map(|c| !c).collect();
+    let output = components(&graph, &output_keep, true);
+    let io_keep: Vec<bool> = keep.iter().zip(&crossing).map(|(k, c)| *k && !c).collect();
+    let io = components(&graph, &io_keep, true);
+    times.modes_ms = ms(t);
+    let n = graph.nodes.len();
+    let min_mode_size = ((options.min_mode_fraction * n as f64).ceil() as usize).max(1);
+    let mut sorted = dn.clone();
+    sorted.sort_by(f64::total_cmp);
+    let report = BuildReport {
+        design: design.name().to_owned(),
+        w: wfs.as_ref().and_then(|w| w.w),
+        wfs,
+        epsilon,
+        radius,
+        threshold,
+        nodes: n,
+        edges: graph.n_edges(),
+        edges_pruned: keep.iter().filter(|k| !**k).count(),
+        isolated_nodes_removed: input.labels.iter().filter(|l| l.is_none()).count(),
+        edge_stats,
+        node_clearance_min_median_max: [sorted[0], sorted[n / 2], sorted[n - 1]],
+        node_clearance_failures: node_failures,
+        input_modes: input.count_at_least(min_mode_size),
+        output_modes: output.count_at_least(min_mode_size),
+        io_modes: io.count_at_least(min_mode_size),
+        min_mode_size,
+        component_sizes: ComponentSizes {
+            input: input.sizes.clone(),
+            output: output.sizes,
+            io: io.sizes,
+        },
+        times,
+    };
+    Ok((report, graph, dn, input))
+}
