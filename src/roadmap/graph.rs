@@ -10,6 +10,9 @@
 //! **pruned unsolved** when its upper bound is < T; only the edges in between need the exact
 //! 36-path homotopy, and each is counted.
 
+// Index loops over nodes and CSR ranges read best as index loops.
+#![allow(clippy::needless_range_loop)]
+
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
