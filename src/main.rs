@@ -124,6 +124,32 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Plan a motion between two configurations on the (cached) roadmap.
+    Plan {
+        /// Design file (TOML) or built-in name (case1, case2).
+        design: String,
+        /// Start configuration: six comma-separated numbers, base frame.
+        #[arg(long, allow_hyphen_values = true)]
+        start: String,
+        /// Goal configuration: six comma-separated numbers, base frame.
+        #[arg(long, allow_hyphen_values = true)]
+        goal: String,
+        /// Plan on the whole radius graph, without input-singularity avoidance.
+        #[arg(long)]
+        no_avoid: bool,
+        /// ε (default: factor · W / 2).
+        #[arg(long, allow_hyphen_values = true)]
+        eps: Option<f64>,
+        /// Pruning threshold T (default: r(ε)).
+        #[arg(long, allow_hyphen_values = true)]
+        threshold: Option<f64>,
+        /// Cache directory for built roadmaps.
+        #[arg(long, default_value = ".fivebar-cache")]
+        cache: std::path::PathBuf,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
     /// Print the distance-to-I system at one point (end-point critical points, Lagrange form)
     /// as a Bertini input file, for comparisons with other solvers.
     ExportDistanceSystem {
@@ -659,7 +685,7 @@ fn build(
         threshold,
         ..BuildOptions::default()
     };
-    let (report, ..) = build_roadmap(design, &opts, &mut |line| eprintln!("build: {line}"))?;
+    let report = build_roadmap(design, &opts, &mut |line| eprintln!("build: {line}"))?.report;
     if json {
         return print_json(&report);
     }
@@ -690,6 +716,90 @@ fn build(
         &report.component_sizes.io[..report.component_sizes.io.len().min(12)]
     );
     println!("times: {:?}", report.times);
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn plan(
+    design: &Design,
+    start: &str,
+    goal: &str,
+    avoid: bool,
+    eps: Option<f64>,
+    threshold: Option<f64>,
+    cache_dir: &Path,
+    json: bool,
+) -> Result<()> {
+    use fivebar::roadmap::build::{BuildOptions, build_roadmap};
+    use fivebar::roadmap::cache::{CacheError, CachedRoadmap, cache_key, load, save};
+    use fivebar::roadmap::plan::Planner;
+    let s = Config::parse(start).context("--start")?;
+    let g = Config::parse(goal).context("--goal")?;
+    let opts = BuildOptions {
+        epsilon: eps,
+        threshold,
+        ..BuildOptions::default()
+    };
+    let key = cache_key(
+        design,
+        &[
+            eps.unwrap_or(f64::NAN),
+            opts.factor,
+            threshold.unwrap_or(f64::NAN),
+            opts.seed as f64,
+            opts.min_mode_fraction,
+        ],
+    );
+    let path = cache_dir.join(format!(
+        "{}-{key:016x}.roadmap",
+        design.name().replace(['/', ' '], "_")
+    ));
+    let roadmap = match load(&path, key) {
+        Ok(r) => {
+            eprintln!("plan: loaded the roadmap from {}", path.display());
+            r
+        }
+        Err(e) => {
+            if !matches!(e, CacheError::Missing(_)) {
+                eprintln!("plan: {e}; rebuilding");
+            } else {
+                eprintln!("plan: no cached roadmap; building (this takes minutes)");
+            }
+            let built = build_roadmap(design, &opts, &mut |line| eprintln!("build: {line}"))?;
+            let r = CachedRoadmap {
+                epsilon: built.report.epsilon,
+                threshold: built.report.threshold,
+                graph: built.graph,
+                node_clearance: built.node_clearance,
+                keep: built.keep,
+            };
+            save(&path, key, &r).with_context(|| format!("cannot write {}", path.display()))?;
+            eprintln!("plan: saved the roadmap to {}", path.display());
+            r
+        }
+    };
+    let planner = Planner::new(
+        design,
+        &roadmap.graph,
+        &roadmap.node_clearance,
+        &roadmap.keep,
+    );
+    let result = planner.plan(&s, &g, avoid)?;
+    if json {
+        return print_json(&result);
+    }
+    println!(
+        "{} path: ambient distance {:.6}, path length {:.6} (graph {:.6}), {} nodes, {} output-mode changes, \
+         smallest node clearance {:.4}, A* {:.2} ms",
+        if avoid { "avoiding" } else { "not avoiding" },
+        result.ambient_distance,
+        result.path_length,
+        result.graph_path_length,
+        result.nodes.len(),
+        result.output_modes_crossed,
+        result.min_node_clearance,
+        result.query_ms
+    );
     Ok(())
 }
 
@@ -801,6 +911,25 @@ fn run(cli: Cli) -> Result<()> {
             threshold,
             json,
         } => build(&load_design(&design)?, eps, factor, threshold, json),
+        Command::Plan {
+            design,
+            start,
+            goal,
+            no_avoid,
+            eps,
+            threshold,
+            cache,
+            json,
+        } => plan(
+            &load_design(&design)?,
+            &start,
+            &goal,
+            !no_avoid,
+            eps,
+            threshold,
+            &cache,
+            json,
+        ),
         Command::ExportDistanceSystem { design, point } => {
             export_distance_system(&load_design(&design)?, &point)
         }

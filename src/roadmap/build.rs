@@ -12,8 +12,8 @@ use crate::nag::SolveOptions;
 
 use super::clearance::ClearanceSolver;
 use super::graph::{
-    Components, EdgeStats, RadiusGraph, components, crosses_output_singularity, node_clearances,
-    prune_edges, radius_for_epsilon,
+    EdgeStats, RadiusGraph, components, crosses_output_singularity, node_clearances, prune_edges,
+    radius_for_epsilon,
 };
 
 /// Build settings.
@@ -139,7 +139,7 @@ pub fn build_roadmap(
     design: &Design,
     options: &BuildOptions,
     progress: &mut dyn FnMut(&str),
-) -> Result<(BuildReport, RadiusGraph, Vec<f64>, Components), BuildError> {
+) -> Result<Built, BuildError> {
     let mut times = StageTimes::default();
     let t = Instant::now();
     let (epsilon, wfs) = match options.epsilon {
@@ -236,5 +236,22 @@ pub fn build_roadmap(
         },
         times,
     };
-    Ok((report, graph, dn, input))
+    Ok(Built {
+        report,
+        graph,
+        node_clearance: dn,
+        keep,
+    })
+}
+
+/// A build's report and data.
+pub struct Built {
+    /// The report.
+    pub report: BuildReport,
+    /// The radius graph.
+    pub graph: RadiusGraph,
+    /// D(c) per node.
+    pub node_clearance: Vec<f64>,
+    /// Undirected edges kept at T.
+    pub keep: Vec<bool>,
 }

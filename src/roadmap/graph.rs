@@ -171,7 +171,8 @@ pub fn prune_edges(
                 node_clearance[j as usize],
                 f64::from(w),
             );
-            if lo >= threshold {
+            // Clearances are never negative, so T ≤ 0 keeps every edge.
+            if lo >= threshold || threshold <= 0.0 {
                 (true, 0, 0)
             } else if hi < threshold {
                 (false, 1, 0)

@@ -2,5 +2,7 @@
 //! planning. So far: exact clearance by homotopy continuation ([`clearance`]).
 
 pub mod build;
+pub mod cache;
 pub mod clearance;
 pub mod graph;
+pub mod plan;

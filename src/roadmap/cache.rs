@@ -1,0 +1,287 @@
+//! Roadmap cache files: a versioned binary file keyed by a hash of the design and the build
+//! settings. A file whose magic, version, key or length does not match is reported and
+//! rebuilt, never trusted.
+//!
+//! Layout (little endian): magic `FIVEBAR-ROADMAP`, u32 version, u64 key, f64 epsilon, f64
+//! radius, f64 threshold, u64 n_nodes, u64 n_directed, then nodes (n × 6 f64), node clearances
+//! (n f64), CSR offsets (n + 1 u32), neighbours (u32), lengths (f32), keep mask (u8 per
+//! undirected edge, in `undirected_edges` order), and a trailing u64 FNV-1a checksum of
+//! everything before it.
+
+use std::io::{Read, Write};
+use std::path::Path;
+
+use super::graph::RadiusGraph;
+use crate::model::Design;
+
+const MAGIC: &[u8; 15] = b"FIVEBAR-ROADMAP";
+/// Format version; bump on any change of layout or meaning.
+pub const VERSION: u32 = 1;
+
+/// A built roadmap as stored.
+#[derive(Clone, Debug)]
+pub struct CachedRoadmap {
+    /// ε.
+    pub epsilon: f64,
+    /// The threshold T the keep mask is for.
+    pub threshold: f64,
+    /// The radius graph.
+    pub graph: RadiusGraph,
+    /// D(c) per node.
+    pub node_clearance: Vec<f64>,
+    /// Undirected edges kept at T.
+    pub keep: Vec<bool>,
+}
+
+/// Why a cache file was not used.
+#[derive(Debug, thiserror::Error)]
+pub enum CacheError {
+    /// No file.
+    #[error("no cache file at {0}")]
+    Missing(String),
+    /// I/O failure.
+    #[error("cannot read cache file {path}: {reason}")]
+    Io {
+        /// File.
+        path: String,
+        /// Reason.
+        reason: std::io::Error,
+    },
+    /// Not a roadmap file, another version, another design or settings, or damaged.
+    #[error("cache file {path} is stale or corrupt: {why}")]
+    Stale {
+        /// File.
+        path: String,
+        /// What did not match.
+        why: String,
+    },
+}
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+/// The key of a design and build settings (every number that changes the result).
+pub fn cache_key(design: &Design, settings: &[f64]) -> u64 {
+    let p = design.params();
+    let mut bytes = Vec::new();
+    for v in [p.a_x, p.a_y, p.b_x, p.b_y, p.l1, p.l2, p.l3, p.l4, p.p, p.q]
+        .iter()
+        .chain(settings)
+    {
+        bytes.extend_from_slice(&v.to_le_bytes());
+    }
+    bytes.extend_from_slice(&VERSION.to_le_bytes());
+    fnv1a(&bytes)
+}
+
+/// Writes a roadmap.
+pub fn save(path: &Path, key: u64, r: &CachedRoadmap) -> std::io::Result<()> {
+    let g = &r.graph;
+    let mut b = Vec::new();
+    b.extend_from_slice(MAGIC);
+    b.extend_from_slice(&VERSION.to_le_bytes());
+    b.extend_from_slice(&key.to_le_bytes());
+    for v in [r.epsilon, g.radius, r.threshold] {
+        b.extend_from_slice(&v.to_le_bytes());
+    }
+    b.extend_from_slice(&(g.nodes.len() as u64).to_le_bytes());
+    b.extend_from_slice(&(g.neighbors.len() as u64).to_le_bytes());
+    for z in &g.nodes {
+        for v in z {
+            b.extend_from_slice(&v.to_le_bytes());
+        }
+    }
+    for v in &r.node_clearance {
+        b.extend_from_slice(&v.to_le_bytes());
+    }
+    for v in &g.offsets {
+        b.extend_from_slice(&v.to_le_bytes());
+    }
+    for v in &g.neighbors {
+        b.extend_from_slice(&v.to_le_bytes());
+    }
+    for v in &g.lengths {
+        b.extend_from_slice(&v.to_le_bytes());
+    }
+    b.extend(r.keep.iter().map(|&k| u8::from(k)));
+    let sum = fnv1a(&b);
+    b.extend_from_slice(&sum.to_le_bytes());
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    // Write to a temporary name and rename, so a crash never leaves a half file in place.
+    let tmp = path.with_extension("tmp");
+    std::fs::File::create(&tmp)?.write_all(&b)?;
+    std::fs::rename(tmp, path)
+}
+
+struct Reader<'a> {
+    b: &'a [u8],
+    at: usize,
+}
+
+impl Reader<'_> {
+    fn take(&mut self, n: usize) -> Option<&[u8]> {
+        let s = self.b.get(self.at..self.at + n)?;
+        self.at += n;
+        Some(s)
+    }
+    fn u32(&mut self) -> Option<u32> {
+        Some(u32::from_le_bytes(self.take(4)?.try_into().ok()?))
+    }
+    fn u64(&mut self) -> Option<u64> {
+        Some(u64::from_le_bytes(self.take(8)?.try_into().ok()?))
+    }
+    fn f64(&mut self) -> Option<f64> {
+        Some(f64::from_le_bytes(self.take(8)?.try_into().ok()?))
+    }
+    fn f32(&mut self) -> Option<f32> {
+        Some(f32::from_le_bytes(self.take(4)?.try_into().ok()?))
+    }
+}
+
+/// Reads a roadmap written for `key`.
+pub fn load(path: &Path, key: u64) -> Result<CachedRoadmap, CacheError> {
+    let name = path.display().to_string();
+    if !path.exists() {
+        return Err(CacheError::Missing(name));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|mut f| f.read_to_end(&mut bytes))
+        .map_err(|reason| CacheError::Io {
+            path: name.clone(),
+            reason,
+        })?;
+    let stale = |why: &str| CacheError::Stale {
+        path: name.clone(),
+        why: why.to_owned(),
+    };
+    if bytes.len() < MAGIC.len() + 8 || &bytes[..MAGIC.len()] != MAGIC {
+        return Err(stale("not a roadmap file"));
+    }
+    let (body, tail) = bytes.split_at(bytes.len() - 8);
+    if fnv1a(body) != u64::from_le_bytes(tail.try_into().expect("8 bytes")) {
+        return Err(stale("checksum mismatch"));
+    }
+    let mut r = Reader {
+        b: body,
+        at: MAGIC.len(),
+    };
+    let short = || stale("truncated");
+    let version = r.u32().ok_or_else(short)?;
+    if version != VERSION {
+        return Err(stale(&format!(
+            "format version {version}, expected {VERSION}"
+        )));
+    }
+    if r.u64().ok_or_else(short)? != key {
+        return Err(stale("built for another design or other settings"));
+    }
+    let epsilon = r.f64().ok_or_else(short)?;
+    let radius = r.f64().ok_or_else(short)?;
+    let threshold = r.f64().ok_or_else(short)?;
+    let n = r.u64().ok_or_else(short)? as usize;
+    let m = r.u64().ok_or_else(short)? as usize;
+    let mut nodes = Vec::with_capacity(n);
+    for _ in 0..n {
+        let mut z = [0.0; 6];
+        for v in &mut z {
+            *v = r.f64().ok_or_else(short)?;
+        }
+        nodes.push(z);
+    }
+    let node_clearance = (0..n)
+        .map(|_| r.f64())
+        .collect::<Option<Vec<_>>>()
+        .ok_or_else(short)?;
+    let offsets = (0..=n)
+        .map(|_| r.u32())
+        .collect::<Option<Vec<_>>>()
+        .ok_or_else(short)?;
+    let neighbors = (0..m)
+        .map(|_| r.u32())
+        .collect::<Option<Vec<_>>>()
+        .ok_or_else(short)?;
+    let lengths = (0..m)
+        .map(|_| r.f32())
+        .collect::<Option<Vec<_>>>()
+        .ok_or_else(short)?;
+    let keep: Vec<bool> = r
+        .take(m / 2)
+        .ok_or_else(short)?
+        .iter()
+        .map(|&v| v != 0)
+        .collect();
+    if r.at != body.len() {
+        return Err(stale("trailing bytes"));
+    }
+    if offsets.last().copied() != Some(m as u32) || neighbors.iter().any(|&j| j as usize >= n) {
+        return Err(stale("inconsistent graph"));
+    }
+    Ok(CachedRoadmap {
+        epsilon,
+        threshold,
+        graph: RadiusGraph {
+            nodes,
+            offsets,
+            neighbors,
+            lengths,
+            radius,
+        },
+        node_clearance,
+        keep,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample_roadmap() -> CachedRoadmap {
+        let nodes: Vec<[f64; 6]> = (0..5)
+            .map(|i| [f64::from(i) * 0.5, 0.0, 1.0, 0.0, 1.0, 0.0])
+            .collect();
+        let graph = RadiusGraph::build(nodes, 0.75);
+        let m = graph.n_edges();
+        CachedRoadmap {
+            epsilon: 0.1,
+            threshold: 0.3,
+            node_clearance: vec![0.5; 5],
+            keep: (0..m).map(|k| k % 2 == 0).collect(),
+            graph,
+        }
+    }
+
+    #[test]
+    fn round_trip_and_rejections() {
+        let dir = std::env::temp_dir().join(format!("fivebar-cache-{}", std::process::id()));
+        let path = dir.join("r.bin");
+        let r = sample_roadmap();
+        save(&path, 42, &r).unwrap();
+        let back = load(&path, 42).unwrap();
+        assert_eq!(back.graph.nodes, r.graph.nodes);
+        assert_eq!(back.graph.neighbors, r.graph.neighbors);
+        assert_eq!(back.keep, r.keep);
+        assert!(matches!(load(&path, 43), Err(CacheError::Stale { .. })));
+        // Flip one byte in the middle: the checksum catches it.
+        let mut bytes = std::fs::read(&path).unwrap();
+        let mid = bytes.len() / 2;
+        bytes[mid] ^= 1;
+        std::fs::write(&path, &bytes).unwrap();
+        assert!(matches!(load(&path, 42), Err(CacheError::Stale { .. })));
+        std::fs::write(&path, b"garbage").unwrap();
+        assert!(matches!(load(&path, 42), Err(CacheError::Stale { .. })));
+        assert!(matches!(
+            load(&dir.join("none.bin"), 42),
+            Err(CacheError::Missing(_))
+        ));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}

@@ -1,0 +1,356 @@
+//! Planning on a built roadmap: snap start and goal to nodes of the same input mode, A* with
+//! the Euclidean heuristic (over the pruned graph when avoiding input singularities, over the
+//! whole radius graph otherwise), densify the node path and project it back onto C.
+
+use std::time::Instant;
+
+use nalgebra::{Matrix4, Matrix4x6, Vector4, Vector6};
+use serde::Serialize;
+
+use crate::model::{Config, Design, FiveBarSystem};
+
+use super::graph::{Components, RadiusGraph, astar, components, directed_mask};
+
+/// Why a plan failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// The start or goal is not on C.
+    #[error(
+        "the {which} configuration is not on the configuration space (relative residual {residual:e})"
+    )]
+    NotOnManifold {
+        /// "start" or "goal".
+        which: &'static str,
+        /// Its residual.
+        residual: f64,
+    },
+    /// No roadmap node within the radius.
+    #[error(
+        "no roadmap node within r = {radius:.4} of the {which} configuration (nearest at {distance:.4})"
+    )]
+    NoNodeNear {
+        /// "start" or "goal".
+        which: &'static str,
+        /// Distance to the nearest usable node.
+        distance: f64,
+        /// The graph radius.
+        radius: f64,
+    },
+    /// Start and goal in different input modes.
+    #[error(
+        "start and goal lie in different input modes ({start_mode} and {goal_mode}): no motion \
+         between them keeps clear of the input singularities at this threshold"
+    )]
+    DifferentInputModes {
+        /// Start's mode label.
+        start_mode: u32,
+        /// Goal's mode label.
+        goal_mode: u32,
+    },
+    /// No path (only without avoidance, in a disconnected radius graph).
+    #[error("no path between the start and goal nodes in the radius graph")]
+    NoPath,
+}
+
+/// A planned path.
+#[derive(Clone, Debug, Serialize)]
+pub struct PlanResult {
+    /// Whether input singularities were avoided.
+    pub avoid: bool,
+    /// |start − goal| in ℝ⁶.
+    pub ambient_distance: f64,
+    /// Length of the densified path on C.
+    pub path_length: f64,
+    /// Length of the node path (start and goal snapping segments included).
+    pub graph_path_length: f64,
+    /// Roadmap nodes visited.
+    pub nodes: Vec<usize>,
+    /// The densified path, base-frame configurations.
+    pub path: Vec<[f64; 6]>,
+    /// Changes of output mode (sign pair of ACP, BDF) along the path.
+    pub output_modes_crossed: usize,
+    /// Smallest node clearance along the node path.
+    pub min_node_clearance: f64,
+    /// The A* query alone, milliseconds.
+    pub query_ms: f64,
+}
+
+/// A roadmap ready for queries.
+pub struct Planner<'a> {
+    design: &'a Design,
+    system: FiveBarSystem,
+    graph: &'a RadiusGraph,
+    node_clearance: &'a [f64],
+    pruned: Vec<bool>,
+    all: Vec<bool>,
+    input_modes: Components,
+    all_components: Components,
+}
+
+impl<'a> Planner<'a> {
+    /// Prepares masks and components.
+    pub fn new(
+        design: &'a Design,
+        graph: &'a RadiusGraph,
+        node_clearance: &'a [f64],
+        keep: &[bool],
+    ) -> Self {
+        let everything = vec![true; keep.len()];
+        Self {
+            design,
+            system: design.system(),
+            graph,
+            node_clearance,
+            pruned: directed_mask(graph, keep),
+            all: directed_mask(graph, &everything),
+            input_modes: components(graph, keep, true),
+            all_components: components(graph, &everything, true),
+        }
+    }
+
+    /// The input-mode label of every node (`None`: removed as isolated).
+    pub fn input_modes(&self) -> &Components {
+        &self.input_modes
+    }
+
+    fn snap(
+        &self,
+        which: &'static str,
+        c: &Config,
+        comps: &Components,
+    ) -> Result<usize, PlanError> {
+        let residual = self.design.relative_residual(&self.system, c);
+        if residual > 1e-6 {
+            return Err(PlanError::NotOnManifold { which, residual });
+        }
+        let (best, d) = self
+            .graph
+            .nodes
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| comps.labels[*i].is_some())
+            .map(|(i, z)| (i, Config { z: *z }.distance(c)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .ok_or(PlanError::NoNodeNear {
+                which,
+                distance: f64::INFINITY,
+                radius: self.graph.radius,
+            })?;
+        if d > self.graph.radius {
+            return Err(PlanError::NoNodeNear {
+                which,
+                distance: d,
+                radius: self.graph.radius,
+            });
+        }
+        Ok(best)
+    }
+
+    /// Plans from `start` to `goal`.
+    pub fn plan(
+        &self,
+        start: &Config,
+        goal: &Config,
+        avoid: bool,
+    ) -> Result<PlanResult, PlanError> {
+        let comps = if avoid {
+            &self.input_modes
+        } else {
+            &self.all_components
+        };
+        let s = self.snap("start", start, comps)?;
+        let g = self.snap("goal", goal, comps)?;
+        let (ls, lg) = (
+            comps.labels[s].expect("snapped"),
+            comps.labels[g].expect("snapped"),
+        );
+        if avoid && ls != lg {
+            return Err(PlanError::DifferentInputModes {
+                start_mode: ls,
+                goal_mode: lg,
+            });
+        }
+        let mask = if avoid { &self.pruned } else { &self.all };
+        let t = Instant::now();
+        let (nodes, len) = astar(self.graph, mask, s, g).ok_or(PlanError::NoPath)?;
+        let query_ms = t.elapsed().as_secs_f64() * 1e3;
+        let mut coarse = vec![start.z];
+        coarse.extend(nodes.iter().map(|&i| self.graph.nodes[i]));
+        coarse.push(goal.z);
+        let graph_path_length =
+            len + start.distance(&Config {
+                z: self.graph.nodes[s],
+            }) + goal.distance(&Config {
+                z: self.graph.nodes[g],
+            });
+        let path = self.densify(&coarse, self.graph.radius / 16.0);
+        let path_length = path
+            .windows(2)
+            .map(|w| Config { z: w[0] }.distance(&Config { z: w[1] }))
+            .sum();
+        let signs: Vec<(bool, bool)> = path
+            .iter()
+            .map(|z| {
+                let s = self.design.singularities(&Config { z: *z });
+                (s.output_acp > 0.0, s.output_bdf > 0.0)
+            })
+            .collect();
+        let output_modes_crossed = signs.windows(2).filter(|w| w[0] != w[1]).count();
+        Ok(PlanResult {
+            avoid,
+            ambient_distance: start.distance(goal),
+            path_length,
+            graph_path_length,
+            min_node_clearance: nodes
+                .iter()
+                .map(|&i| self.node_clearance[i])
+                .fold(f64::INFINITY, f64::min),
+            nodes,
+            path,
+            output_modes_crossed,
+            query_ms,
+        })
+    }
+
+    /// Interpolates each segment at spacing ≤ `step` and projects the points onto C.
+    fn densify(&self, coarse: &[[f64; 6]], step: f64) -> Vec<[f64; 6]> {
+        let mut out = vec![coarse[0]];
+        for w in coarse.windows(2) {
+            let d = Config { z: w[0] }.distance(&Config { z: w[1] });
+            let k = (d / step).ceil().max(1.0) as usize;
+            for j in 1..=k {
+                let t = j as f64 / k as f64;
+                let z: [f64; 6] = std::array::from_fn(|i| w[0][i] + t * (w[1][i] - w[0][i]));
+                out.push(if j == k { w[1] } else { self.project(z) });
+            }
+        }
+        out
+    }
+
+    /// Minimum-norm Gauss–Newton onto F = 0 (canonical frame), back in the base frame.
+    pub fn project(&self, z_in_base: [f64; 6]) -> [f64; 6] {
+        let frame = self.design.frame();
+        let mut z = frame.z_to_canonical(&z_in_base);
+        for _ in 0..20 {
+            let f = self.system.eval_f(&z);
+            let jf = self.system.eval_jacobian_f(&z);
+            let j = Matrix4x6::from_fn(|r, c| jf[r][c]);
+            let fv = Vector4::from_column_slice(&f);
+            let jjt: Matrix4<f64> = j * j.transpose();
+            let Some(y) = jjt.lu().solve(&fv) else { break };
+            let dz: Vector6<f64> = j.transpose() * y;
+            for i in 0..6 {
+                z[i] -= dz[i];
+            }
+            if dz.norm() < 1e-14 {
+                break;
+            }
+        }
+        frame.z_to_base(&z)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::roadmap::graph::RadiusGraph;
+
+    /// FK configurations of one branch of Case 1 on a coarse input grid (a chart of C).
+    fn grid_roadmap(d: &Design) -> RadiusGraph {
+        let mut nodes = Vec::new();
+        for i in 0..40 {
+            for j in 0..40 {
+                let (phi, psi) = (-3.1 + 0.155 * f64::from(i), -3.1 + 0.155 * f64::from(j));
+                if let Ok(s) = d.forward_kinematics(phi, psi) {
+                    nodes.push(s[0].config.z);
+                }
+            }
+        }
+        RadiusGraph::build(nodes, 0.25)
+    }
+
+    #[test]
+    fn plans_follow_the_graph_and_stay_on_c() {
+        let d = Design::builtin("case1").unwrap();
+        let g = grid_roadmap(&d);
+        let clearance = vec![1.0; g.nodes.len()];
+        let keep = vec![true; g.n_edges()];
+        let p = Planner::new(&d, &g, &clearance, &keep);
+        let big = p
+            .input_modes()
+            .labels
+            .iter()
+            .position(|l| *l == Some(0))
+            .unwrap();
+        let other = p
+            .input_modes()
+            .labels
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| **l == Some(0))
+            .map(|(i, _)| i)
+            .max_by(|&a, &b| {
+                let da = Config { z: g.nodes[a] }.distance(&Config { z: g.nodes[big] });
+                let db = Config { z: g.nodes[b] }.distance(&Config { z: g.nodes[big] });
+                da.total_cmp(&db)
+            })
+            .unwrap();
+        let (s, t) = (Config { z: g.nodes[big] }, Config { z: g.nodes[other] });
+        let r = p.plan(&s, &t, true).unwrap();
+        assert!(r.path_length >= r.ambient_distance - 1e-12);
+        assert!(r.graph_path_length >= r.ambient_distance - 1e-9);
+        let sys = d.system();
+        for z in &r.path {
+            assert!(d.relative_residual(&sys, &Config { z: *z }) < 1e-10);
+        }
+        // Cutting every edge leaves only isolated nodes: nothing to snap to.
+        let none = vec![false; g.n_edges()];
+        let p2 = Planner::new(&d, &g, &clearance, &none);
+        assert!(matches!(
+            p2.plan(&s, &t, true),
+            Err(PlanError::NoNodeNear { .. })
+        ));
+        // A point off C is refused.
+        let mut off = s;
+        off.z[0] += 0.1;
+        assert!(matches!(
+            p.plan(&off, &t, true),
+            Err(PlanError::NotOnManifold { .. })
+        ));
+    }
+
+    #[test]
+    fn different_input_modes_are_refused() {
+        let d = Design::builtin("case1").unwrap();
+        let g = grid_roadmap(&d);
+        let clearance = vec![1.0; g.nodes.len()];
+        // Keep only edges between nodes with x of the same sign: at least two modes.
+        let keep: Vec<bool> = g
+            .undirected_edges()
+            .iter()
+            .map(|&(i, j, _)| (g.nodes[i as usize][0] > 0.2) == (g.nodes[j as usize][0] > 0.2))
+            .collect();
+        let p = Planner::new(&d, &g, &clearance, &keep);
+        let labels = &p.input_modes().labels;
+        let a = (0..g.nodes.len())
+            .find(|&i| labels[i].is_some() && g.nodes[i][0] > 0.5)
+            .unwrap();
+        let b = (0..g.nodes.len())
+            .find(|&i| labels[i].is_some() && g.nodes[i][0] < -0.1)
+            .unwrap();
+        if labels[a] != labels[b] {
+            let r = p.plan(&Config { z: g.nodes[a] }, &Config { z: g.nodes[b] }, true);
+            assert!(
+                matches!(r, Err(PlanError::DifferentInputModes { .. })),
+                "{r:?}"
+            );
+            // Without avoidance the whole radius graph is used.
+            assert!(
+                p.plan(&Config { z: g.nodes[a] }, &Config { z: g.nodes[b] }, false)
+                    .is_ok()
+            );
+        } else {
+            panic!("the cut did not separate the two nodes");
+        }
+    }
+}
