@@ -39,53 +39,14 @@ fn solvers(d: &Design) -> (DistanceSolver, DistanceSolver) {
     (ep, ln)
 }
 
-/// A dense sample of I (canonical frame): C, D, F collinear, built from φ (then ψ) and from ψ
-/// (then φ) on fine grids, for the stretched (|CD| = l2 + l4) and folded (|CD| = |l2 − l4|)
-/// dyad. Sampling from both angles keeps the spacing bounded where one of them turns.
+/// A dense sample of I (canonical frame): the sampler's walk along C, D, F collinear from
+/// `per_angle` values of φ and of ψ, stretched and folded dyad (closed-form geometry, no
+/// homotopy involved).
 fn sample_i(d: &Design, per_angle: usize) -> Vec<[f64; 6]> {
-    let p = *d.params();
-    let b = [d.ground_length(), 0.0];
-    let mut out = Vec::new();
-    let circles = |c0: [f64; 2], r0: f64, c1: [f64; 2], r1: f64| common::circles(c0, r0, c1, r1);
-    for (len, sign) in [
-        (p.l2 + p.l4, 1.0),
-        ((p.l2 - p.l4).abs(), (p.l2 - p.l4).signum()),
-    ] {
-        if len == 0.0 {
-            continue;
-        }
-        let mut push = |c: [f64; 2], dj: [f64; 2]| {
-            let n = common::dist2(c, dj);
-            let f = [
-                c[0] + sign * p.l2 * (dj[0] - c[0]) / n,
-                c[1] + sign * p.l2 * (dj[1] - c[1]) / n,
-            ];
-            let u = [(f[0] - c[0]) / p.l2, (f[1] - c[1]) / p.l2];
-            let pp = [
-                c[0] + p.p * u[0] - p.q * u[1],
-                c[1] + p.q * u[0] + p.p * u[1],
-            ];
-            let (cf, sf) = (c[0] / p.l1, c[1] / p.l1);
-            let (cs, ss) = ((dj[0] - b[0]) / p.l3, (dj[1] - b[1]) / p.l3);
-            out.push([pp[0], pp[1], cf, sf, cs, ss]);
-        };
-        for k in 0..per_angle {
-            let a = std::f64::consts::TAU * k as f64 / per_angle as f64;
-            let c = [p.l1 * a.cos(), p.l1 * a.sin()];
-            if let Some(ds) = circles(c, len, b, p.l3) {
-                for dj in ds {
-                    push(c, dj);
-                }
-            }
-            let dj = [b[0] + p.l3 * a.cos(), p.l3 * a.sin()];
-            if let Some(cs) = circles([0.0, 0.0], p.l1, dj, len) {
-                for c in cs {
-                    push(c, dj);
-                }
-            }
-        }
-    }
-    out
+    fivebar::manifold::sample::input_singularity_points(d, per_angle, 0.0)
+        .iter()
+        .map(|z| d.frame().z_to_canonical(z))
+        .collect()
 }
 
 fn dist(a: &[f64], b: &[f64]) -> f64 {

@@ -271,18 +271,8 @@ pub fn input_singularity_points(design: &Design, n: usize, offset: f64) -> Vec<[
     let frame = *design.frame();
     let b = [design.ground_length(), 0.0];
     let mut out = Vec::new();
-    let circles = |c0: [f64; 2], r0: f64, c1: [f64; 2], r1: f64| -> Option<[[f64; 2]; 2]> {
-        let d = (c1[0] - c0[0]).hypot(c1[1] - c0[1]);
-        if d > r0 + r1 || d < (r0 - r1).abs() || d == 0.0 {
-            return None;
-        }
-        let e = [(c1[0] - c0[0]) / d, (c1[1] - c0[1]) / d];
-        let a = (r0 * r0 - r1 * r1 + d * d) / (2.0 * d);
-        let h = (r0 * r0 - a * a).max(0.0).sqrt();
-        Some([
-            [c0[0] + a * e[0] - h * e[1], c0[1] + a * e[1] + h * e[0]],
-            [c0[0] + a * e[0] + h * e[1], c0[1] + a * e[1] - h * e[0]],
-        ])
+    let circles = |c0: [f64; 2], r0: f64, c1: [f64; 2], r1: f64| {
+        crate::model::kinematics::circle_intersections(c0, r0, c1, r1).ok()
     };
     for (len, sign) in [
         (p.l2 + p.l4, 1.0),

@@ -91,11 +91,12 @@ pub struct IkSolution {
     pub config: Config,
 }
 
-/// Intersections of the circle |X − c0| = r0 with |X − c1| = r1.
+/// Intersections of the circle |X − c0| = r0 with |X − c1| = r1 (shared with the sampler,
+/// which walks the input-singularity curve with it).
 ///
 /// Returns `(points, label)` where `points[k] = c0 + a e + σ_k h e⊥` with e = (c1 − c0)/|c1 − c0|,
 /// σ = (+1, −1), or the distance |c1 − c0| when there is none.
-fn circle_intersections(
+pub(crate) fn circle_intersections(
     c0: [f64; 2],
     r0: f64,
     c1: [f64; 2],
