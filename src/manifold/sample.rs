@@ -24,6 +24,7 @@
 use std::collections::HashMap;
 
 use crate::model::Design;
+use crate::model::config::distance as dist;
 
 use super::kdtree::KdTree;
 
@@ -118,14 +119,6 @@ impl GreedySubsampler {
     }
 }
 
-fn dist(a: &[f64; 6], b: &[f64; 6]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y) * (x - y))
-        .sum::<f64>()
-        .sqrt()
-}
-
 /// Emits the points of a chart on a grid; each grid cell (of one branch) whose corners are
 /// farther apart than `delta` is split into four, recursively (up to 6 levels).
 /// `chart(u, v)` returns the configurations there, one per branch, or `None` per branch.
@@ -214,54 +207,26 @@ fn refine_cell<const B: usize>(
         emit(z);
     }
     let [c00, c10, c01, c11] = corners;
-    refine_cell(
-        u0,
-        v0,
-        hu2,
-        hv2,
-        b,
-        [c00, bottom, left, center],
-        depth + 1,
-        delta,
-        chart,
-        emit,
-    );
-    refine_cell(
-        u0 + hu2,
-        v0,
-        hu2,
-        hv2,
-        b,
-        [bottom, c10, center, right],
-        depth + 1,
-        delta,
-        chart,
-        emit,
-    );
-    refine_cell(
-        u0,
-        v0 + hv2,
-        hu2,
-        hv2,
-        b,
-        [left, center, c01, top],
-        depth + 1,
-        delta,
-        chart,
-        emit,
-    );
-    refine_cell(
-        u0 + hu2,
-        v0 + hv2,
-        hu2,
-        hv2,
-        b,
-        [center, right, top, c11],
-        depth + 1,
-        delta,
-        chart,
-        emit,
-    );
+    let quarters = [
+        (0.0, 0.0, [c00, bottom, left, center]),
+        (hu2, 0.0, [bottom, c10, center, right]),
+        (0.0, hv2, [left, center, c01, top]),
+        (hu2, hv2, [center, right, top, c11]),
+    ];
+    for (du, dv, sub) in quarters {
+        refine_cell(
+            u0 + du,
+            v0 + dv,
+            hu2,
+            hv2,
+            b,
+            sub,
+            depth + 1,
+            delta,
+            chart,
+            emit,
+        );
+    }
 }
 
 /// Points of I (C, D, F collinear), base frame, from a grid of `n` values of φ and of ψ, for

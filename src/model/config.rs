@@ -106,13 +106,17 @@ impl Config {
 
     /// Euclidean distance in R^6 (the same in every frame, see [`super::frame`]).
     pub fn distance(&self, other: &Self) -> f64 {
-        self.z
-            .iter()
-            .zip(&other.z)
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum::<f64>()
-            .sqrt()
+        distance(&self.z, &other.z)
     }
+}
+
+/// Euclidean distance between two points of R^6.
+pub fn distance(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// The six joint positions of a configuration.

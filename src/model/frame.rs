@@ -126,14 +126,7 @@ impl CanonicalFrame {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn dist(a: &[f64; 6], b: &[f64; 6]) -> f64 {
-        a.iter()
-            .zip(b)
-            .map(|(x, y)| (x - y) * (x - y))
-            .sum::<f64>()
-            .sqrt()
-    }
+    use crate::model::config::distance as dist;
 
     #[test]
     fn pivots_land_on_canonical_axis() {

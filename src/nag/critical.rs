@@ -21,6 +21,7 @@ use crate::poly::Poly;
 use super::C64;
 use super::homotopy::ParameterHomotopy;
 use super::monodromy::{MonodromyOptions, MonodromyResult, monodromy_solve};
+use super::multihom::multidegrees;
 use super::rng::Rng;
 use super::solve::{
     Coordinates, Parallelism, PathCounts, SolveOptions, SolveResult, solve_total_degree,
@@ -165,16 +166,7 @@ fn projective_system(
     let n_groups = groups.len();
     let big_n = n_vars + n_groups;
     let mut system = PolySystem::new(big_n, n_params);
-    for p in &polys {
-        let degrees: Vec<u32> = groups
-            .iter()
-            .map(|g| {
-                p.terms()
-                    .map(|(e, _)| g.iter().map(|&i| e[i]).sum::<u32>())
-                    .max()
-                    .unwrap_or(0)
-            })
-            .collect();
+    for (p, degrees) in polys.iter().zip(multidegrees(&polys, &groups)) {
         let mut h = Poly::zero(big_n + n_params);
         for (e, coeff) in p.terms() {
             let mut e2 = e[..n_vars].to_vec();

@@ -20,6 +20,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::manifold::kdtree::KdTree;
+use crate::model::config::distance as dist;
 use crate::model::{Config, Design};
 use crate::nag::Parallelism;
 
@@ -109,14 +110,6 @@ impl RadiusGraph {
             })
             .collect()
     }
-}
-
-fn dist(a: &[f64; 6], b: &[f64; 6]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y) * (x - y))
-        .sum::<f64>()
-        .sqrt()
 }
 
 /// Clearance bounds of an edge from its end-point clearances (see the module docs).
