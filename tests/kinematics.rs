@@ -4,8 +4,12 @@
 //! |F_i| / Σ|terms of F_i| of a few ulps, so 1e-12 leaves three orders of margin. Round trips
 //! lose accuracy near singularities, where a circle intersection of half-height h has an error
 //! of about ε·ℓ²/h (ℓ the length scale). The round-trip tolerance is therefore
-//! 1e-13 · ℓ · κ with κ = ℓ² / min(|ACP|, |BDF|, |CDF|), the three singularity functions
-//! being h times a length.
+//! 1e-13 · ℓ · κ_in · κ_out with κ_in = ℓ² / |CDF| and κ_out = ℓ² / min(|ACP|, |BDF|) (the
+//! singularity functions being h times a length): a round trip computes one map and inverts
+//! the other, so the first map's error is amplified by the second's conditioning. For angles
+//! it is divided by the shortest link length (an angle error is a position error over a
+//! link). The first version used max(κ_in, κ_out) and no link factor; random designs found by
+//! proptest failed it by 12 % and 37 % (seeds pinned in `kinematics.proptest-regressions`).
 
 mod common;
 
@@ -14,14 +18,21 @@ use fivebar::model::{Config, Design};
 use proptest::prelude::*;
 
 fn conditioning(design: &Design, config: &Config) -> f64 {
+    // A round trip computes one map and then inverts the other: the first one's error
+    // (∝ its own κ) is amplified by the second's κ, so the bound is the product of the input
+    // (C, D, F) and output (A, C, P and B, D, F) conditionings.
     let s = design.singularities(config);
     let l = design.length_scale();
-    let m = s
-        .output_acp
-        .abs()
-        .min(s.output_bdf.abs())
-        .min(s.input_cdf.abs());
-    (l * l / m).max(1.0)
+    let kappa_in = (l * l / s.input_cdf.abs()).max(1.0);
+    let kappa_out = (l * l / s.output_acp.abs().min(s.output_bdf.abs())).max(1.0);
+    kappa_in * kappa_out
+}
+
+fn shortest_link(design: &Design) -> f64 {
+    let p = design.params();
+    [p.l1, p.l2, p.l3, p.l4]
+        .into_iter()
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn angle_gap(a: f64, b: f64) -> f64 {
@@ -49,7 +60,9 @@ fn check_design(design: &Design, rng: &mut Rng, n_inputs: usize) -> (usize, usiz
                 let iks = design.inverse_kinematics(p[0], p[1]).unwrap_or_else(|e| {
                     panic!("IK of an FK point failed: {e} ({design:?}, φ {phi}, ψ {psi})")
                 });
-                let tol = 1e-13 * conditioning(design, &s.config);
+                // Angles are positions divided by a link length: the position error bound
+                // 1e-13 ℓ κ becomes 1e-13 κ ℓ / l_min in radians.
+                let tol = 1e-13 * conditioning(design, &s.config) * l / shortest_link(design);
                 let best = iks
                     .iter()
                     .map(|ik| {

@@ -2,9 +2,13 @@
 //! ellipse against nalgebra's SVD.
 //!
 //! Central differences with step h have truncation error ≈ h²/6 · |∂³P| and rounding error
-//! ≈ ε ℓ / h; with h = 1e-5 both are ~1e-11 ℓ for a well-conditioned configuration. Derivatives
-//! grow near singularities, so the check is restricted to κ = ℓ²/min(|ACP|,|BDF|,|CDF|) ≤ 20,
-//! where 1e-6 relative (to |J|) is a wide margin over both errors.
+//! ≈ ε ℓ / h. |∂³P| is not bounded by the conditioning κ = ℓ²/min(|ACP|,|BDF|,|CDF|) alone: a
+//! random design (the seed pinned in `velocity.proptest-regressions`) has |∂³P|/6 ≈ 70 at κ ≈ 20,
+//! where plain central differences at h = 1e-5 are off by 7e-6 (the error scaled exactly as h²
+//! over h = 1e-4, 1e-5, 1e-6, so J itself was right). The reference is therefore Richardson's
+//! extrapolation (4 D(h/2) − D(h))/3 with h = 1e-4, whose truncation error is O(h⁴) and whose
+//! rounding error is ≈ ε ℓ / h ≈ 1e-12; 1e-6 relative to |J| is a wide margin over both. The check
+//! stays restricted to κ ≤ 20, where derivatives of all orders are moderate.
 
 mod common;
 
@@ -51,7 +55,13 @@ fn check(design: &Design, rng: &mut Rng, n: usize) -> usize {
                 continue;
             }
             let j = design.jacobian(&sys, &s.config).unwrap();
-            let fd = fd_jacobian(design, &s.config, 1e-5);
+            let (coarse, fine) = (
+                fd_jacobian(design, &s.config, 1e-4),
+                fd_jacobian(design, &s.config, 5e-5),
+            );
+            let fd: Mat2 = std::array::from_fn(|r| {
+                std::array::from_fn(|c| (4.0 * fine[r][c] - coarse[r][c]) / 3.0)
+            });
             let norm = j.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
             let err = j
                 .iter()
