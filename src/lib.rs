@@ -15,4 +15,6 @@ pub mod manifold;
 pub mod model;
 pub mod nag;
 pub mod poly;
+#[cfg(feature = "gui")]
+pub mod render;
 pub mod roadmap;

@@ -150,6 +150,70 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Render a view (or all four) offscreen to a PNG.
+    #[cfg(feature = "gui")]
+    Render {
+        /// Design file (TOML) or built-in name (case1, case2).
+        design: String,
+        /// Output PNG.
+        #[arg(long)]
+        out: std::path::PathBuf,
+        /// The configuration shown by the mechanism view (default: one IK solution).
+        #[arg(long, allow_hyphen_values = true)]
+        config: Option<String>,
+        #[command(flatten)]
+        scene: SceneOpts,
+    },
+    /// Plan a path and animate the mechanism along it (GIF and/or PNG frames).
+    #[cfg(feature = "gui")]
+    Animate {
+        /// Design file (TOML) or built-in name (case1, case2).
+        design: String,
+        /// Start configuration: six comma-separated numbers, base frame.
+        #[arg(long, allow_hyphen_values = true)]
+        start: String,
+        /// Goal configuration: six comma-separated numbers, base frame.
+        #[arg(long, allow_hyphen_values = true)]
+        goal: String,
+        /// Plan without input-singularity avoidance.
+        #[arg(long)]
+        no_avoid: bool,
+        /// Number of frames.
+        #[arg(long, default_value_t = 120)]
+        frames: usize,
+        /// Output GIF.
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+        /// Also write frame_0000.png … into this folder.
+        #[arg(long)]
+        frames_dir: Option<std::path::PathBuf>,
+        #[command(flatten)]
+        scene: SceneOpts,
+    },
+    /// A case study end to end: search its configurations, build, plan both ways, write
+    /// DIR/report.json and pictures (overviews, manifold views, path.gif).
+    Demo {
+        /// case1 or case2.
+        case: String,
+        /// Output folder.
+        #[arg(long)]
+        out: std::path::PathBuf,
+        /// ε (default: factor · W / 2).
+        #[arg(long, allow_hyphen_values = true)]
+        eps: Option<f64>,
+        /// Pruning threshold T (default: r(ε)).
+        #[arg(long, allow_hyphen_values = true)]
+        threshold: Option<f64>,
+        /// Cache directory for built roadmaps.
+        #[arg(long, default_value = ".fivebar-cache")]
+        cache: std::path::PathBuf,
+        /// Only the report, no pictures.
+        #[arg(long)]
+        no_images: bool,
+        /// Frames of path.gif (0: none).
+        #[arg(long, default_value_t = 60)]
+        frames: usize,
+    },
     /// Print the distance-to-I system at one point (end-point critical points, Lagrange form)
     /// as a Bertini input file, for comparisons with other solvers.
     ExportDistanceSystem {
@@ -173,6 +237,65 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// Picture options shared by `render` and `animate`.
+#[cfg(feature = "gui")]
+#[derive(clap::Args)]
+struct SceneOpts {
+    /// manifold, workspace, input, mechanism or all.
+    #[arg(long, default_value = "all")]
+    view: String,
+    /// Frame width, pixels.
+    #[arg(long, default_value_t = 1600)]
+    width: u32,
+    /// Frame height, pixels.
+    #[arg(long, default_value_t = 1000)]
+    height: u32,
+    /// Point colouring: working-mode, branch (no roadmap needed), input, output, io,
+    /// clearance (build or load the roadmap).
+    #[arg(long, default_value = "working-mode")]
+    color: String,
+    /// 3D camera azimuth, degrees.
+    #[arg(long, default_value_t = -50.0, allow_hyphen_values = true)]
+    yaw: f32,
+    /// 3D camera elevation, degrees.
+    #[arg(long, default_value_t = 25.0, allow_hyphen_values = true)]
+    pitch: f32,
+    /// 3D camera zoom (> 1 is closer).
+    #[arg(long, default_value_t = 1.0)]
+    zoom: f32,
+    /// ε of the roadmap (default: factor · W / 2).
+    #[arg(long, allow_hyphen_values = true)]
+    eps: Option<f64>,
+    /// Pruning threshold T (default: r(ε)).
+    #[arg(long, allow_hyphen_values = true)]
+    threshold: Option<f64>,
+    /// Cache directory for built roadmaps.
+    #[arg(long, default_value = ".fivebar-cache")]
+    cache: std::path::PathBuf,
+    /// FK grid size per angle when no roadmap is used.
+    #[arg(long, default_value_t = 160)]
+    grid: usize,
+}
+
+#[cfg(feature = "gui")]
+impl SceneOpts {
+    fn args(self) -> cli::render::SceneArgs {
+        cli::render::SceneArgs {
+            view: self.view,
+            width: self.width,
+            height: self.height,
+            color: self.color,
+            yaw_deg: self.yaw,
+            pitch_deg: self.pitch,
+            zoom: self.zoom,
+            eps: self.eps,
+            threshold: self.threshold,
+            cache: self.cache,
+            grid: self.grid,
+        }
+    }
 }
 
 /// Loads a design by path, or by built-in name when no such file exists.
@@ -730,8 +853,8 @@ fn plan(
     cache_dir: &Path,
     json: bool,
 ) -> Result<()> {
-    use fivebar::roadmap::build::{BuildOptions, build_roadmap};
-    use fivebar::roadmap::cache::{CacheError, CachedRoadmap, cache_key, load, save};
+    use fivebar::roadmap::build::BuildOptions;
+    use fivebar::roadmap::cache::{Provenance, load_or_build};
     use fivebar::roadmap::plan::Planner;
     let s = Config::parse(start).context("--start")?;
     let g = Config::parse(goal).context("--goal")?;
@@ -740,44 +863,12 @@ fn plan(
         threshold,
         ..BuildOptions::default()
     };
-    let key = cache_key(
-        design,
-        &[
-            eps.unwrap_or(f64::NAN),
-            opts.factor,
-            threshold.unwrap_or(f64::NAN),
-            opts.seed as f64,
-            opts.min_mode_fraction,
-        ],
-    );
-    let path = cache_dir.join(format!(
-        "{}-{key:016x}.roadmap",
-        design.name().replace(['/', ' '], "_")
-    ));
-    let roadmap = match load(&path, key) {
-        Ok(r) => {
-            eprintln!("plan: loaded the roadmap from {}", path.display());
-            r
-        }
-        Err(e) => {
-            if !matches!(e, CacheError::Missing(_)) {
-                eprintln!("plan: {e}; rebuilding");
-            } else {
-                eprintln!("plan: no cached roadmap; building (this takes minutes)");
-            }
-            let built = build_roadmap(design, &opts, &mut |line| eprintln!("build: {line}"))?;
-            let r = CachedRoadmap {
-                epsilon: built.report.epsilon,
-                threshold: built.report.threshold,
-                graph: built.graph,
-                node_clearance: built.node_clearance,
-                keep: built.keep,
-            };
-            save(&path, key, &r).with_context(|| format!("cannot write {}", path.display()))?;
-            eprintln!("plan: saved the roadmap to {}", path.display());
-            r
-        }
-    };
+    let (roadmap, provenance) = load_or_build(design, &opts, cache_dir, &mut |line| {
+        eprintln!("build: {line}")
+    })?;
+    if let Provenance::Loaded(path) = &provenance {
+        eprintln!("plan: loaded the roadmap from {}", path.display());
+    }
     let planner = Planner::new(
         design,
         &roadmap.graph,
@@ -930,6 +1021,55 @@ fn run(cli: Cli) -> Result<()> {
             &cache,
             json,
         ),
+        #[cfg(feature = "gui")]
+        Command::Render {
+            design,
+            out,
+            config,
+            scene,
+        } => cli::render::render(
+            &load_design(&design)?,
+            &scene.args(),
+            config.as_deref(),
+            &out,
+        ),
+        #[cfg(feature = "gui")]
+        Command::Animate {
+            design,
+            start,
+            goal,
+            no_avoid,
+            frames,
+            out,
+            frames_dir,
+            scene,
+        } => cli::render::animate_cmd(
+            &load_design(&design)?,
+            &scene.args(),
+            &start,
+            &goal,
+            no_avoid,
+            frames,
+            out.as_deref(),
+            frames_dir.as_deref(),
+        ),
+        Command::Demo {
+            case,
+            out,
+            eps,
+            threshold,
+            cache,
+            no_images,
+            frames,
+        } => cli::demo::demo(&cli::demo::DemoArgs {
+            case: &case,
+            out: &out,
+            eps,
+            threshold,
+            cache: &cache,
+            images: !no_images,
+            frames,
+        }),
         Command::ExportDistanceSystem { design, point } => {
             export_distance_system(&load_design(&design)?, &point)
         }

@@ -1,1 +1,4 @@
 pub mod bench;
+pub mod demo;
+#[cfg(feature = "gui")]
+pub mod render;

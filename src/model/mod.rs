@@ -13,6 +13,7 @@
 //! No GPU, window or thread code lives here.
 
 pub mod config;
+pub mod curves;
 pub mod design;
 pub mod frame;
 pub mod kinematics;
@@ -22,6 +23,7 @@ pub mod system;
 pub mod velocity;
 
 pub use config::{Config, ConfigError, Joints};
+pub use curves::{Polyline, SingularCurves};
 pub use design::{BUILTIN_DESIGNS, Design, DesignError, DesignParams};
 pub use frame::CanonicalFrame;
 pub use kinematics::{FkSolution, IkSolution, KinematicsError};

@@ -12,9 +12,38 @@ use crate::nag::SolveOptions;
 
 use super::clearance::ClearanceSolver;
 use super::graph::{
-    EdgeStats, RadiusGraph, components, crosses_output_singularity, node_clearances, prune_edges,
-    radius_for_epsilon,
+    Components, EdgeStats, RadiusGraph, components, crosses_output_singularity, node_clearances,
+    prune_edges, radius_for_epsilon,
 };
+
+/// The three mode labellings of the nodes.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NodeModes {
+    /// Components of the pruned graph.
+    pub input: Components,
+    /// Components after removing the edges that cross an output singularity (not pruned).
+    pub output: Components,
+    /// Both removed.
+    pub io: Components,
+}
+
+/// Input, output and input/output modes of a radius graph with `keep` (aligned with
+/// [`RadiusGraph::undirected_edges`]).
+pub fn node_modes(design: &Design, graph: &RadiusGraph, keep: &[bool]) -> NodeModes {
+    let crossing: Vec<bool> = graph
+        .undirected_edges()
+        .iter()
+        .map(|&(i, j, _)| {
+            crosses_output_singularity(design, &graph.nodes[i as usize], &graph.nodes[j as usize])
+        })
+        .collect();
+    let input = components(graph, keep, true);
+    let output_keep: Vec<bool> = crossing.iter().map(|c| !c).collect();
+    let output = components(graph, &output_keep, true);
+    let io_keep: Vec<bool> = keep.iter().zip(&crossing).map(|(k, c)| *k && !c).collect();
+    let io = components(graph, &io_keep, true);
+    NodeModes { input, output, io }
+}
 
 /// Build settings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -194,18 +223,7 @@ pub fn build_roadmap(
         edge_stats.kept_by_bound, edge_stats.pruned_by_bound, edge_stats.solved
     ));
     let t = Instant::now();
-    let undirected = graph.undirected_edges();
-    let crossing: Vec<bool> = undirected
-        .iter()
-        .map(|&(i, j, _)| {
-            crosses_output_singularity(design, &graph.nodes[i as usize], &graph.nodes[j as usize])
-        })
-        .collect();
-    let input = components(&graph, &keep, true);
-    let output_keep: Vec<bool> = crossing.iter().map(|c| !c).collect();
-    let output = components(&graph, &output_keep, true);
-    let io_keep: Vec<bool> = keep.iter().zip(&crossing).map(|(k, c)| *k && !c).collect();
-    let io = components(&graph, &io_keep, true);
+    let NodeModes { input, output, io } = node_modes(design, &graph, &keep);
     times.modes_ms = ms(t);
     let n = graph.nodes.len();
     let min_mode_size = ((options.min_mode_fraction * n as f64).ceil() as usize).max(1);

@@ -9,7 +9,7 @@
 //! everything before it.
 
 use std::io::{Read, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::graph::RadiusGraph;
 use crate::model::Design;
@@ -284,4 +284,63 @@ mod tests {
         ));
         std::fs::remove_dir_all(&dir).ok();
     }
+}
+
+/// Where a roadmap came from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Provenance {
+    /// Loaded from this file.
+    Loaded(PathBuf),
+    /// Built (and saved to this file); the reason the cache was not used.
+    Built {
+        /// The file written.
+        path: PathBuf,
+        /// Why no cached file was used (missing, stale, corrupt).
+        reason: String,
+    },
+}
+
+/// Load the roadmap of `design` with `options` from `cache_dir`, or build and save it.
+/// A stale or corrupt file is rebuilt (the reason is in the provenance), never trusted.
+pub fn load_or_build(
+    design: &Design,
+    options: &super::build::BuildOptions,
+    cache_dir: &Path,
+    progress: &mut dyn FnMut(&str),
+) -> Result<(CachedRoadmap, Provenance), super::build::BuildError> {
+    let key = cache_key(
+        design,
+        &[
+            options.epsilon.unwrap_or(f64::NAN),
+            options.factor,
+            options.threshold.unwrap_or(f64::NAN),
+            options.seed as f64,
+            options.min_mode_fraction,
+        ],
+    );
+    let path = cache_dir.join(format!(
+        "{}-{key:016x}.roadmap",
+        design.name().replace(['/', ' ', '\\'], "_")
+    ));
+    let reason = match load(&path, key) {
+        Ok(r) => return Ok((r, Provenance::Loaded(path))),
+        Err(e) => e.to_string(),
+    };
+    progress(&format!("{reason}; building the roadmap"));
+    let built = super::build::build_roadmap(design, options, progress)?;
+    let r = CachedRoadmap {
+        epsilon: built.report.epsilon,
+        threshold: built.report.threshold,
+        graph: built.graph,
+        node_clearance: built.node_clearance,
+        keep: built.keep,
+    };
+    match save(&path, key, &r) {
+        Ok(()) => progress(&format!("saved the roadmap to {}", path.display())),
+        Err(e) => progress(&format!(
+            "could not save the roadmap to {}: {e}",
+            path.display()
+        )),
+    }
+    Ok((r, Provenance::Built { path, reason }))
 }

@@ -3,6 +3,7 @@
 
 pub mod build;
 pub mod cache;
+pub mod cases;
 pub mod clearance;
 pub mod graph;
 pub mod plan;

@@ -193,3 +193,4 @@ pub fn nearest(candidates: &[Config], to: &Config) -> Config {
         .min_by(|a, b| a.distance(to).total_cmp(&b.distance(to)))
         .expect("no candidates")
 }
+pub mod snapshot;

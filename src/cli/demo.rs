@@ -1,0 +1,312 @@
+//! `fivebar demo case1|case2 --out DIR`: find the case study's configurations by search,
+//! build (or load) the roadmap, plan with and without avoidance, measure clearance along the
+//! path, write `DIR/report.json` and, with the GUI stack, the pictures.
+
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use serde::Serialize;
+
+use fivebar::model::{Config, Design};
+use fivebar::nag::{Parallelism, SolveOptions};
+use fivebar::roadmap::build::{BuildOptions, node_modes};
+use fivebar::roadmap::cache::{CachedRoadmap, Provenance, load_or_build};
+use fivebar::roadmap::cases::{ceiling_and_floor, perpendicular_ellipses};
+use fivebar::roadmap::clearance::ClearanceSolver;
+use fivebar::roadmap::plan::{PlanResult, Planner};
+
+/// The demo report (`DIR/report.json`).
+#[derive(Serialize)]
+pub struct DemoReport {
+    pub case: String,
+    pub design: String,
+    /// What the case search found (the ellipse pair or the ceiling/floor pair).
+    pub search: serde_json::Value,
+    pub start: [f64; 6],
+    pub goal: [f64; 6],
+    pub ambient_distance: f64,
+    pub path_length_avoiding: Option<f64>,
+    pub path_length_not_avoiding: Option<f64>,
+    /// Why a plan failed, when one did.
+    pub plan_errors: Vec<String>,
+    pub output_modes_crossed_avoiding: Option<usize>,
+    /// Distance to I at evenly spaced points of the avoiding path (homotopy, 24 paths each).
+    pub clearance_along_path: Vec<f64>,
+    pub clearance_along_path_min: Option<f64>,
+    pub clearance_path_failures: usize,
+    // Build fields.
+    pub epsilon: f64,
+    pub radius: f64,
+    pub threshold: f64,
+    pub nodes: usize,
+    pub edges: usize,
+    pub edges_pruned: usize,
+    pub input_modes: usize,
+    pub output_modes: usize,
+    pub io_modes: usize,
+    pub min_mode_size: usize,
+    pub component_sizes: serde_json::Value,
+    pub roadmap: String,
+    pub query_ms_avoiding: Option<f64>,
+    pub images: Vec<String>,
+}
+
+pub struct DemoArgs<'a> {
+    pub case: &'a str,
+    pub out: &'a Path,
+    pub eps: Option<f64>,
+    pub threshold: Option<f64>,
+    pub cache: &'a Path,
+    pub images: bool,
+    pub frames: usize,
+}
+
+pub fn demo(a: &DemoArgs) -> Result<()> {
+    let design = Design::builtin(a.case).with_context(|| format!("`{}`", a.case))?;
+    let (search, start, goal) = match a.case {
+        "case1" => {
+            let c = perpendicular_ellipses(&design, 4.0, 120)?;
+            eprintln!(
+                "demo: case 1 point ({:.4}, {:.4}): aspects {:.3} and {:.3}, axes {:.2}° apart",
+                c.point[0],
+                c.point[1],
+                c.ellipses[0].aspect_ratio.unwrap_or(f64::NAN),
+                c.ellipses[1].aspect_ratio.unwrap_or(f64::NAN),
+                c.angle_between_deg
+            );
+            (serde_json::to_value(&c)?, c.start, c.goal)
+        }
+        "case2" => {
+            let c = ceiling_and_floor(&design)?;
+            eprintln!(
+                "demo: case 2 ceiling at ({:.4}, {:.4}) [{}], floor at ({:.4}, {:.4}) [{}], gap {:.4}",
+                c.ceiling.config.z[0],
+                c.ceiling.config.z[1],
+                c.ceiling.family,
+                c.floor.config.z[0],
+                c.floor.config.z[1],
+                c.floor.family,
+                c.workspace_gap
+            );
+            (serde_json::to_value(&c)?, c.start, c.goal)
+        }
+        other => bail!("unknown case `{other}` (cases: case1, case2)"),
+    };
+    let opts = BuildOptions {
+        epsilon: a.eps,
+        threshold: a.threshold,
+        ..BuildOptions::default()
+    };
+    let (r, provenance) = load_or_build(&design, &opts, a.cache, &mut |l| eprintln!("build: {l}"))?;
+    let roadmap = match &provenance {
+        Provenance::Loaded(p) => format!("loaded {}", p.display()),
+        Provenance::Built { path, reason } => format!("built ({reason}), saved {}", path.display()),
+    };
+    let planner = Planner::new(&design, &r.graph, &r.node_clearance, &r.keep);
+    let mut plan_errors = Vec::new();
+    let mut run = |avoid: bool| -> Option<PlanResult> {
+        match planner.plan(&start, &goal, avoid) {
+            Ok(p) => Some(p),
+            Err(e) => {
+                plan_errors.push(format!(
+                    "{}: {e}",
+                    if avoid { "avoiding" } else { "not avoiding" }
+                ));
+                None
+            }
+        }
+    };
+    let avoiding = run(true);
+    let not_avoiding = run(false);
+    // Clearance along the avoiding path.
+    let mut clearance = Vec::new();
+    let mut failures = 0;
+    if let Some(p) = &avoiding {
+        let solver = ClearanceSolver::new(&design, opts.seed, &SolveOptions::default())?;
+        let n = 24.min(p.path.len());
+        for k in 0..n {
+            let idx = k * (p.path.len() - 1) / (n - 1).max(1);
+            let c = solver.point(&Config { z: p.path[idx] }, Parallelism::Rayon);
+            failures += c.counts.failed;
+            if let Some(d) = c.min_distance {
+                clearance.push(d);
+            }
+        }
+    }
+    let n = r.graph.nodes.len();
+    let min_mode_size = ((opts.min_mode_fraction * n as f64).ceil() as usize).max(1);
+    let modes = node_modes(&design, &r.graph, &r.keep);
+    let mut report = DemoReport {
+        case: a.case.to_string(),
+        design: design.name().to_string(),
+        search,
+        start: start.z,
+        goal: goal.z,
+        ambient_distance: start.distance(&goal),
+        path_length_avoiding: avoiding.as_ref().map(|p| p.path_length),
+        path_length_not_avoiding: not_avoiding.as_ref().map(|p| p.path_length),
+        plan_errors,
+        output_modes_crossed_avoiding: avoiding.as_ref().map(|p| p.output_modes_crossed),
+        clearance_along_path_min: clearance.iter().copied().reduce(f64::min),
+        clearance_along_path: clearance,
+        clearance_path_failures: failures,
+        epsilon: r.epsilon,
+        radius: r.graph.radius,
+        threshold: r.threshold,
+        nodes: n,
+        edges: r.keep.len(),
+        edges_pruned: r.keep.iter().filter(|k| !**k).count(),
+        input_modes: modes.input.count_at_least(min_mode_size),
+        output_modes: modes.output.count_at_least(min_mode_size),
+        io_modes: modes.io.count_at_least(min_mode_size),
+        min_mode_size,
+        component_sizes: serde_json::json!({
+            "input": modes.input.sizes,
+            "output": modes.output.sizes,
+            "io": modes.io.sizes,
+        }),
+        roadmap,
+        query_ms_avoiding: avoiding.as_ref().map(|p| p.query_ms),
+        images: Vec::new(),
+    };
+    std::fs::create_dir_all(a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
+    if a.images {
+        report.images = images(
+            &design,
+            &r,
+            &start,
+            &goal,
+            avoiding.as_ref(),
+            not_avoiding.as_ref(),
+            a,
+        )?;
+    }
+    let path = a.out.join("report.json");
+    std::fs::write(&path, serde_json::to_string_pretty(&report)?)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    eprintln!(
+        "demo: ambient {:.4}, avoiding {:?}, not avoiding {:?}; {} / {} / {} modes; wrote {}",
+        report.ambient_distance,
+        report.path_length_avoiding,
+        report.path_length_not_avoiding,
+        report.input_modes,
+        report.output_modes,
+        report.io_modes,
+        path.display()
+    );
+    Ok(())
+}
+
+#[cfg(feature = "gui")]
+fn images(
+    design: &Design,
+    r: &CachedRoadmap,
+    start: &Config,
+    _goal: &Config,
+    avoiding: Option<&PlanResult>,
+    not_avoiding: Option<&PlanResult>,
+    a: &DemoArgs,
+) -> Result<Vec<String>> {
+    use fivebar::render::coloring::{Coloring, scene_points};
+    use fivebar::render::export::{animate, render_view, save_png};
+    use fivebar::render::{Scene, ScenePath, View, palette};
+    let mut renderer = super::render::renderer()?;
+    let mut written = Vec::new();
+    let frac = BuildOptions::default().min_mode_fraction;
+    let scene_for = |coloring: Coloring| -> Result<Scene> {
+        let (pts, colors, legend) = scene_points(design, Some(r), coloring, frac, 0)?;
+        let mut s = Scene::new(design);
+        s.splat_px = if pts.len() > 40_000 { 1.6 } else { 2.6 };
+        s.set_points(pts, colors, legend);
+        s.title = format!("five-bar `{}`: demo {}", design.name(), a.case);
+        if let Some(p) = not_avoiding {
+            s.paths.push(ScenePath {
+                configs: p.path.iter().map(|z| Config { z: *z }).collect(),
+                color: palette::PATH_NO_AVOID,
+                label: format!("path without avoidance ({:.3})", p.path_length),
+                ellipses: false,
+            });
+        }
+        if let Some(p) = avoiding {
+            s.paths.push(ScenePath {
+                configs: p.path.iter().map(|z| Config { z: *z }).collect(),
+                color: palette::PATH,
+                label: format!("path with avoidance ({:.3})", p.path_length),
+                ellipses: true,
+            });
+        }
+        s.marker = Some(*start);
+        Ok(s)
+    };
+    for (name, coloring, view) in [
+        ("overview_io_modes.png", Coloring::IoMode, View::All),
+        ("overview_output_modes.png", Coloring::OutputMode, View::All),
+        (
+            "manifold_input_modes.png",
+            Coloring::InputMode,
+            View::Manifold,
+        ),
+        (
+            "manifold_clearance.png",
+            Coloring::Clearance,
+            View::Manifold,
+        ),
+    ] {
+        let s = scene_for(coloring)?;
+        let (w, h) = if view == View::All {
+            (1600, 1000)
+        } else {
+            (1000, 800)
+        };
+        let img = render_view(&mut renderer, &s, view, w, h)?;
+        let p = a.out.join(name);
+        save_png(&img, &p)?;
+        eprintln!("demo: wrote {}", p.display());
+        written.push(name.to_string());
+    }
+    if avoiding.is_some() && a.frames >= 2 {
+        let mut s = scene_for(Coloring::OutputMode)?;
+        // Animate along the avoiding path (the last one pushed): put it first.
+        s.paths.reverse();
+        let p = a.out.join("path.gif");
+        let rep = animate(
+            &mut renderer,
+            &s,
+            View::All,
+            960,
+            600,
+            a.frames,
+            Some(&p),
+            None,
+            60,
+            |k, n| {
+                if k % 20 == 0 || k == n {
+                    eprintln!("demo: animation frame {k}/{n}");
+                }
+                true
+            },
+        )?;
+        eprintln!(
+            "demo: wrote {} ({} frames, render {:.0} ms, encode {:.0} ms)",
+            p.display(),
+            rep.frames,
+            rep.render_ms,
+            rep.encode_ms
+        );
+        written.push("path.gif".into());
+    }
+    Ok(written)
+}
+
+#[cfg(not(feature = "gui"))]
+fn images(
+    _: &Design,
+    _: &CachedRoadmap,
+    _: &Config,
+    _: &Config,
+    _: Option<&PlanResult>,
+    _: Option<&PlanResult>,
+    _: &DemoArgs,
+) -> Result<Vec<String>> {
+    bail!("images need the GUI stack: rebuild with the default `gui` feature, or pass --no-images")
+}

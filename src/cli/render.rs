@@ -1,0 +1,207 @@
+//! `fivebar render` and `fivebar animate`: offscreen pictures of a design, its roadmap and
+//! planned paths.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+
+use fivebar::model::{Config, Design};
+use fivebar::render::coloring::{Coloring, scene_points};
+use fivebar::render::export::{animate, render_view, save_png};
+use fivebar::render::{AdapterChoice, Gpu, Renderer, Scene, ScenePath, View, palette};
+use fivebar::roadmap::build::BuildOptions;
+use fivebar::roadmap::cache::{CachedRoadmap, load_or_build};
+use fivebar::roadmap::plan::Planner;
+
+/// Options shared by render and animate.
+pub struct SceneArgs {
+    pub view: String,
+    pub width: u32,
+    pub height: u32,
+    pub color: String,
+    pub yaw_deg: f32,
+    pub pitch_deg: f32,
+    pub zoom: f32,
+    pub eps: Option<f64>,
+    pub threshold: Option<f64>,
+    pub cache: PathBuf,
+    pub grid: usize,
+}
+
+fn parse_view(name: &str) -> Result<View> {
+    View::parse(name)
+        .with_context(|| format!("unknown view `{name}` (views: {})", View::NAMES.join(", ")))
+}
+
+fn parse_coloring(name: &str) -> Result<Coloring> {
+    Coloring::parse(name).with_context(|| {
+        format!(
+            "unknown colouring `{name}` (colourings: {})",
+            Coloring::NAMES.join(", ")
+        )
+    })
+}
+
+pub fn renderer() -> Result<Renderer> {
+    let gpu = Gpu::headless(AdapterChoice::from_env())?;
+    eprintln!("render: adapter {}", gpu.describe());
+    Ok(Renderer::new(gpu))
+}
+
+fn roadmap(design: &Design, a: &SceneArgs) -> Result<CachedRoadmap> {
+    let opts = BuildOptions {
+        epsilon: a.eps,
+        threshold: a.threshold,
+        ..BuildOptions::default()
+    };
+    let (r, _) = load_or_build(design, &opts, &a.cache, &mut |l| eprintln!("build: {l}"))?;
+    Ok(r)
+}
+
+fn scene(design: &Design, a: &SceneArgs, roadmap: Option<&CachedRoadmap>) -> Result<Scene> {
+    let coloring = parse_coloring(&a.color)?;
+    anyhow::ensure!(
+        a.zoom > 0.0 && a.zoom.is_finite(),
+        "--zoom must be a positive number, got {}",
+        a.zoom
+    );
+    anyhow::ensure!(
+        a.yaw_deg.is_finite() && a.pitch_deg.is_finite(),
+        "--yaw and --pitch must be finite"
+    );
+    let (pts, colors, legend) = scene_points(
+        design,
+        roadmap,
+        coloring,
+        BuildOptions::default().min_mode_fraction,
+        a.grid,
+    )?;
+    let mut s = Scene::new(design);
+    s.splat_px = if pts.len() > 40_000 { 1.6 } else { 2.4 };
+    s.set_points(pts, colors, legend);
+    s.orbit.yaw_rad = a.yaw_deg.to_radians();
+    s.orbit.pitch_rad = a.pitch_deg.to_radians();
+    s.orbit.distance /= a.zoom;
+    Ok(s)
+}
+
+/// `fivebar render`.
+pub fn render(design: &Design, a: &SceneArgs, config: Option<&str>, out: &Path) -> Result<()> {
+    let view = parse_view(&a.view)?;
+    let coloring = parse_coloring(&a.color)?;
+    let r = if coloring.needs_roadmap() {
+        Some(roadmap(design, a)?)
+    } else {
+        None
+    };
+    let mut s = scene(design, a, r.as_ref())?;
+    if let Some(text) = config {
+        let c = Config::parse(text).context("--config")?;
+        design
+            .check_on_manifold(&design.system(), &c, 1e-6)
+            .context("--config")?;
+        s.marker = Some(c);
+    } else if view == View::Mechanism || view == View::All {
+        s.marker = default_config(design);
+    }
+    let mut renderer = renderer()?;
+    let t = std::time::Instant::now();
+    let img = render_view(&mut renderer, &s, view, a.width, a.height)?;
+    save_png(&img, out)?;
+    eprintln!(
+        "render: wrote {} ({}×{}, {} points, {:.0} ms)",
+        out.display(),
+        a.width,
+        a.height,
+        s.points.len(),
+        t.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(())
+}
+
+/// A configuration to show when none is given: an IK solution at the workspace point nearest
+/// the middle of the pivots' perpendicular bisector that is reachable.
+pub fn default_config(design: &Design) -> Option<Config> {
+    let p = design.params();
+    let mid = [0.5 * (p.a_x + p.b_x), 0.5 * (p.a_y + p.b_y)];
+    let ab = [p.b_x - p.a_x, p.b_y - p.a_y];
+    let n = [-ab[1], ab[0]];
+    let len = n[0].hypot(n[1]);
+    for k in 1..200 {
+        let t = k as f64 * 0.01 * design.length_scale();
+        let q = [mid[0] + n[0] / len * t, mid[1] + n[1] / len * t];
+        if let Ok(sols) = design.inverse_kinematics(q[0], q[1]) {
+            if let Some(s) = sols.first() {
+                return Some(s.config);
+            }
+        }
+    }
+    None
+}
+
+/// `fivebar animate`.
+#[allow(clippy::too_many_arguments)]
+pub fn animate_cmd(
+    design: &Design,
+    a: &SceneArgs,
+    start: &str,
+    goal: &str,
+    no_avoid: bool,
+    frames: usize,
+    out: Option<&Path>,
+    frames_dir: Option<&Path>,
+) -> Result<()> {
+    if out.is_none() && frames_dir.is_none() {
+        bail!("nothing to write: give --out FILE.gif and/or --frames-dir DIR");
+    }
+    let view = parse_view(&a.view)?;
+    let s0 = Config::parse(start).context("--start")?;
+    let g0 = Config::parse(goal).context("--goal")?;
+    let r = roadmap(design, a)?;
+    let planner = Planner::new(design, &r.graph, &r.node_clearance, &r.keep);
+    let plan = planner.plan(&s0, &g0, !no_avoid)?;
+    let mut s = scene(design, a, Some(&r))?;
+    s.paths.push(ScenePath {
+        configs: plan.path.iter().map(|z| Config { z: *z }).collect(),
+        color: if no_avoid {
+            palette::PATH_NO_AVOID
+        } else {
+            palette::PATH
+        },
+        label: format!(
+            "path {} avoidance (length {:.3})",
+            if no_avoid { "without" } else { "with" },
+            plan.path_length
+        ),
+        ellipses: true,
+    });
+    let mut renderer = renderer()?;
+    let report = animate(
+        &mut renderer,
+        &s,
+        view,
+        a.width,
+        a.height,
+        frames,
+        out,
+        frames_dir,
+        50,
+        |k, n| {
+            if k % 10 == 0 || k == n {
+                eprintln!("animate: frame {k}/{n}");
+            }
+            true
+        },
+    )?;
+    eprintln!(
+        "animate: {} frames {}×{}, render {:.0} ms, GIF encode {:.0} ms{}",
+        report.frames,
+        report.width,
+        report.height,
+        report.render_ms,
+        report.encode_ms,
+        out.map(|p| format!(", wrote {}", p.display()))
+            .unwrap_or_default()
+    );
+    Ok(())
+}

@@ -1,0 +1,142 @@
+//! Renderer tests on the software adapter: snapshots of each view of a small built-in scene,
+//! determinism, geometry checks that do not depend on stored images, and bad input.
+#![cfg(feature = "gui")]
+
+mod common;
+
+use common::snapshot::{check_snapshot, diff_images};
+use fivebar::model::{Config, Design};
+use fivebar::render::coloring::by_working_mode;
+use fivebar::render::views::compose;
+use fivebar::render::{AdapterChoice, Gpu, Renderer, Scene, ScenePath, View, palette};
+
+fn renderer() -> Renderer {
+    let gpu = Gpu::headless(AdapterChoice::Software)
+        .unwrap_or_else(|e| panic!("the render tests need a software adapter (lavapipe): {e}"));
+    Renderer::new(gpu)
+}
+
+fn backend(r: &Renderer) -> String {
+    format!("{:?}", r.gpu().adapter_info.backend).to_lowercase()
+}
+
+/// A small scene: Case 2, a coarse FK grid, a straight chord of IK configurations as a
+/// "path" (only drawn, not planned) and a marker.
+fn small_scene() -> Scene {
+    let design = Design::builtin("case2").unwrap();
+    let mut scene = Scene::new(&design);
+    let pts = Scene::fk_grid_points(&design, 36);
+    let (colors, legend) = by_working_mode(&design, &pts);
+    scene.set_points(pts, colors, legend);
+    let path: Vec<Config> = (0..=20)
+        .filter_map(|k| {
+            let t = k as f64 / 20.0;
+            let sols = design.inverse_kinematics(-1.0 + 1.8 * t, -0.7).ok()?;
+            Some(sols[0].config)
+        })
+        .collect();
+    assert!(path.len() > 10, "the chord lies in the workspace");
+    scene.marker = Some(path[path.len() / 2]);
+    scene.paths.push(ScenePath {
+        configs: path,
+        color: palette::PATH,
+        label: "test chord".into(),
+        ellipses: true,
+    });
+    scene
+}
+
+#[test]
+fn each_view_matches_its_snapshot() {
+    let mut r = renderer();
+    let scene = small_scene();
+    let backend = backend(&r);
+    let mut failures = Vec::new();
+    for (name, view) in [
+        ("manifold", View::Manifold),
+        ("workspace", View::Workspace),
+        ("input", View::Input),
+        ("mechanism", View::Mechanism),
+        ("all", View::All),
+    ] {
+        let (w, h) = if view == View::All {
+            (960, 640)
+        } else {
+            (480, 400)
+        };
+        let (canvas, _) = compose(&scene, view, w, h, r.atlas());
+        let img = r.render_image(&canvas).unwrap();
+        if let Err(e) = check_snapshot(&format!("view_{name}"), &backend, &img) {
+            failures.push(format!("{name}: {e}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn frames_are_deterministic() {
+    let mut r = renderer();
+    let scene = small_scene();
+    let (canvas, _) = compose(&scene, View::All, 640, 400, r.atlas());
+    let a = r.render_image(&canvas).unwrap();
+    let b = r.render_image(&canvas).unwrap();
+    assert_eq!(a.as_raw(), b.as_raw());
+}
+
+#[test]
+fn the_marker_is_drawn_where_the_camera_says() {
+    let mut r = renderer();
+    let scene = small_scene();
+    let marker = scene.marker.unwrap();
+    let (canvas, layout) = compose(&scene, View::All, 960, 640, r.atlas());
+    let img = r.render_image(&canvas).unwrap();
+    let is_marker = |px: [f32; 2]| {
+        let p = img.get_pixel(px[0].round() as u32, px[1].round() as u32).0;
+        p.iter()
+            .zip(palette::MARKER)
+            .all(|(a, b)| a.abs_diff(b) <= 10)
+    };
+    let ws = layout.workspace.unwrap().to_px([marker.z[0], marker.z[1]]);
+    assert!(is_marker(ws), "workspace marker at {ws:?}");
+    let inp = layout
+        .input
+        .unwrap()
+        .to_px([marker.phi_rad(), marker.psi_rad()]);
+    assert!(is_marker(inp), "input marker at {inp:?}");
+    let p = scene.design.joints(&marker).p;
+    let mech = layout.mechanism.unwrap().to_px(p);
+    assert!(is_marker(mech), "mechanism P at {mech:?}");
+    // And far from it there is no marker colour in the workspace panel's corner.
+    let corner = layout.workspace.unwrap().rect;
+    assert!(!is_marker([corner.x + 3.0, corner.y + 3.0]));
+}
+
+#[test]
+fn a_changed_scene_fails_the_tolerance() {
+    // The tolerance must catch a visible change: move the marker.
+    let mut r = renderer();
+    let mut scene = small_scene();
+    let (c0, _) = compose(&scene, View::Workspace, 480, 400, r.atlas());
+    let a = r.render_image(&c0).unwrap();
+    let path = scene.paths[0].configs.clone();
+    scene.marker = Some(path[2]);
+    let (c1, _) = compose(&scene, View::Workspace, 480, 400, r.atlas());
+    let b = r.render_image(&c1).unwrap();
+    let (n, _) = diff_images(&a, &b);
+    let frac = n as f64 / (480.0 * 400.0);
+    assert!(
+        frac > common::snapshot::MAX_DIFFERING_FRACTION,
+        "only {n} pixels changed"
+    );
+}
+
+#[test]
+fn bad_frame_sizes_are_errors() {
+    let mut r = renderer();
+    let scene = small_scene();
+    for (w, h) in [(0, 100), (100, 0), (9000, 100)] {
+        let (canvas, _) = compose(&scene, View::Mechanism, w, h, r.atlas());
+        let e = r.render_image(&canvas).unwrap_err();
+        assert!(e.to_string().contains("invalid"), "{e}");
+    }
+}
