@@ -3,13 +3,19 @@
 //!
 //! Layers, each importing only those above it in this list:
 //! - [`poly`]: sparse real polynomials (algebra only).
-//! - [`model`]: the five-bar (design, frames, FK/IK, F and g, singularities, ellipses).
+//! - [`model`]: the five-bar (design, frames, FK/IK, F and g, singularities and their curves,
+//!   ellipses).
 //! - [`nag`]: homotopy continuation (general: polynomial systems, not five-bars).
-//! - [`roadmap`]: clearance to the input singularities (so far).
+//! - [`manifold`]: weak-feature-size estimate and ε-sample of C.
+//! - [`roadmap`]: radius graph, clearance to I, modes, planning, cache, case studies.
+//! - `render` (feature `gui`): wgpu offscreen rendering of the views, PNG/GIF export.
+//! - `app` (feature `gui`): the eframe desktop app.
 //!
-//! Feature size and sampling (`manifold`), the rest of the roadmap, GPU rendering (`render`)
-//! and the app (`app`) come on top; see `docs/ARCHITECTURE.md`.
+//! See `docs/ARCHITECTURE.md`.
 #![warn(missing_docs)]
+
+#[cfg(feature = "gui")]
+pub mod app;
 
 pub mod manifold;
 pub mod model;

@@ -23,8 +23,9 @@ use fivebar::roadmap::clearance::ClearanceSolver;
 #[derive(Parser)]
 #[command(name = "fivebar", version, about)]
 struct Cli {
+    /// Without a command, the desktop app opens on Case 1 (needs a display).
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Subcommand)]
@@ -214,6 +215,13 @@ enum Command {
         #[arg(long, default_value_t = 60)]
         frames: usize,
     },
+    /// Open the desktop app on a built-in design (the default with no command).
+    #[cfg(feature = "gui")]
+    App {
+        /// Built-in design (case1, case2).
+        #[arg(default_value = "case1")]
+        design: String,
+    },
     /// Print the distance-to-I system at one point (end-point critical points, Lagrange form)
     /// as a Bertini input file, for comparisons with other solvers.
     ExportDistanceSystem {
@@ -225,7 +233,7 @@ enum Command {
     },
     /// Benchmarks.
     Bench {
-        /// What to benchmark (`nag`).
+        /// What to benchmark (`nag`, `render`).
         what: String,
         /// Smaller systems, fewer targets.
         #[arg(long)]
@@ -863,9 +871,13 @@ fn plan(
         threshold,
         ..BuildOptions::default()
     };
-    let (roadmap, provenance) = load_or_build(design, &opts, cache_dir, &mut |line| {
-        eprintln!("build: {line}")
-    })?;
+    let (roadmap, provenance) = load_or_build(
+        design,
+        &opts,
+        cache_dir,
+        &mut |line| eprintln!("build: {line}"),
+        &Default::default(),
+    )?;
     if let Provenance::Loaded(path) = &provenance {
         eprintln!("plan: loaded the roadmap from {}", path.display());
     }
@@ -925,7 +937,14 @@ fn export_distance_system(design: &Design, point: &str) -> Result<()> {
 }
 
 fn bench(what: &str, quick: bool, compare: bool, json: bool) -> Result<()> {
-    anyhow::ensure!(what == "nag", "unknown benchmark `{what}` (available: nag)");
+    #[cfg(feature = "gui")]
+    if what == "render" {
+        return cli::render::bench_render(json);
+    }
+    anyhow::ensure!(
+        what == "nag",
+        "unknown benchmark `{what}` (available: nag, render)"
+    );
     let rows = if compare {
         cli::bench::run_compare()?
     } else {
@@ -954,7 +973,17 @@ fn bench(what: &str, quick: bool, compare: bool, json: bool) -> Result<()> {
 }
 
 fn run(cli: Cli) -> Result<()> {
-    match cli.command {
+    let Some(command) = cli.command else {
+        #[cfg(feature = "gui")]
+        return fivebar::app::run("case1").map_err(anyhow::Error::msg);
+        #[cfg(not(feature = "gui"))]
+        anyhow::bail!(
+            "this build has no GUI (built without the `gui` feature); see `fivebar --help`"
+        );
+    };
+    match command {
+        #[cfg(feature = "gui")]
+        Command::App { design } => fivebar::app::run(&design).map_err(anyhow::Error::msg),
         Command::Info {
             design,
             polys,

@@ -58,6 +58,7 @@ pub struct DemoArgs<'a> {
     pub threshold: Option<f64>,
     pub cache: &'a Path,
     pub images: bool,
+    #[cfg_attr(not(feature = "gui"), allow(dead_code))]
     pub frames: usize,
 }
 
@@ -97,7 +98,13 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
         threshold: a.threshold,
         ..BuildOptions::default()
     };
-    let (r, provenance) = load_or_build(&design, &opts, a.cache, &mut |l| eprintln!("build: {l}"))?;
+    let (r, provenance) = load_or_build(
+        &design,
+        &opts,
+        a.cache,
+        &mut |l| eprintln!("build: {l}"),
+        &Default::default(),
+    )?;
     let roadmap = match &provenance {
         Provenance::Loaded(p) => format!("loaded {}", p.display()),
         Provenance::Built { path, reason } => format!("built ({reason}), saved {}", path.display()),

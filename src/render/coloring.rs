@@ -148,6 +148,9 @@ pub fn by_branch(design: &Design, points: &[[f64; 6]]) -> (Vec<Rgba>, Vec<(Strin
     (colors, legend)
 }
 
+/// Points, their colours and the legend.
+pub type ColoredPoints = (Vec<[f64; 6]>, Vec<Rgba>, Vec<(String, Rgba)>);
+
 /// Points and colours for a scene: the roadmap's nodes when there is a roadmap, else the
 /// closed-form FK grid of `grid_n × grid_n` inputs (both branches).
 pub fn scene_points(
@@ -156,7 +159,7 @@ pub fn scene_points(
     coloring: Coloring,
     min_mode_fraction: f64,
     grid_n: usize,
-) -> Result<(Vec<[f64; 6]>, Vec<Rgba>, Vec<(String, Rgba)>), super::RenderError> {
+) -> Result<ColoredPoints, super::RenderError> {
     let Some(r) = roadmap else {
         if coloring.needs_roadmap() {
             return Err(super::RenderError::Scene(format!(

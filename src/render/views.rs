@@ -85,6 +85,11 @@ pub struct Scene {
     pub orbit: Orbit,
     /// Splat radius in pixels for the point clouds (scaled by panel size).
     pub splat_px: f32,
+    /// Draw the linkage in the mechanism view (the app paints its own, live).
+    pub draw_linkage: bool,
+    /// The workspace box, computed once (reset by [`Scene::set_points`]; set points only
+    /// through it).
+    bounds: std::sync::OnceLock<([f64; 2], [f64; 2])>,
 }
 
 impl Scene {
@@ -101,6 +106,8 @@ impl Scene {
             marker: None,
             orbit: Orbit::default(),
             splat_px: 2.2,
+            draw_linkage: true,
+            bounds: std::sync::OnceLock::new(),
         }
     }
 
@@ -115,6 +122,7 @@ impl Scene {
         self.points = points;
         self.point_colors = colors;
         self.legend = legend;
+        self.bounds = std::sync::OnceLock::new();
     }
 
     /// Closed-form points of C on an `n × n` grid of (φ, ψ), both FK branches: a dense
@@ -136,6 +144,10 @@ impl Scene {
     }
 
     fn workspace_box(&self) -> ([f64; 2], [f64; 2]) {
+        *self.bounds.get_or_init(|| self.compute_workspace_box())
+    }
+
+    fn compute_workspace_box(&self) -> ([f64; 2], [f64; 2]) {
         let mut lo = [f64::INFINITY; 2];
         let mut hi = [f64::NEG_INFINITY; 2];
         let mut add = |x: f64, y: f64| {
@@ -768,7 +780,8 @@ pub fn draw_mechanism(
     let design = &scene.design;
     let config = scene
         .marker
-        .or_else(|| scene.paths.first().and_then(|p| p.configs.first().copied()));
+        .or_else(|| scene.paths.first().and_then(|p| p.configs.first().copied()))
+        .filter(|_| scene.draw_linkage);
     // The view holds the workspace and the pivots with room for the links.
     let (xr, yr) = scene.workspace_box();
     let p = design.params();
@@ -874,7 +887,7 @@ pub fn draw_mechanism(
             Align::Left,
             palette::MUTED,
         );
-    } else {
+    } else if scene.draw_linkage {
         canvas.text(
             atlas,
             Layer::Over,

@@ -12,8 +12,8 @@ use crate::nag::SolveOptions;
 
 use super::clearance::ClearanceSolver;
 use super::graph::{
-    Components, EdgeStats, RadiusGraph, components, crosses_output_singularity, node_clearances,
-    prune_edges, radius_for_epsilon,
+    Components, Control, EdgeStats, RadiusGraph, components, crosses_output_singularity,
+    node_clearances_with, prune_edges_with, radius_for_epsilon,
 };
 
 /// The three mode labellings of the nodes.
@@ -157,6 +157,9 @@ pub enum BuildError {
     /// Sampling was refused.
     #[error(transparent)]
     Sample(#[from] crate::manifold::sample::SampleError),
+    /// The user cancelled.
+    #[error("the roadmap build was cancelled")]
+    Cancelled,
 }
 
 fn ms(t: Instant) -> f64 {
@@ -169,6 +172,24 @@ pub fn build_roadmap(
     options: &BuildOptions,
     progress: &mut dyn FnMut(&str),
 ) -> Result<Built, BuildError> {
+    build_roadmap_with(design, options, progress, &Control::default())
+}
+
+/// [`build_roadmap`] with progress counters and cancel (checked between stages and inside
+/// the clearance stages; a cancelled build returns [`BuildError::Cancelled`]).
+pub fn build_roadmap_with(
+    design: &Design,
+    options: &BuildOptions,
+    progress: &mut dyn FnMut(&str),
+    control: &Control,
+) -> Result<Built, BuildError> {
+    let check = || {
+        if control.cancelled() {
+            Err(BuildError::Cancelled)
+        } else {
+            Ok(())
+        }
+    };
     let mut times = StageTimes::default();
     let t = Instant::now();
     let (epsilon, wfs) = match options.epsilon {
@@ -192,6 +213,7 @@ pub fn build_roadmap(
         }
     };
     times.wfs_ms = ms(t);
+    check()?;
     let t = Instant::now();
     let sample = epsilon_sample(design, epsilon)?;
     times.sample_ms = ms(t);
@@ -204,6 +226,7 @@ pub fn build_roadmap(
     let t = Instant::now();
     let graph = RadiusGraph::build(sample.points, radius);
     times.graph_ms = ms(t);
+    check()?;
     progress(&format!(
         "radius graph: {} edges (r = {radius:.6})",
         graph.n_edges()
@@ -212,12 +235,14 @@ pub fn build_roadmap(
     let solver = ClearanceSolver::new(design, options.seed, &SolveOptions::default())?;
     times.clearance_setup_ms = ms(t);
     let t = Instant::now();
-    let (dn, node_failures) = node_clearances(&solver, &graph.nodes);
+    let (dn, node_failures) = node_clearances_with(&solver, &graph.nodes, control);
     times.node_clearance_ms = ms(t);
+    check()?;
     progress("node clearances done");
     let t = Instant::now();
-    let (keep, edge_stats) = prune_edges(&solver, &graph, &dn, threshold);
+    let (keep, edge_stats) = prune_edges_with(&solver, &graph, &dn, threshold, control);
     times.edge_clearance_ms = ms(t);
+    check()?;
     progress(&format!(
         "edges: {} kept by bound, {} pruned by bound, {} solved",
         edge_stats.kept_by_bound, edge_stats.pruned_by_bound, edge_stats.solved

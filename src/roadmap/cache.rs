@@ -302,11 +302,13 @@ pub enum Provenance {
 
 /// Load the roadmap of `design` with `options` from `cache_dir`, or build and save it.
 /// A stale or corrupt file is rebuilt (the reason is in the provenance), never trusted.
+/// `control` reports progress and can cancel the build.
 pub fn load_or_build(
     design: &Design,
     options: &super::build::BuildOptions,
     cache_dir: &Path,
     progress: &mut dyn FnMut(&str),
+    control: &super::graph::Control,
 ) -> Result<(CachedRoadmap, Provenance), super::build::BuildError> {
     let key = cache_key(
         design,
@@ -327,7 +329,7 @@ pub fn load_or_build(
         Err(e) => e.to_string(),
     };
     progress(&format!("{reason}; building the roadmap"));
-    let built = super::build::build_roadmap(design, options, progress)?;
+    let built = super::build::build_roadmap_with(design, options, progress, control)?;
     let r = CachedRoadmap {
         epsilon: built.report.epsilon,
         threshold: built.report.threshold,

@@ -78,10 +78,10 @@ fn best_pair_at(
             let (Some(a), Some(b)) = (&es[i], &es[j]) else {
                 continue;
             };
-            if let Some((s, ang)) = pair_score(a, b, aspect) {
-                if best.is_none_or(|bb| s < bb.0) {
-                    best = Some((s, ang, p, i, j));
-                }
+            if let Some((s, ang)) = pair_score(a, b, aspect)
+                && best.is_none_or(|bb| s < bb.0)
+            {
+                best = Some((s, ang, p, i, j));
             }
         }
     }
@@ -123,11 +123,11 @@ pub fn perpendicular_ellipses(
             for d in [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]] {
                 let q = [cur.2[0] + h * d[0], cur.2[1] + h * d[1]];
                 evaluated += 1;
-                if let Some(b) = best_pair_at(design, &sys, q, aspect) {
-                    if b.0 < cur.0 {
-                        cur = b;
-                        moved = true;
-                    }
+                if let Some(b) = best_pair_at(design, &sys, q, aspect)
+                    && b.0 < cur.0
+                {
+                    cur = b;
+                    moved = true;
                 }
             }
             if !moved {

@@ -135,12 +135,55 @@ pub struct EdgeStats {
     pub path_failures: usize,
 }
 
+/// Progress counters and a cancel flag shared with long stages (read from other threads).
+#[derive(Debug, Default)]
+pub struct Control {
+    /// Set to stop: stages skip their remaining work and the build returns `Cancelled`.
+    pub cancel: std::sync::atomic::AtomicBool,
+    /// Items done in the current stage.
+    pub done: std::sync::atomic::AtomicUsize,
+    /// Items in the current stage.
+    pub total: std::sync::atomic::AtomicUsize,
+}
+
+impl Control {
+    /// Whether cancel was asked for.
+    pub fn cancelled(&self) -> bool {
+        self.cancel.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// Start a stage of `total` items.
+    pub fn begin(&self, total: usize) {
+        self.done.store(0, std::sync::atomic::Ordering::Relaxed);
+        self.total
+            .store(total, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    fn tick(&self) {
+        self.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    }
+}
+
 /// Node clearances D(c), by the 24-path homotopy, in parallel over nodes.
 pub fn node_clearances(solver: &ClearanceSolver, nodes: &[[f64; 6]]) -> (Vec<f64>, usize) {
+    node_clearances_with(solver, nodes, &Control::default())
+}
+
+/// [`node_clearances`] with progress and cancel (cancelled nodes get +∞ and no solve).
+pub fn node_clearances_with(
+    solver: &ClearanceSolver,
+    nodes: &[[f64; 6]],
+    control: &Control,
+) -> (Vec<f64>, usize) {
+    control.begin(nodes.len());
     let results: Vec<(f64, usize)> = nodes
         .par_iter()
         .map(|z| {
+            if control.cancelled() {
+                return (f64::INFINITY, 0);
+            }
             let c = solver.point(&Config { z: *z }, Parallelism::Sequential);
+            control.tick();
             (c.min_distance.unwrap_or(f64::INFINITY), c.counts.failed)
         })
         .collect();
@@ -155,10 +198,30 @@ pub fn prune_edges(
     node_clearance: &[f64],
     threshold: f64,
 ) -> (Vec<bool>, EdgeStats) {
+    prune_edges_with(
+        solver,
+        graph,
+        node_clearance,
+        threshold,
+        &Control::default(),
+    )
+}
+
+/// [`prune_edges`] with progress and cancel (after cancel, undecided edges are dropped
+/// unsolved; the caller must discard the result).
+pub fn prune_edges_with(
+    solver: &ClearanceSolver,
+    graph: &RadiusGraph,
+    node_clearance: &[f64],
+    threshold: f64,
+    control: &Control,
+) -> (Vec<bool>, EdgeStats) {
     let edges = graph.undirected_edges();
+    control.begin(edges.len());
     let decided: Vec<(bool, u8, usize)> = edges
         .par_iter()
         .map(|&(i, j, w)| {
+            control.tick();
             let (lo, hi) = edge_bounds(
                 node_clearance[i as usize],
                 node_clearance[j as usize],
@@ -169,6 +232,9 @@ pub fn prune_edges(
                 (true, 0, 0)
             } else if hi < threshold {
                 (false, 1, 0)
+            } else if control.cancelled() {
+                // Skipped after cancel: the build discards this result.
+                (false, 3, 0)
             } else {
                 let s = solver.segment(
                     &Config {
@@ -193,6 +259,7 @@ pub fn prune_edges(
         match how {
             0 => stats.kept_by_bound += 1,
             1 => stats.pruned_by_bound += 1,
+            3 => {}
             _ => {
                 stats.solved += 1;
                 if !keep {

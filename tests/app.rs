@@ -1,0 +1,123 @@
+//! The real app driven through egui_kittest (wgpu harness, software adapter): load Case 2,
+//! build a small roadmap, pick start and goal by clicking the workspace, plan, snapshot.
+#![cfg(feature = "gui")]
+
+mod common;
+
+use std::time::Duration;
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use fivebar::app::{FivebarApp, install_fonts};
+
+fn click_at(h: &Harness<'_, FivebarApp>, pos: egui::Pos2) {
+    h.hover_at(pos);
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: Default::default(),
+        });
+    }
+}
+
+fn show_picture(h: &mut Harness<'_, FivebarApp>) {
+    h.run_steps(1);
+    let ctx = h.ctx.clone();
+    assert!(
+        h.state_mut()
+            .wait_for_picture(&ctx, Duration::from_secs(120)),
+        "no picture"
+    );
+    h.run_steps(2);
+}
+
+#[test]
+fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
+    let mut app = FivebarApp::new("case2").unwrap();
+    // A coarse roadmap keeps the test short: ε = 0.45, and T = 0 keeps every edge without
+    // edge solves (node clearances are still computed, 24 paths each).
+    app.eps_text = "0.45".into();
+    app.threshold_text = "0".into();
+    let cache = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-cache/app");
+    let _ = std::fs::remove_dir_all(&cache);
+    app.cache_dir = cache;
+    let mut h = Harness::builder()
+        .with_size(egui::Vec2::new(1400.0, 900.0))
+        .with_context_setup(|ctx| {
+            install_fonts(ctx);
+            ctx.set_theme(egui::Theme::Light);
+        })
+        .wgpu()
+        .build_ui_state(|ui, app: &mut FivebarApp| app.ui(ui), app);
+    show_picture(&mut h);
+
+    // Clicking outside the workspace says why.
+    let rect = h.state().picture_rect().expect("picture shown");
+    let ws = h.state().layout().workspace.expect("workspace view");
+    let to_screen = |p: [f64; 2]| {
+        let px = ws.to_px(p);
+        egui::pos2(rect.min.x + px[0], rect.min.y + px[1])
+    };
+    // The top-right corner of the workspace plot is outside the workspace (an annulus).
+    let corner = ws.from_px([ws.rect.x + ws.rect.w - 4.0, ws.rect.y + 4.0]);
+    click_at(&h, to_screen(corner));
+    h.run_steps(2);
+    assert!(
+        h.state()
+            .status
+            .last()
+            .unwrap()
+            .contains("outside the workspace"),
+        "{:?}",
+        h.state().status.last()
+    );
+
+    h.get_by_label("Build roadmap").click();
+    h.run_steps(2);
+    h.state_mut().wait_for_jobs(Duration::from_secs(600));
+    assert!(h.state().has_roadmap(), "{:?}", h.state().status);
+    show_picture(&mut h);
+
+    // Start: the first IK solution at one workspace point; goal: the second at another.
+    let rect = h.state().picture_rect().unwrap();
+    let ws = h.state().layout().workspace.unwrap();
+    let to_screen = |p: [f64; 2]| {
+        let px = ws.to_px(p);
+        egui::pos2(rect.min.x + px[0], rect.min.y + px[1])
+    };
+    click_at(&h, to_screen([-0.2, -0.9]));
+    h.run_steps(2);
+    h.get_by_label("start 1").click();
+    h.run_steps(1);
+    click_at(&h, to_screen([0.9, -0.2]));
+    h.run_steps(2);
+    h.get_by_label("goal 2").click();
+    h.run_steps(1);
+    let (s, g) = (h.state().start.unwrap(), h.state().goal.unwrap());
+    // The picks are the IK solutions at the clicked points (to the picture's pixel size).
+    let px = (ws.x_range[1] - ws.x_range[0]) / ws.rect.w as f64;
+    assert!((s.z[0] + 0.2).abs() < 2.0 * px && (s.z[1] + 0.9).abs() < 2.0 * px);
+    assert!((g.z[0] - 0.9).abs() < 2.0 * px && (g.z[1] + 0.2).abs() < 2.0 * px);
+
+    h.get_by_label("Plan").click();
+    h.run_steps(2);
+    h.state_mut().wait_for_jobs(Duration::from_secs(120));
+    let (avoid, free) = h.state().plans.clone().expect("planned");
+    let free = free.expect("the unpruned radius graph connects them");
+    assert!(free.path_length >= free.ambient_distance - 1e-9);
+    // With avoidance: a path no shorter than without, or the different-modes error.
+    match &avoid {
+        Ok(p) => assert!(
+            p.path_length >= free.path_length - 1e-6 * free.path_length.max(1.0)
+                || p.nodes.len() > 1
+        ),
+        Err(e) => assert!(e.contains("input modes"), "{e}"),
+    }
+    show_picture(&mut h);
+    let img = h.render().expect("render the window");
+    if let Err(e) = common::snapshot::check_snapshot("app_planned", "kittest-wgpu", &img) {
+        panic!("{e}");
+    }
+}
