@@ -233,7 +233,6 @@ fn refine_cell<const B: usize>(
 /// the stretched and the folded dyad.
 pub fn input_singularity_points(design: &Design, n: usize, offset: f64) -> Vec<[f64; 6]> {
     let p = *design.params();
-    let frame = *design.frame();
     let b = [design.ground_length(), 0.0];
     let mut out = Vec::new();
     let circles = |c0: [f64; 2], r0: f64, c1: [f64; 2], r1: f64| {
@@ -252,20 +251,7 @@ pub fn input_singularity_points(design: &Design, n: usize, offset: f64) -> Vec<[
                 c[0] + sign * p.l2 * (dj[0] - c[0]) / n,
                 c[1] + sign * p.l2 * (dj[1] - c[1]) / n,
             ];
-            let u = [(f[0] - c[0]) / p.l2, (f[1] - c[1]) / p.l2];
-            let pp = [
-                c[0] + p.p * u[0] - p.q * u[1],
-                c[1] + p.q * u[0] + p.p * u[1],
-            ];
-            let zc = [
-                pp[0],
-                pp[1],
-                c[0] / p.l1,
-                c[1] / p.l1,
-                (dj[0] - b[0]) / p.l3,
-                (dj[1] - b[1]) / p.l3,
-            ];
-            out.push(frame.z_to_base(&zc));
+            out.push(design.config_from_cdf([c, dj, f]).z);
         };
         for k in 0..n {
             let a = std::f64::consts::TAU * (k as f64 + offset) / n as f64;

@@ -122,8 +122,8 @@ impl Design {
         curves
     }
 
-    /// The configuration (base frame) of canonical joints C, D, F.
-    fn config_from_cdf(&self, [c, d, f]: [[f64; 2]; 3]) -> Config {
+    /// The configuration (base frame) of canonical joints C, D, F (P placed from C and F).
+    pub(crate) fn config_from_cdf(&self, [c, d, f]: [[f64; 2]; 3]) -> Config {
         let p = self.params();
         let b_x = self.ground_length();
         let u = [(f[0] - c[0]) / p.l2, (f[1] - c[1]) / p.l2];
