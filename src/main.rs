@@ -222,6 +222,18 @@ enum Command {
         #[arg(default_value = "case1")]
         design: String,
     },
+    /// Exact mode counts from fine grids of the (φ, ψ) torus and of the workspace, to compare
+    /// with a roadmap's counts.
+    Topology {
+        /// Design file (TOML) or built-in name (case1, case2).
+        design: String,
+        /// Grid cells per angle / axis.
+        #[arg(long, default_value_t = 400)]
+        n: usize,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
     /// Print the distance-to-I system at one point (end-point critical points, Lagrange form)
     /// as a Bertini input file, for comparisons with other solvers.
     ExportDistanceSystem {
@@ -1099,6 +1111,37 @@ fn run(cli: Cli) -> Result<()> {
             images: !no_images,
             frames,
         }),
+        Command::Topology { design, n, json } => {
+            let d = load_design(&design)?;
+            anyhow::ensure!((8..=4000).contains(&n), "--n must be in 8..=4000, got {n}");
+            let t = fivebar::roadmap::topology::grid_topology(
+                &d,
+                n,
+                fivebar::roadmap::build::BuildOptions::default().min_mode_fraction,
+            );
+            if json {
+                return print_json(&t);
+            }
+            println!(
+                "{} on a {n}×{n} grid: input modes {}, output modes {} (workspace IK grid: {}), \
+                 input/output modes {} (components ≥ 1 % of the cells)",
+                d.name(),
+                t.input.count,
+                t.output.count,
+                t.output_from_workspace.count,
+                t.io.count
+            );
+            println!(
+                "sizes: input {:?}",
+                &t.input.sizes[..t.input.sizes.len().min(12)]
+            );
+            println!(
+                "       output {:?}",
+                &t.output.sizes[..t.output.sizes.len().min(12)]
+            );
+            println!("       io {:?}", &t.io.sizes[..t.io.sizes.len().min(12)]);
+            Ok(())
+        }
         Command::ExportDistanceSystem { design, point } => {
             export_distance_system(&load_design(&design)?, &point)
         }

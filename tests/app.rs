@@ -120,4 +120,17 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
     if let Err(e) = common::snapshot::check_snapshot("app_planned", "kittest-wgpu", &img) {
         panic!("{e}");
     }
+
+    // The T slider re-prunes from the stored brackets (no rebuild): the status says how many
+    // edges needed a solve and the modes are recounted.
+    h.state_mut().threshold_value = 0.2;
+    h.state_mut().apply_threshold();
+    h.state_mut().wait_for_jobs(Duration::from_secs(600));
+    h.run_steps(2);
+    let last = h.state().status.last().unwrap().clone();
+    assert!(
+        last.starts_with("T = 0.2000") && last.contains("solved anew"),
+        "{last}"
+    );
+    assert!(h.state().plans.is_none(), "plans at the old T are dropped");
 }

@@ -29,6 +29,7 @@ use crate::roadmap::plan::{PlanResult, Planner};
 use worker::{Job, RenderJob, RenderRequest, RenderWorker};
 
 type BuildOutcome = Result<(CachedRoadmap, Provenance), BuildError>;
+type ThresholdOutcome = Result<(CachedRoadmap, usize), String>;
 type PlanOutcome = (Result<PlanResult, String>, Result<PlanResult, String>);
 
 /// Where a pointer is, in data terms.
@@ -78,6 +79,9 @@ pub struct FivebarApp {
     modes: Option<NodeModes>,
     build: Option<(Job<BuildOutcome>, Arc<Control>)>,
     plan_job: Option<Job<PlanOutcome>>,
+    threshold_job: Option<(Job<ThresholdOutcome>, Arc<Control>)>,
+    /// The T slider's value.
+    pub threshold_value: f64,
     render: RenderWorker,
     texture: Option<egui::TextureHandle>,
     picture: Option<image::RgbaImage>,
@@ -122,6 +126,8 @@ impl FivebarApp {
             modes: None,
             build: None,
             plan_job: None,
+            threshold_job: None,
+            threshold_value: 0.0,
             render: RenderWorker::spawn(),
             texture: None,
             picture: None,
@@ -269,6 +275,11 @@ impl FivebarApp {
         {
             self.finish_plan(r);
         }
+        if let Some((job, _)) = &self.threshold_job
+            && let Some(r) = job.wait(timeout)
+        {
+            self.finish_threshold(r);
+        }
     }
 
     /// Block until the picture requested by the last frame has arrived and is taken (tests:
@@ -323,6 +334,7 @@ impl FivebarApp {
                     m.output.count_at_least(min),
                     m.io.count_at_least(min)
                 );
+                self.threshold_value = roadmap.threshold;
                 self.roadmap = Some(Arc::new(roadmap));
                 self.coloring = Coloring::IoMode;
                 self.rebuild_scene();
@@ -410,6 +422,59 @@ impl FivebarApp {
         if let Some(r) = self.plan_job.as_ref().and_then(|j| j.try_take()) {
             self.finish_plan(r);
         }
+        if let Some(r) = self.threshold_job.as_ref().and_then(|(j, _)| j.try_take()) {
+            self.finish_threshold(r);
+        }
+    }
+
+    /// Re-prune at the slider's T from the stored clearance brackets (solving only the edges
+    /// whose bracket contains T, on a worker).
+    pub fn apply_threshold(&mut self) {
+        let Some(r) = self.roadmap.clone() else {
+            return;
+        };
+        let t = self.threshold_value;
+        let (_, undecided) = crate::roadmap::graph::rethreshold(&r.edge_clearance, t);
+        let control = Arc::new(Control::default());
+        let c = control.clone();
+        let design = self.design.clone();
+        let job = Job::spawn(
+            "threshold",
+            format!("T = {t:.4}: solving {} edges", undecided.len()),
+            move || {
+                r.with_threshold(&design, t, BuildOptions::default().seed, &c)
+                    .map_err(|e| e.to_string())
+            },
+        );
+        self.threshold_job = Some((job, control));
+    }
+
+    fn finish_threshold(&mut self, r: ThresholdOutcome) {
+        self.threshold_job = None;
+        match r {
+            Ok((roadmap, solved)) => {
+                self.modes = Some(node_modes(&self.design, &roadmap.graph, &roadmap.keep));
+                let m = self.modes.as_ref().expect("just set");
+                let n = roadmap.graph.nodes.len();
+                let min =
+                    ((BuildOptions::default().min_mode_fraction * n as f64).ceil() as usize).max(1);
+                let pruned = roadmap.keep.iter().filter(|k| !**k).count();
+                let line = format!(
+                    "T = {:.4}: {pruned} of {} edges pruned ({solved} solved anew, the rest from stored brackets); {} input, {} output, {} io modes",
+                    roadmap.threshold,
+                    roadmap.keep.len(),
+                    m.input.count_at_least(min),
+                    m.output.count_at_least(min),
+                    m.io.count_at_least(min)
+                );
+                self.roadmap = Some(Arc::new(roadmap));
+                self.plans = None;
+                self.anim = None;
+                self.rebuild_scene();
+                self.say(line);
+            }
+            Err(e) => self.say(format!("threshold: {e}")),
+        }
     }
 
     /// The current animation configuration.
@@ -443,6 +508,7 @@ impl FivebarApp {
         egui::CentralPanel::default().show(ui, |ui| self.views(ui));
         let busy = self.build.is_some()
             || self.plan_job.is_some()
+            || self.threshold_job.is_some()
             || self.shown_version != self.scene_version;
         if self.anim.as_ref().is_some_and(|a| a.playing) {
             let dt = ctx.input(|i| i.stable_dt).min(0.1) as f64;
@@ -543,10 +609,33 @@ impl FivebarApp {
             )
             .labelled_by(l.id);
         });
-        ui.add(
-            egui::Label::new("Changing T rebuilds: edges between the node-clearance bounds are solved for the T given.")
-                .wrap(),
-        );
+        if let Some(r) = self.roadmap.clone() {
+            let max = 1.5 * r.graph.radius;
+            let resp = ui.add(
+                egui::Slider::new(&mut self.threshold_value, 0.0..=max)
+                    .text("T")
+                    .max_decimals(4),
+            );
+            if (resp.drag_stopped() || (resp.changed() && !resp.dragged()))
+                && self.threshold_job.is_none()
+                && (self.threshold_value - r.threshold).abs() > 1e-12
+            {
+                self.apply_threshold();
+            }
+            if let Some((job, control)) = &self.threshold_job {
+                let done = control.done.load(std::sync::atomic::Ordering::Relaxed);
+                let total = control
+                    .total
+                    .load(std::sync::atomic::Ordering::Relaxed)
+                    .max(1);
+                ui.add(egui::ProgressBar::new(done as f32 / total as f32).text(job.label.clone()));
+                if ui.button("Cancel").clicked() {
+                    control
+                        .cancel
+                        .store(true, std::sync::atomic::Ordering::Relaxed);
+                }
+            }
+        }
         if let Some((job, control)) = &self.build {
             let done = control.done.load(std::sync::atomic::Ordering::Relaxed);
             let total = control

@@ -56,9 +56,21 @@ type Family<'a> = Box<dyn Fn(f64) -> Option<[[[f64; 2]; 3]; 2]> + 'a>;
 
 impl Design {
     /// The singularity curves, each family traced at `samples` angles per turn (at least 16)
-    /// plus the bisected end points of every run.
+    /// plus the bisected end points of every run, refined so that consecutive points are at
+    /// most 1 % of the length scale apart.
     pub fn singular_curves(&self, samples: usize) -> SingularCurves {
+        self.singular_curves_with_gap(samples, 0.01 * self.length_scale())
+    }
+
+    /// [`Self::singular_curves`] with consecutive points at most `max_gap` apart in R⁶
+    /// (bisection of the curve parameter, at most 2¹⁴ pieces per sample interval).
+    pub fn singular_curves_with_gap(&self, samples: usize, max_gap: f64) -> SingularCurves {
         let samples = samples.max(16);
+        let gap = if max_gap.is_finite() && max_gap > 0.0 {
+            max_gap
+        } else {
+            0.01 * self.length_scale()
+        };
         let p = *self.params();
         let b = [self.ground_length(), 0.0];
         let rho = self.coupler_radius();
@@ -85,7 +97,7 @@ impl Design {
                     [c, d, f]
                 }))
             });
-            curves.input.extend(self.trace(&fam, samples));
+            curves.input.extend(self.trace(&fam, samples, gap));
         }
 
         // Output A, C, P: P − C = s ρ e(φ); F from C and P; D from F.
@@ -104,7 +116,7 @@ impl Design {
                     let ds = circle_intersections(b, p.l3, f, p.l4).ok()?;
                     Some(ds.map(|d| [c, d, f]))
                 });
-                curves.output_acp.extend(self.trace(&fam, samples));
+                curves.output_acp.extend(self.trace(&fam, samples, gap));
             }
         }
 
@@ -117,7 +129,7 @@ impl Design {
                 let cs = circle_intersections([0.0, 0.0], p.l1, f, p.l2).ok()?;
                 Some(cs.map(|c| [c, d, f]))
             });
-            curves.output_bdf.extend(self.trace(&fam, samples));
+            curves.output_bdf.extend(self.trace(&fam, samples, gap));
         }
         curves
     }
@@ -144,21 +156,17 @@ impl Design {
         }
     }
 
-    fn trace(&self, fam: &Family, samples: usize) -> Vec<Polyline> {
+    fn trace(&self, fam: &Family, samples: usize, gap: f64) -> Vec<Polyline> {
         let step = std::f64::consts::TAU / samples as f64;
         let t_at = |k: usize| k as f64 * step;
         let ok: Vec<bool> = (0..samples).map(|k| fam(t_at(k)).is_some()).collect();
         let to_config = |cdf| self.config_from_cdf(cdf);
         if ok.iter().all(|&v| v) {
-            // Two closed loops over the whole turn.
+            // Two closed loops over the whole turn (t = 2π closes them).
+            let ts: Vec<f64> = (0..=samples).map(t_at).collect();
+            let pts = self.refine(fam, &ts, gap);
             return (0..2)
-                .map(|branch| {
-                    let mut line: Polyline = (0..samples)
-                        .map(|k| to_config(fam(t_at(k)).expect("feasible")[branch]))
-                        .collect();
-                    line.push(line[0]);
-                    line
-                })
+                .map(|branch| pts.iter().map(|b| to_config(b[branch])).collect())
                 .collect();
         }
         let Some(start) = ok.iter().position(|&v| !v) else {
@@ -189,7 +197,7 @@ impl Design {
                     .chain(run.iter().map(|&r| t_at(r)))
                     .chain(std::iter::once(t_end))
                     .collect();
-                let pts = self.refine(fam, &ts);
+                let pts = self.refine(fam, &ts, gap);
                 let mut line: Polyline = pts.iter().map(|b| to_config(b[0])).collect();
                 line.extend(pts.iter().rev().map(|b| to_config(b[1])));
                 line.push(line[0]);
@@ -203,10 +211,9 @@ impl Design {
 
 impl Design {
     /// The family at each `t`, with points inserted by bisection of `t` wherever consecutive
-    /// configurations are more than 1 % of the length scale apart (near the turning points a
-    /// branch moves like √(t − t*), so uniform `t` leaves gaps there).
-    fn refine(&self, fam: &Family, ts: &[f64]) -> Vec<[[[f64; 2]; 3]; 2]> {
-        let gap = 0.01 * self.length_scale();
+    /// configurations are more than `gap` apart (near the turning points a branch moves like
+    /// √(t − t*), so uniform `t` leaves gaps there).
+    fn refine(&self, fam: &Family, ts: &[f64], gap: f64) -> Vec<[[[f64; 2]; 3]; 2]> {
         let far = |a: &[[[f64; 2]; 3]; 2], b: &[[[f64; 2]; 3]; 2]| {
             (0..2).any(|k| {
                 self.config_from_cdf(a[k])
@@ -225,7 +232,7 @@ impl Design {
                 while let Some((t1, p1, depth)) = stack.pop() {
                     let mid = 0.5 * (left.0 + t1);
                     match fam(mid) {
-                        Some(pm) if depth < 12 && far(&left.1, &p1) => {
+                        Some(pm) if depth < 14 && far(&left.1, &p1) => {
                             stack.push((t1, p1, depth + 1));
                             stack.push((mid, pm, depth + 1));
                         }

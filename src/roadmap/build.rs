@@ -10,10 +10,11 @@ use crate::manifold::wfs::{WfsEstimate, WfsOptions, estimate_wfs};
 use crate::model::Design;
 use crate::nag::SolveOptions;
 
+use super::accel::AccelClearance;
 use super::clearance::ClearanceSolver;
 use super::graph::{
-    Components, Control, EdgeStats, RadiusGraph, components, crosses_output_singularity,
-    node_clearances_with, prune_edges_with, radius_for_epsilon,
+    Components, Control, EdgeClearance, EdgeStats, RadiusGraph, components,
+    crosses_output_singularity, node_clearances_with, prune_edges_with, radius_for_epsilon,
 };
 
 /// The three mode labellings of the nodes.
@@ -58,6 +59,9 @@ pub struct BuildOptions {
     pub min_mode_fraction: f64,
     /// Seed.
     pub seed: u64,
+    /// Spacing of the sample of I for the accelerated clearance brackets, as a fraction of ε
+    /// (0 disables them: only node bounds, then exact solves).
+    pub accel_spacing: f64,
 }
 
 impl Default for BuildOptions {
@@ -68,6 +72,7 @@ impl Default for BuildOptions {
             threshold: None,
             min_mode_fraction: 0.01,
             seed: 1,
+            accel_spacing: 0.02,
         }
     }
 }
@@ -240,7 +245,17 @@ pub fn build_roadmap_with(
     check()?;
     progress("node clearances done");
     let t = Instant::now();
-    let (keep, edge_stats) = prune_edges_with(&solver, &graph, &dn, threshold, control);
+    let accel = (options.accel_spacing > 0.0).then(|| {
+        let a = AccelClearance::new(design, options.accel_spacing * epsilon);
+        progress(&format!(
+            "accelerated clearance: {} points of I, bracket width δ = {:.2e}",
+            a.len(),
+            a.delta
+        ));
+        a
+    });
+    let (keep, edge_stats, edge_clearance) =
+        prune_edges_with(&solver, accel.as_ref(), &graph, &dn, threshold, control);
     times.edge_clearance_ms = ms(t);
     check()?;
     progress(&format!(
@@ -284,6 +299,7 @@ pub fn build_roadmap_with(
         graph,
         node_clearance: dn,
         keep,
+        edge_clearance,
     })
 }
 
@@ -297,4 +313,6 @@ pub struct Built {
     pub node_clearance: Vec<f64>,
     /// Undirected edges kept at T.
     pub keep: Vec<bool>,
+    /// Clearance bracket of every undirected edge (exact where solved).
+    pub edge_clearance: EdgeClearance,
 }

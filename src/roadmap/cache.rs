@@ -5,8 +5,9 @@
 //! Layout (little endian): magic `FIVEBAR-ROADMAP`, u32 version, u64 key, f64 epsilon, f64
 //! radius, f64 threshold, u64 n_nodes, u64 n_directed, then nodes (n × 6 f64), node clearances
 //! (n f64), CSR offsets (n + 1 u32), neighbours (u32), lengths (f32), keep mask (u8 per
-//! undirected edge, in `undirected_edges` order), and a trailing u64 FNV-1a checksum of
-//! everything before it.
+//! undirected edge, in `undirected_edges` order), the edge clearance brackets (lo then hi, f64
+//! per undirected edge; version 2), and a trailing u64 FNV-1a checksum of everything before
+//! it.
 
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
@@ -16,7 +17,7 @@ use crate::model::Design;
 
 const MAGIC: &[u8; 15] = b"FIVEBAR-ROADMAP";
 /// Format version; bump on any change of layout or meaning.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// A built roadmap as stored.
 #[derive(Clone, Debug)]
@@ -31,6 +32,8 @@ pub struct CachedRoadmap {
     pub node_clearance: Vec<f64>,
     /// Undirected edges kept at T.
     pub keep: Vec<bool>,
+    /// Clearance bracket per undirected edge (re-thresholding needs no solve outside them).
+    pub edge_clearance: super::graph::EdgeClearance,
 }
 
 /// Why a cache file was not used.
@@ -110,6 +113,9 @@ pub fn save(path: &Path, key: u64, r: &CachedRoadmap) -> std::io::Result<()> {
         b.extend_from_slice(&v.to_le_bytes());
     }
     b.extend(r.keep.iter().map(|&k| u8::from(k)));
+    for v in r.edge_clearance.lo.iter().chain(&r.edge_clearance.hi) {
+        b.extend_from_slice(&v.to_le_bytes());
+    }
     let sum = fnv1a(&b);
     b.extend_from_slice(&sum.to_le_bytes());
     if let Some(dir) = path.parent() {
@@ -219,6 +225,15 @@ pub fn load(path: &Path, key: u64) -> Result<CachedRoadmap, CacheError> {
         .iter()
         .map(|&v| v != 0)
         .collect();
+    let mut bracket = || {
+        (0..m / 2)
+            .map(|_| r.f64())
+            .collect::<Option<Vec<_>>>()
+            .ok_or_else(short)
+    };
+    let lo = bracket()?;
+    let hi = bracket()?;
+    let edge_clearance = super::graph::EdgeClearance { lo, hi };
     if r.at != body.len() {
         return Err(stale("trailing bytes"));
     }
@@ -237,6 +252,7 @@ pub fn load(path: &Path, key: u64) -> Result<CachedRoadmap, CacheError> {
         },
         node_clearance,
         keep,
+        edge_clearance,
     })
 }
 
@@ -255,6 +271,10 @@ mod tests {
             threshold: 0.3,
             node_clearance: vec![0.5; 5],
             keep: (0..m).map(|k| k % 2 == 0).collect(),
+            edge_clearance: super::super::graph::EdgeClearance {
+                lo: (0..m).map(|k| 0.1 * k as f64).collect(),
+                hi: (0..m).map(|k| 0.2 * k as f64).collect(),
+            },
             graph,
         }
     }
@@ -269,6 +289,7 @@ mod tests {
         assert_eq!(back.graph.nodes, r.graph.nodes);
         assert_eq!(back.graph.neighbors, r.graph.neighbors);
         assert_eq!(back.keep, r.keep);
+        assert_eq!(back.edge_clearance, r.edge_clearance);
         assert!(matches!(load(&path, 43), Err(CacheError::Stale { .. })));
         // Flip one byte in the middle: the checksum catches it.
         let mut bytes = std::fs::read(&path).unwrap();
@@ -318,6 +339,7 @@ pub fn load_or_build(
             options.threshold.unwrap_or(f64::NAN),
             options.seed as f64,
             options.min_mode_fraction,
+            options.accel_spacing,
         ],
     );
     let path = cache_dir.join(format!(
@@ -336,6 +358,7 @@ pub fn load_or_build(
         graph: built.graph,
         node_clearance: built.node_clearance,
         keep: built.keep,
+        edge_clearance: built.edge_clearance,
     };
     match save(&path, key, &r) {
         Ok(()) => progress(&format!("saved the roadmap to {}", path.display())),
@@ -345,4 +368,46 @@ pub fn load_or_build(
         )),
     }
     Ok((r, Provenance::Built { path, reason }))
+}
+
+impl CachedRoadmap {
+    /// The roadmap pruned at another threshold from the stored brackets: the node clearances
+    /// and every decided edge are reused; only edges whose bracket contains `threshold` are
+    /// solved (36-path homotopy), and their count is returned.
+    pub fn with_threshold(
+        &self,
+        design: &Design,
+        threshold: f64,
+        seed: u64,
+        control: &super::graph::Control,
+    ) -> Result<(CachedRoadmap, usize), crate::nag::critical::CriticalError> {
+        let (_, undecided) = super::graph::rethreshold(&self.edge_clearance, threshold);
+        let mut edge_clearance = self.edge_clearance.clone();
+        if !undecided.is_empty() {
+            let solver = super::clearance::ClearanceSolver::new(
+                design,
+                seed,
+                &crate::nag::SolveOptions::default(),
+            )?;
+            super::graph::solve_edges(
+                &solver,
+                &self.graph,
+                &mut edge_clearance,
+                &undecided,
+                control,
+            );
+        }
+        let (keep, _) = super::graph::rethreshold(&edge_clearance, threshold);
+        Ok((
+            CachedRoadmap {
+                epsilon: self.epsilon,
+                threshold,
+                graph: self.graph.clone(),
+                node_clearance: self.node_clearance.clone(),
+                keep,
+                edge_clearance,
+            },
+            undecided.len(),
+        ))
+    }
 }

@@ -133,6 +133,13 @@ pub struct EdgeStats {
     pub pruned_solved: usize,
     /// Failed paths in the exact solves.
     pub path_failures: usize,
+    /// Kept because the accelerated bracket's lower bound was ≥ T (node bounds undecided).
+    pub kept_by_accel: usize,
+    /// Pruned because the accelerated bracket's upper bound was < T.
+    pub pruned_by_accel: usize,
+    /// Edges whose node bounds and accelerated bracket did not overlap (solved exactly; a
+    /// non-zero count means a bound is wrong somewhere and deserves a look).
+    pub inconsistent_brackets: usize,
 }
 
 /// Progress counters and a cancel flag shared with long stages (read from other threads).
@@ -198,78 +205,187 @@ pub fn prune_edges(
     node_clearance: &[f64],
     threshold: f64,
 ) -> (Vec<bool>, EdgeStats) {
-    prune_edges_with(
+    let (keep, stats, _) = prune_edges_with(
         solver,
+        None,
         graph,
         node_clearance,
         threshold,
         &Control::default(),
-    )
+    );
+    (keep, stats)
 }
 
-/// [`prune_edges`] with progress and cancel (after cancel, undecided edges are dropped
-/// unsolved; the caller must discard the result).
+/// Per undirected edge, a bracket [lo, hi] of its clearance D(e) (lo = hi = D(e) where it was
+/// solved exactly). Any threshold can be applied to it again; only edges whose bracket
+/// contains the new T need a solve ([`rethreshold`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct EdgeClearance {
+    /// Lower bounds.
+    pub lo: Vec<f64>,
+    /// Upper bounds.
+    pub hi: Vec<f64>,
+}
+
+/// Keep mask at `threshold` from the brackets, and the edges it cannot decide (their bracket
+/// strictly contains T; they need an exact solve). T ≤ 0 keeps every edge.
+pub fn rethreshold(c: &EdgeClearance, threshold: f64) -> (Vec<bool>, Vec<usize>) {
+    let mut undecided = Vec::new();
+    let keep =
+        c.lo.iter()
+            .zip(&c.hi)
+            .enumerate()
+            .map(|(k, (&lo, &hi))| {
+                if threshold <= 0.0 || lo >= threshold {
+                    true
+                } else if hi < threshold {
+                    false
+                } else {
+                    undecided.push(k);
+                    false
+                }
+            })
+            .collect();
+    (keep, undecided)
+}
+
+/// Solve the listed edges exactly and narrow their brackets to the value; returns the
+/// number of failed paths.
+pub fn solve_edges(
+    solver: &ClearanceSolver,
+    graph: &RadiusGraph,
+    clearance: &mut EdgeClearance,
+    which: &[usize],
+    control: &Control,
+) -> usize {
+    let edges = graph.undirected_edges();
+    control.begin(which.len());
+    let solved: Vec<(usize, Option<f64>, usize)> = which
+        .par_iter()
+        .map(|&k| {
+            if control.cancelled() {
+                return (k, None, 0);
+            }
+            let (i, j, _) = edges[k];
+            let s = solver.segment(
+                &Config {
+                    z: graph.nodes[i as usize],
+                },
+                &Config {
+                    z: graph.nodes[j as usize],
+                },
+                Parallelism::Sequential,
+            );
+            control.tick();
+            let failed = s.start.counts.failed + s.end.counts.failed + s.interior.failed;
+            (k, Some(s.min_distance.unwrap_or(f64::INFINITY)), failed)
+        })
+        .collect();
+    let mut failures = 0;
+    for (k, d, f) in solved {
+        if let Some(d) = d {
+            clearance.lo[k] = d;
+            clearance.hi[k] = d;
+        }
+        failures += f;
+    }
+    failures
+}
+
+/// [`prune_edges`] with the accelerated brackets (when given), progress and cancel (after
+/// cancel, undecided edges are left unsolved; the caller must discard the result). Returns the
+/// keep mask, the statistics and every edge's clearance bracket.
 pub fn prune_edges_with(
     solver: &ClearanceSolver,
+    accel: Option<&super::accel::AccelClearance>,
     graph: &RadiusGraph,
     node_clearance: &[f64],
     threshold: f64,
     control: &Control,
-) -> (Vec<bool>, EdgeStats) {
+) -> (Vec<bool>, EdgeStats, EdgeClearance) {
     let edges = graph.undirected_edges();
     control.begin(edges.len());
-    let decided: Vec<(bool, u8, usize)> = edges
+    // Brackets: node bounds ∩ accelerated bounds.
+    let brackets: Vec<(f64, f64, bool)> = edges
         .par_iter()
-        .map(|&(i, j, w)| {
+        .map_init(Vec::new, |scratch, &(i, j, w)| {
             control.tick();
             let (lo, hi) = edge_bounds(
                 node_clearance[i as usize],
                 node_clearance[j as usize],
                 f64::from(w),
             );
-            // Clearances are never negative, so T ≤ 0 keeps every edge.
-            if lo >= threshold || threshold <= 0.0 {
-                (true, 0, 0)
-            } else if hi < threshold {
-                (false, 1, 0)
-            } else if control.cancelled() {
-                // Skipped after cancel: the build discards this result.
-                (false, 3, 0)
-            } else {
-                let s = solver.segment(
-                    &Config {
-                        z: graph.nodes[i as usize],
-                    },
-                    &Config {
-                        z: graph.nodes[j as usize],
-                    },
-                    Parallelism::Sequential,
-                );
-                let d = s.min_distance.unwrap_or(f64::INFINITY);
-                let failed = s.start.counts.failed + s.end.counts.failed + s.interior.failed;
-                (d >= threshold, 2, failed)
+            match accel {
+                Some(a) => {
+                    let (alo, ahi) = a.segment_bounds(
+                        &graph.nodes[i as usize],
+                        &graph.nodes[j as usize],
+                        scratch,
+                    );
+                    // Both are rigorous up to rounding; an empty intersection beyond the
+                    // solvers' accuracy means one is wrong: flag it (solved exactly).
+                    let tol = 1e-8 * (1.0 + ahi.abs());
+                    if alo > hi + tol || lo > ahi + tol {
+                        (lo.min(alo), hi.max(ahi), true)
+                    } else {
+                        (lo.max(alo), hi.min(ahi).max(lo.max(alo)), false)
+                    }
+                }
+                None => (lo, hi, false),
             }
         })
         .collect();
+    let node_only: Vec<(f64, f64)> = edges
+        .iter()
+        .map(|&(i, j, w)| {
+            edge_bounds(
+                node_clearance[i as usize],
+                node_clearance[j as usize],
+                f64::from(w),
+            )
+        })
+        .collect();
+    let mut clearance = EdgeClearance {
+        lo: brackets.iter().map(|b| b.0).collect(),
+        hi: brackets.iter().map(|b| b.1).collect(),
+    };
+    let inconsistent: Vec<usize> = brackets
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.2)
+        .map(|(k, _)| k)
+        .collect();
+    let (_, mut undecided) = rethreshold(&clearance, threshold);
+    undecided.extend(inconsistent.iter().copied().filter(|_| threshold > 0.0));
+    undecided.sort_unstable();
+    undecided.dedup();
     let mut stats = EdgeStats {
         edges: edges.len(),
+        inconsistent_brackets: inconsistent.len(),
         ..EdgeStats::default()
     };
-    for &(keep, how, failed) in &decided {
-        match how {
-            0 => stats.kept_by_bound += 1,
-            1 => stats.pruned_by_bound += 1,
-            3 => {}
-            _ => {
-                stats.solved += 1;
-                if !keep {
-                    stats.pruned_solved += 1;
-                }
-                stats.path_failures += failed;
+    stats.path_failures = solve_edges(solver, graph, &mut clearance, &undecided, control);
+    let (keep, still) = rethreshold(&clearance, threshold);
+    debug_assert!(control.cancelled() || still.is_empty());
+    stats.solved = undecided.len();
+    let solved: std::collections::HashSet<usize> = undecided.iter().copied().collect();
+    for (k, &kept) in keep.iter().enumerate() {
+        if solved.contains(&k) {
+            if !kept {
+                stats.pruned_solved += 1;
             }
+            continue;
+        }
+        let (nlo, nhi) = node_only[k];
+        let by_nodes = threshold <= 0.0 || nlo >= threshold || nhi < threshold;
+        match (kept, by_nodes) {
+            (true, true) => stats.kept_by_bound += 1,
+            (false, true) => stats.pruned_by_bound += 1,
+            (true, false) => stats.kept_by_accel += 1,
+            (false, false) => stats.pruned_by_accel += 1,
         }
     }
-    (decided.into_iter().map(|d| d.0).collect(), stats)
+    (keep, stats, clearance)
 }
 
 /// Union–find.

@@ -1,0 +1,86 @@
+//! Re-pruning at another T from the stored clearance brackets gives exactly the keep mask of
+//! a fresh build at that T, and solves only the edges whose bracket contains T.
+
+use fivebar::model::Design;
+use fivebar::roadmap::build::{BuildOptions, build_roadmap};
+use fivebar::roadmap::cache::CachedRoadmap;
+use fivebar::roadmap::graph::{Control, rethreshold};
+
+fn cached(
+    design: &Design,
+    eps: f64,
+    t: f64,
+) -> (CachedRoadmap, fivebar::roadmap::graph::EdgeStats) {
+    let opts = BuildOptions {
+        epsilon: Some(eps),
+        threshold: Some(t),
+        ..BuildOptions::default()
+    };
+    let b = build_roadmap(design, &opts, &mut |_| {}).unwrap();
+    let stats = b.report.edge_stats;
+    (
+        CachedRoadmap {
+            epsilon: b.report.epsilon,
+            threshold: b.report.threshold,
+            graph: b.graph,
+            node_clearance: b.node_clearance,
+            keep: b.keep,
+            edge_clearance: b.edge_clearance,
+        },
+        stats,
+    )
+}
+
+#[test]
+fn changing_t_reuses_the_brackets_and_matches_a_fresh_build() {
+    let design = Design::builtin("case2").unwrap();
+    let (t1, t2) = (0.15, 0.3);
+    let (r1, s1) = cached(&design, 0.45, t1);
+    // Every edge was decided: by node bounds, by the accelerated brackets, or by a solve.
+    assert_eq!(
+        s1.kept_by_bound + s1.pruned_by_bound + s1.kept_by_accel + s1.pruned_by_accel + s1.solved,
+        s1.edges
+    );
+    assert_eq!(
+        s1.inconsistent_brackets, 0,
+        "node bounds and accelerated brackets disagree"
+    );
+    assert!(
+        s1.kept_by_accel + s1.pruned_by_accel > 0,
+        "the brackets did some work: {s1:?}"
+    );
+    // Brackets are ordered, exact where solved.
+    assert!(
+        r1.edge_clearance
+            .lo
+            .iter()
+            .zip(&r1.edge_clearance.hi)
+            .all(|(l, h)| l <= h)
+    );
+    let (_, undecided) = rethreshold(&r1.edge_clearance, t2);
+    let (r2, solved) = r1
+        .with_threshold(&design, t2, 1, &Control::default())
+        .unwrap();
+    assert_eq!(solved, undecided.len());
+    assert!(
+        solved < r1.keep.len() / 20,
+        "{solved} of {} edges needed a solve",
+        r1.keep.len()
+    );
+    println!(
+        "T = {t1}: {s1:?}; re-pruning at T = {t2} solved {solved} of {} edges",
+        r1.keep.len()
+    );
+    let (fresh, _) = cached(&design, 0.45, t2);
+    assert_eq!(fresh.graph.nodes, r2.graph.nodes, "same sample");
+    let differ = fresh
+        .keep
+        .iter()
+        .zip(&r2.keep)
+        .filter(|(a, b)| a != b)
+        .count();
+    assert_eq!(differ, 0, "{differ} edges decided differently");
+    // And T ≤ 0 keeps everything without any solve.
+    let (keep0, und0) = rethreshold(&r1.edge_clearance, 0.0);
+    assert!(keep0.iter().all(|&k| k) && und0.is_empty());
+}
