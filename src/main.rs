@@ -815,7 +815,7 @@ fn build(
     threshold: Option<f64>,
     json: bool,
 ) -> Result<()> {
-    use fivebar::roadmap::build::{BuildOptions, build_roadmap};
+    use fivebar::roadmap::build::BuildOptions;
     if let Some(t) = threshold {
         anyhow::ensure!(
             t.is_finite() && t >= 0.0,
@@ -828,7 +828,15 @@ fn build(
         threshold,
         ..BuildOptions::default()
     };
-    let report = build_roadmap(design, &opts, &mut |line| eprintln!("build: {line}"))?.report;
+    let report = cli::progress::with_progress("build", |control| {
+        fivebar::roadmap::build::build_roadmap_with(
+            design,
+            &opts,
+            &mut |line| eprintln!("build: {line}"),
+            control,
+        )
+    })?
+    .report;
     if json {
         return print_json(&report);
     }
@@ -883,13 +891,15 @@ fn plan(
         threshold,
         ..BuildOptions::default()
     };
-    let (roadmap, provenance) = load_or_build(
-        design,
-        &opts,
-        cache_dir,
-        &mut |line| eprintln!("build: {line}"),
-        &Default::default(),
-    )?;
+    let (roadmap, provenance) = cli::progress::with_progress("build", |control| {
+        load_or_build(
+            design,
+            &opts,
+            cache_dir,
+            &mut |line| eprintln!("build: {line}"),
+            control,
+        )
+    })?;
     if let Provenance::Loaded(path) = &provenance {
         eprintln!("plan: loaded the roadmap from {}", path.display());
     }
@@ -900,19 +910,43 @@ fn plan(
         &roadmap.keep,
     );
     let result = planner.plan(&s, &g, avoid)?;
+    let (clearance, failures) = fivebar::roadmap::plan::clearance_along(
+        design,
+        &result.path,
+        24,
+        BuildOptions::default().seed,
+    )?;
+    #[derive(Serialize)]
+    struct PlanOut<'a> {
+        #[serde(flatten)]
+        plan: &'a fivebar::roadmap::plan::PlanResult,
+        /// Distance to I at 24 evenly spaced points of the path.
+        clearance_along_path: &'a [f64],
+        clearance_along_path_min: f64,
+        clearance_path_failures: usize,
+    }
+    let min_clearance = clearance.iter().copied().fold(f64::INFINITY, f64::min);
     if json {
-        return print_json(&result);
+        return print_json(&PlanOut {
+            plan: &result,
+            clearance_along_path: &clearance,
+            clearance_along_path_min: min_clearance,
+            clearance_path_failures: failures,
+        });
     }
     println!(
-        "{} path: ambient distance {:.6}, path length {:.6} (graph {:.6}), {} nodes, {} output-mode changes, \
-         smallest node clearance {:.4}, A* {:.2} ms",
+        "{} path: ambient distance {:.6}, path length {:.6} (graph {:.6}), {} nodes, {} output-mode changes \
+         ({}), smallest node clearance {:.4}, smallest clearance along the path {:.4} ({} failed paths), A* {:.2} ms",
         if avoid { "avoiding" } else { "not avoiding" },
         result.ambient_distance,
         result.path_length,
         result.graph_path_length,
         result.nodes.len(),
         result.output_modes_crossed,
+        result.output_modes_visited.join(" → "),
         result.min_node_clearance,
+        min_clearance,
+        failures,
         result.query_ms
     );
     Ok(())

@@ -812,16 +812,28 @@ impl FivebarApp {
         let Some(p) = a.as_ref().or(b.as_ref()).ok() else {
             return self.say("path: no successful plan to export");
         };
-        let mut csv = String::from("s,phi_rad,psi_rad,x,y\n");
+        // t: normalised time along the path (by arc length, as the animation plays it);
+        // s: arc length in R⁶.
+        let mut arc = vec![0.0];
+        for w in p.path.windows(2) {
+            arc.push(
+                arc.last().copied().unwrap_or(0.0) + crate::model::config::distance(&w[0], &w[1]),
+            );
+        }
+        let total = arc.last().copied().unwrap_or(0.0).max(f64::MIN_POSITIVE);
+        let mut csv = String::from("t,s,phi_rad,psi_rad,x,y\n");
         let mut rows = Vec::new();
-        let mut s = 0.0;
-        for (k, z) in p.path.iter().enumerate() {
-            if k > 0 {
-                s += crate::model::config::distance(&p.path[k - 1], z);
-            }
+        for (z, &s) in p.path.iter().zip(&arc) {
             let c = Config { z: *z };
-            csv += &format!("{s},{},{},{},{}\n", c.phi_rad(), c.psi_rad(), z[0], z[1]);
-            rows.push(serde_json::json!({"s": s, "phi_rad": c.phi_rad(), "psi_rad": c.psi_rad(), "x": z[0], "y": z[1]}));
+            let t = s / total;
+            csv += &format!(
+                "{t},{s},{},{},{},{}\n",
+                c.phi_rad(),
+                c.psi_rad(),
+                z[0],
+                z[1]
+            );
+            rows.push(serde_json::json!({"t": t, "s": s, "phi_rad": c.phi_rad(), "psi_rad": c.psi_rad(), "x": z[0], "y": z[1]}));
         }
         let stem = self.export_path.clone();
         let r1 = std::fs::write(format!("{stem}.csv"), csv);
@@ -831,7 +843,7 @@ impl FivebarApp {
         );
         match (r1, r2) {
             (Ok(()), Ok(())) => self.say(format!(
-                "path: wrote {stem}.csv and {stem}.json (s = arc length in R⁶)"
+                "path: wrote {stem}.csv and {stem}.json (t = normalised time, s = arc length in R⁶)"
             )),
             (Err(e), _) | (_, Err(e)) => self.say(format!("path: cannot write: {e}")),
         }

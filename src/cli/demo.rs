@@ -8,12 +8,10 @@ use anyhow::{Context, Result, bail};
 use serde::Serialize;
 
 use fivebar::model::{Config, Design};
-use fivebar::nag::{Parallelism, SolveOptions};
 use fivebar::roadmap::build::{BuildOptions, node_modes};
 use fivebar::roadmap::cache::{CachedRoadmap, Provenance, load_or_build};
 use fivebar::roadmap::cases::{ceiling_and_floor, perpendicular_ellipses};
-use fivebar::roadmap::clearance::ClearanceSolver;
-use fivebar::roadmap::plan::{PlanResult, Planner};
+use fivebar::roadmap::plan::{PlanResult, Planner, clearance_along};
 
 /// The demo report (`DIR/report.json`).
 #[derive(Serialize)]
@@ -98,13 +96,15 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
         threshold: a.threshold,
         ..BuildOptions::default()
     };
-    let (r, provenance) = load_or_build(
-        &design,
-        &opts,
-        a.cache,
-        &mut |l| eprintln!("build: {l}"),
-        &Default::default(),
-    )?;
+    let (r, provenance) = super::progress::with_progress("build", |control| {
+        load_or_build(
+            &design,
+            &opts,
+            a.cache,
+            &mut |l| eprintln!("build: {l}"),
+            control,
+        )
+    })?;
     let roadmap = match &provenance {
         Provenance::Loaded(p) => format!("loaded {}", p.display()),
         Provenance::Built { path, reason } => format!("built ({reason}), saved {}", path.display()),
@@ -126,20 +126,10 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
     let avoiding = run(true);
     let not_avoiding = run(false);
     // Clearance along the avoiding path.
-    let mut clearance = Vec::new();
-    let mut failures = 0;
-    if let Some(p) = &avoiding {
-        let solver = ClearanceSolver::new(&design, opts.seed, &SolveOptions::default())?;
-        let n = 24.min(p.path.len());
-        for k in 0..n {
-            let idx = k * (p.path.len() - 1) / (n - 1).max(1);
-            let c = solver.point(&Config { z: p.path[idx] }, Parallelism::Rayon);
-            failures += c.counts.failed;
-            if let Some(d) = c.min_distance {
-                clearance.push(d);
-            }
-        }
-    }
+    let (clearance, failures) = match &avoiding {
+        Some(p) => clearance_along(&design, &p.path, 24, opts.seed)?,
+        None => (Vec::new(), 0),
+    };
     let n = r.graph.nodes.len();
     let min_mode_size = ((opts.min_mode_fraction * n as f64).ceil() as usize).max(1);
     let modes = node_modes(&design, &r.graph, &r.keep);

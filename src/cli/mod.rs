@@ -1,4 +1,5 @@
 pub mod bench;
 pub mod demo;
+pub mod progress;
 #[cfg(feature = "gui")]
 pub mod render;

@@ -54,13 +54,15 @@ fn roadmap(design: &Design, a: &SceneArgs) -> Result<CachedRoadmap> {
         threshold: a.threshold,
         ..BuildOptions::default()
     };
-    let (r, _) = load_or_build(
-        design,
-        &opts,
-        &a.cache,
-        &mut |l| eprintln!("build: {l}"),
-        &Default::default(),
-    )?;
+    let (r, _) = super::progress::with_progress("build", |control| {
+        load_or_build(
+            design,
+            &opts,
+            &a.cache,
+            &mut |l| eprintln!("build: {l}"),
+            control,
+        )
+    })?;
     Ok(r)
 }
 

@@ -46,6 +46,45 @@ pub fn node_modes(design: &Design, graph: &RadiusGraph, keep: &[bool]) -> NodeMo
     NodeModes { input, output, io }
 }
 
+/// Kept edges whose ends have opposite signs of g (different assembly branches).
+pub fn edges_joining_branches(design: &Design, graph: &RadiusGraph, keep: &[bool]) -> usize {
+    let branch: Vec<bool> = graph
+        .nodes
+        .iter()
+        .map(|z| {
+            design
+                .singularities(&crate::model::Config { z: *z })
+                .input_cdf
+                > 0.0
+        })
+        .collect();
+    graph
+        .undirected_edges()
+        .iter()
+        .zip(keep)
+        .filter(|((i, j, _), k)| **k && branch[*i as usize] != branch[*j as usize])
+        .count()
+}
+
+fn mode_branches(design: &Design, graph: &RadiusGraph, input: &Components) -> Vec<[usize; 2]> {
+    let k = input.sizes.len().min(8);
+    let mut out = vec![[0usize; 2]; k + 1];
+    for (z, l) in graph.nodes.iter().zip(&input.labels) {
+        let b = usize::from(
+            design
+                .singularities(&crate::model::Config { z: *z })
+                .input_cdf
+                <= 0.0,
+        );
+        match l {
+            Some(m) if (*m as usize) < k => out[*m as usize][b] += 1,
+            Some(_) => {}
+            None => out[k][b] += 1,
+        }
+    }
+    out
+}
+
 /// Build settings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct BuildOptions {
@@ -119,6 +158,13 @@ pub struct BuildReport {
     pub edges_pruned: usize,
     /// Nodes left without an edge after pruning (removed).
     pub isolated_nodes_removed: usize,
+    /// Kept edges whose end points lie on different assembly branches (sign of g). On C the
+    /// branches meet only at I, so such an edge is a chord through ambient space between two
+    /// parts of C that are close in R⁶: it can merge input modes (see docs/roadmap.md).
+    pub kept_edges_joining_branches: usize,
+    /// Nodes on branch g > 0 and g < 0 in each input mode (largest first, up to 8), and among
+    /// the isolated nodes (last entry).
+    pub input_mode_branches: Vec<[usize; 2]>,
     /// How edge clearances were settled.
     pub edge_stats: EdgeStats,
     /// Smallest, median and largest node clearance.
@@ -280,6 +326,8 @@ pub fn build_roadmap_with(
         edges: graph.n_edges(),
         edges_pruned: keep.iter().filter(|k| !**k).count(),
         isolated_nodes_removed: input.labels.iter().filter(|l| l.is_none()).count(),
+        kept_edges_joining_branches: edges_joining_branches(design, &graph, &keep),
+        input_mode_branches: mode_branches(design, &graph, &input),
         edge_stats,
         node_clearance_min_median_max: [sorted[0], sorted[n / 2], sorted[n - 1]],
         node_clearance_failures: node_failures,

@@ -69,6 +69,8 @@ pub struct PlanResult {
     pub path: Vec<[f64; 6]>,
     /// Changes of output mode (sign pair of ACP, BDF) along the path.
     pub output_modes_crossed: usize,
+    /// The working modes passed through, in order ("ACP+ BDF−", …; consecutive repeats merged).
+    pub output_modes_visited: Vec<String>,
     /// Smallest node clearance along the node path.
     pub min_node_clearance: f64,
     /// The A* query alone, milliseconds.
@@ -196,6 +198,17 @@ impl<'a> Planner<'a> {
             })
             .collect();
         let output_modes_crossed = signs.windows(2).filter(|w| w[0] != w[1]).count();
+        let mut output_modes_visited: Vec<String> = Vec::new();
+        for &(a, b) in &signs {
+            let name = format!(
+                "ACP{} BDF{}",
+                if a { '+' } else { '−' },
+                if b { '+' } else { '−' }
+            );
+            if output_modes_visited.last() != Some(&name) {
+                output_modes_visited.push(name);
+            }
+        }
         Ok(PlanResult {
             avoid,
             ambient_distance: start.distance(goal),
@@ -208,6 +221,7 @@ impl<'a> Planner<'a> {
             nodes,
             path,
             output_modes_crossed,
+            output_modes_visited,
             query_ms,
         })
     }
@@ -353,4 +367,30 @@ mod tests {
             panic!("the cut did not separate the two nodes");
         }
     }
+}
+
+/// Clearance (distance to I, 24-path homotopy) at `n` evenly spaced points of a path, and the
+/// number of failed paths (counted, never dropped).
+pub fn clearance_along(
+    design: &Design,
+    path: &[[f64; 6]],
+    n: usize,
+    seed: u64,
+) -> Result<(Vec<f64>, usize), crate::nag::critical::CriticalError> {
+    let solver =
+        super::clearance::ClearanceSolver::new(design, seed, &crate::nag::SolveOptions::default())?;
+    let n = n.min(path.len()).max(1);
+    let mut out = Vec::with_capacity(n);
+    let mut failures = 0;
+    for k in 0..n {
+        let idx = if n == 1 {
+            0
+        } else {
+            k * (path.len() - 1) / (n - 1)
+        };
+        let c = solver.point(&Config { z: path[idx] }, crate::nag::Parallelism::Rayon);
+        failures += c.counts.failed;
+        out.push(c.min_distance.unwrap_or(f64::INFINITY));
+    }
+    Ok((out, failures))
 }
