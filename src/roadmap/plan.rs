@@ -264,6 +264,32 @@ impl<'a> Planner<'a> {
     }
 }
 
+/// Clearance (distance to I, 24-path homotopy) at `n` evenly spaced points of a path, and the
+/// number of failed paths (counted, never dropped).
+pub fn clearance_along(
+    design: &Design,
+    path: &[[f64; 6]],
+    n: usize,
+    seed: u64,
+) -> Result<(Vec<f64>, usize), crate::nag::critical::CriticalError> {
+    let solver =
+        super::clearance::ClearanceSolver::new(design, seed, &crate::nag::SolveOptions::default())?;
+    let n = n.min(path.len()).max(1);
+    let mut out = Vec::with_capacity(n);
+    let mut failures = 0;
+    for k in 0..n {
+        let idx = if n == 1 {
+            0
+        } else {
+            k * (path.len() - 1) / (n - 1)
+        };
+        let c = solver.point(&Config { z: path[idx] }, crate::nag::Parallelism::Rayon);
+        failures += c.counts.failed;
+        out.push(c.min_distance.unwrap_or(f64::INFINITY));
+    }
+    Ok((out, failures))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -367,30 +393,4 @@ mod tests {
             panic!("the cut did not separate the two nodes");
         }
     }
-}
-
-/// Clearance (distance to I, 24-path homotopy) at `n` evenly spaced points of a path, and the
-/// number of failed paths (counted, never dropped).
-pub fn clearance_along(
-    design: &Design,
-    path: &[[f64; 6]],
-    n: usize,
-    seed: u64,
-) -> Result<(Vec<f64>, usize), crate::nag::critical::CriticalError> {
-    let solver =
-        super::clearance::ClearanceSolver::new(design, seed, &crate::nag::SolveOptions::default())?;
-    let n = n.min(path.len()).max(1);
-    let mut out = Vec::with_capacity(n);
-    let mut failures = 0;
-    for k in 0..n {
-        let idx = if n == 1 {
-            0
-        } else {
-            k * (path.len() - 1) / (n - 1)
-        };
-        let c = solver.point(&Config { z: path[idx] }, crate::nag::Parallelism::Rayon);
-        failures += c.counts.failed;
-        out.push(c.min_distance.unwrap_or(f64::INFINITY));
-    }
-    Ok((out, failures))
 }
