@@ -104,6 +104,10 @@ enum Command {
         /// Also measure the coverage radius against an independent check set (slower).
         #[arg(long)]
         check: bool,
+        /// `charts`: closed-form FK/IK charts (fast); `slices`: the general sampler, coordinate
+        /// slices in rotated coordinates solved by parameter homotopies.
+        #[arg(long, default_value = "charts")]
+        method: String,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
@@ -121,6 +125,9 @@ enum Command {
         /// Pruning threshold T (default: r(ε)).
         #[arg(long, allow_hyphen_values = true)]
         threshold: Option<f64>,
+        /// Sample with the general coordinate-slice sampler instead of the closed-form charts.
+        #[arg(long)]
+        general_sampler: bool,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
@@ -674,16 +681,26 @@ struct SampleReport {
     check_ms: Option<f64>,
     path_failures: usize,
     out: Option<String>,
+    /// `charts` or `slices`.
+    method: String,
+    /// The slice sampler's statistics (with `--method slices`).
+    slices: Option<fivebar::manifold::slices::SliceSample>,
 }
 
+#[allow(clippy::too_many_arguments)]
 fn sample(
     design: &Design,
     eps: Option<f64>,
     factor: f64,
     out: Option<&Path>,
     check: bool,
+    method: &str,
     json: bool,
 ) -> Result<()> {
+    anyhow::ensure!(
+        method == "charts" || method == "slices",
+        "unknown --method `{method}` (charts, slices)"
+    );
     use fivebar::manifold::sample::{check_set, coverage_radius, epsilon_sample};
     use fivebar::manifold::wfs::{WfsOptions, estimate_wfs};
     anyhow::ensure!(
@@ -718,7 +735,20 @@ fn sample(
         }
     };
     let t0 = std::time::Instant::now();
-    let s = epsilon_sample(design, eps)?;
+    let (s, slices) = if method == "slices" {
+        let ss = fivebar::manifold::slices::slice_sample(design, eps, 1, &mut |k, n| {
+            eprintln!("slices: coordinate pair {k}/{n}")
+        })?;
+        let s = fivebar::manifold::sample::Sample {
+            points: ss.points.clone(),
+            epsilon: eps,
+            fine_points: ss.fine_points,
+            fine_by_chart: [0; 3],
+        };
+        (s, Some(ss))
+    } else {
+        (epsilon_sample(design, eps)?, None)
+    };
     let sample_ms = t0.elapsed().as_secs_f64() * 1e3;
     let sys = design.system();
     let max_relative_residual = s
@@ -751,7 +781,8 @@ fn sample(
     }
     let path_failures = wfs
         .as_ref()
-        .map_or(0, |w| w.target_failures + w.monodromy_lost);
+        .map_or(0, |w| w.target_failures + w.monodromy_lost)
+        + slices.as_ref().map_or(0, |s| s.failed_paths);
     let report = SampleReport {
         design: design.name().to_owned(),
         w: wfs.as_ref().and_then(|w| w.w),
@@ -768,6 +799,8 @@ fn sample(
         check_ms,
         path_failures,
         out: out.map(|p| p.display().to_string()),
+        method: method.to_string(),
+        slices,
     };
     if json {
         return print_json(&report);
@@ -785,16 +818,32 @@ fn sample(
             est.target_failures
         );
     }
-    println!(
-        "ε-sample of {}: ε = {eps}, {} points (from a fine cover of {}: FK {}, IK {}, along I {}) in {:.0} ms",
-        report.design,
-        report.points,
-        report.fine_points,
-        s.fine_by_chart[0],
-        s.fine_by_chart[1],
-        s.fine_by_chart[2],
-        sample_ms
-    );
+    if let Some(ss) = &report.slices {
+        println!(
+            "ε-sample of {} by coordinate slices: ε = {eps}, {} points (from {} real slice points; \
+             δ = {:.4}, {} slices of degree {}, {} paths, {} failed) in {:.0} ms",
+            report.design,
+            report.points,
+            ss.fine_points,
+            ss.delta,
+            ss.slices,
+            ss.degree_per_pair.first().copied().unwrap_or(0),
+            ss.paths,
+            ss.failed_paths,
+            sample_ms
+        );
+    } else {
+        println!(
+            "ε-sample of {}: ε = {eps}, {} points (from a fine cover of {}: FK {}, IK {}, along I {}) in {:.0} ms",
+            report.design,
+            report.points,
+            report.fine_points,
+            s.fine_by_chart[0],
+            s.fine_by_chart[1],
+            s.fine_by_chart[2],
+            sample_ms
+        );
+    }
     println!("largest relative residual of F on the sample: {max_relative_residual:.1e}");
     if let (Some(r), Some(n)) = (coverage, check_points) {
         println!(
@@ -813,6 +862,7 @@ fn build(
     eps: Option<f64>,
     factor: f64,
     threshold: Option<f64>,
+    general_sampler: bool,
     json: bool,
 ) -> Result<()> {
     use fivebar::roadmap::build::BuildOptions;
@@ -826,6 +876,7 @@ fn build(
         epsilon: eps,
         factor,
         threshold,
+        general_sampler,
         ..BuildOptions::default()
     };
     let report = cli::progress::with_progress("build", |control| {
@@ -1061,6 +1112,7 @@ fn run(cli: Cli) -> Result<()> {
             factor,
             out,
             check,
+            method,
             json,
         } => sample(
             &load_design(&design)?,
@@ -1068,6 +1120,7 @@ fn run(cli: Cli) -> Result<()> {
             factor,
             out.as_deref(),
             check,
+            &method,
             json,
         ),
         Command::Build {
@@ -1075,8 +1128,16 @@ fn run(cli: Cli) -> Result<()> {
             eps,
             factor,
             threshold,
+            general_sampler,
             json,
-        } => build(&load_design(&design)?, eps, factor, threshold, json),
+        } => build(
+            &load_design(&design)?,
+            eps,
+            factor,
+            threshold,
+            general_sampler,
+            json,
+        ),
         Command::Plan {
             design,
             start,

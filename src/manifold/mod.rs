@@ -3,4 +3,5 @@
 
 pub mod kdtree;
 pub mod sample;
+pub mod slices;
 pub mod wfs;

@@ -101,6 +101,9 @@ pub struct BuildOptions {
     /// Spacing of the sample of I for the accelerated clearance brackets, as a fraction of ε
     /// (0 disables them: only node bounds, then exact solves).
     pub accel_spacing: f64,
+    /// Sample C with the general coordinate-slice sampler (parameter homotopies) instead of
+    /// the closed-form charts.
+    pub general_sampler: bool,
 }
 
 impl Default for BuildOptions {
@@ -112,6 +115,7 @@ impl Default for BuildOptions {
             min_mode_fraction: 0.01,
             seed: 1,
             accel_spacing: 0.02,
+            general_sampler: false,
         }
     }
 }
@@ -266,16 +270,29 @@ pub fn build_roadmap_with(
     times.wfs_ms = ms(t);
     check()?;
     let t = Instant::now();
-    let sample = epsilon_sample(design, epsilon)?;
+    let points = if options.general_sampler {
+        let s =
+            crate::manifold::slices::slice_sample(design, epsilon, options.seed, &mut |_, _| {})?;
+        progress(&format!(
+            "slice sample: {} slices of degree {:?}, {} paths, {} failed",
+            s.slices,
+            s.degree_per_pair.first(),
+            s.paths,
+            s.failed_paths
+        ));
+        s.points
+    } else {
+        epsilon_sample(design, epsilon)?.points
+    };
     times.sample_ms = ms(t);
     progress(&format!(
         "sample: {} points (ε = {epsilon:.6})",
-        sample.points.len()
+        points.len()
     ));
     let radius = radius_for_epsilon(epsilon);
     let threshold = options.threshold.unwrap_or(radius);
     let t = Instant::now();
-    let graph = RadiusGraph::build(sample.points, radius);
+    let graph = RadiusGraph::build(points, radius);
     times.graph_ms = ms(t);
     check()?;
     progress(&format!(

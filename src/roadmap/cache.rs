@@ -340,6 +340,7 @@ pub fn load_or_build(
             options.seed as f64,
             options.min_mode_fraction,
             options.accel_spacing,
+            f64::from(u8::from(options.general_sampler)),
         ],
     );
     let path = cache_dir.join(format!(

@@ -1,0 +1,54 @@
+//! The general (closed-form-free) sampler: coordinate slices in rotated coordinates solved by
+//! parameter homotopies. Checked against the independent check set like the closed-form one.
+
+mod common;
+
+use fivebar::manifold::sample::{check_set, coverage_radius};
+use fivebar::manifold::slices::slice_sample;
+use fivebar::model::{Config, Design};
+
+#[test]
+fn slice_sample_is_an_epsilon_sample_of_c() {
+    for name in ["case1", "case2"] {
+        check(&Design::builtin(name).unwrap());
+    }
+    // And a random valid design: nothing here uses the closed-form kinematics.
+    check(&common::random_design(&mut common::Rng::new(2026)));
+}
+
+fn check(design: &Design) {
+    let design = design.clone();
+    let eps = 1.0;
+    let s = slice_sample(&design, eps, 5, &mut |_, _| {}).unwrap();
+    // Every generic slice of C has the same number of complex points: the degree of C.
+    let d = s.degree_per_pair[0];
+    assert!(
+        d > 0 && s.degree_per_pair.iter().all(|&k| k == d),
+        "{:?}",
+        s.degree_per_pair
+    );
+    let system = design.system();
+    for z in &s.points {
+        assert!(design.relative_residual(&system, &Config { z: *z }) < 1e-8);
+    }
+    let check = check_set(&design, 0.05);
+    let cov = coverage_radius(&s.points, &check);
+    println!(
+        "{}: slices: ε = {eps}, δ = {:.4}, {} slices, degree {d}, {} paths ({} failed), {} fine points, {} kept, coverage {cov:.4}",
+        design.name(),
+        s.delta,
+        s.slices,
+        s.paths,
+        s.failed_paths,
+        s.fine_points,
+        s.n_points
+    );
+    assert!(cov <= eps, "coverage {cov} > ε = {eps}");
+    // Failures are counted; a working tracker loses few.
+    assert!(
+        s.failed_paths * 100 <= s.paths,
+        "{} of {} paths failed",
+        s.failed_paths,
+        s.paths
+    );
+}
