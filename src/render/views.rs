@@ -438,6 +438,20 @@ fn marker_splats(center: Vec3, scale: f32) -> Vec<Splat> {
     ]
 }
 
+/// The scene's points as splats, placed by `world` and sized by the panel scale `s`.
+fn point_splats(scene: &Scene, s: f32, world: impl Fn(&[f64; 6]) -> Vec3) -> Vec<Splat> {
+    scene
+        .points
+        .iter()
+        .zip(&scene.point_colors)
+        .map(|(z, &color)| Splat {
+            center: world(z).to_array(),
+            radius_px: scene.splat_px * s,
+            color,
+        })
+        .collect()
+}
+
 /// Pixel scale of splats and lines for a panel (1 at 600 px).
 fn px_scale(rect: Rect) -> f32 {
     (rect.w.min(rect.h) / 600.0).clamp(0.6, 2.0)
@@ -477,17 +491,7 @@ pub fn draw_manifold(canvas: &mut Canvas, atlas: &FontAtlas, scene: &Scene, rect
         }
     }
     panel.lines(box_edges);
-    let splats: Vec<Splat> = scene
-        .points
-        .iter()
-        .zip(&scene.point_colors)
-        .map(|(z, &color)| Splat {
-            center: scene.manifold_world(z).to_array(),
-            radius_px: scene.splat_px * s,
-            color,
-        })
-        .collect();
-    panel.splats(splats);
+    panel.splats(point_splats(scene, s, |z| scene.manifold_world(z)));
     for (lines, color, _) in curve_families(scene) {
         let mut segs = Vec::new();
         for line in lines {
@@ -629,18 +633,7 @@ pub fn draw_workspace(
     let s = px_scale(ch.plot);
     let mut panel = Panel::new(ch.plot, cam.clip_from_world(), false);
     let xy = |z: &[f64; 6]| Vec3::new(z[0] as f32, z[1] as f32, 0.0);
-    panel.splats(
-        scene
-            .points
-            .iter()
-            .zip(&scene.point_colors)
-            .map(|(z, &color)| Splat {
-                center: xy(z).to_array(),
-                radius_px: scene.splat_px * s,
-                color,
-            })
-            .collect(),
-    );
+    panel.splats(point_splats(scene, s, xy));
     for (lines, color, _) in curve_families(scene) {
         let mut segs = Vec::new();
         for line in lines {
@@ -730,18 +723,7 @@ pub fn draw_input(canvas: &mut Canvas, atlas: &FontAtlas, scene: &Scene, rect: R
         let a = phi_psi(z);
         Vec3::new(a[0] as f32, a[1] as f32, 0.0)
     };
-    panel.splats(
-        scene
-            .points
-            .iter()
-            .zip(&scene.point_colors)
-            .map(|(z, &color)| Splat {
-                center: pp(z).to_array(),
-                radius_px: scene.splat_px * s,
-                color,
-            })
-            .collect(),
-    );
+    panel.splats(point_splats(scene, s, pp));
     let angles = |c: &Config| phi_psi(&c.z).to_vec();
     for (lines, color, _) in curve_families(scene) {
         let mut segs = Vec::new();
