@@ -167,20 +167,13 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
         images: Vec::new(),
     };
     std::fs::create_dir_all(a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
-    if a.images {
-        report.images = images(
-            &design,
-            &r,
-            &start,
-            &goal,
-            avoiding.as_ref(),
-            not_avoiding.as_ref(),
-            a,
-        )?;
-    }
+    // The numbers first, so a machine without a GPU adapter still gets the report.
     let path = a.out.join("report.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&report)?)
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    let write = |report: &DemoReport| -> Result<()> {
+        std::fs::write(&path, serde_json::to_string_pretty(report)?)
+            .with_context(|| format!("cannot write {}", path.display()))
+    };
+    write(&report)?;
     eprintln!(
         "demo: ambient {:.4}, avoiding {:?}, not avoiding {:?}; {} / {} / {} modes; wrote {}",
         report.ambient_distance,
@@ -191,6 +184,19 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
         report.io_modes,
         path.display()
     );
+    if a.images {
+        report.images = images(
+            &design,
+            &r,
+            &start,
+            &goal,
+            avoiding.as_ref(),
+            not_avoiding.as_ref(),
+            a,
+        )
+        .context("pictures (report.json is written; --no-images skips them)")?;
+        write(&report)?;
+    }
     Ok(())
 }
 
