@@ -933,7 +933,7 @@ fn plan(
     json: bool,
 ) -> Result<()> {
     use fivebar::roadmap::build::BuildOptions;
-    use fivebar::roadmap::cache::{Provenance, load_or_build};
+    use fivebar::roadmap::cache::Provenance;
     use fivebar::roadmap::plan::Planner;
     let s = Config::parse(start).context("--start")?;
     let g = Config::parse(goal).context("--goal")?;
@@ -942,15 +942,7 @@ fn plan(
         threshold,
         ..BuildOptions::default()
     };
-    let (roadmap, provenance) = cli::progress::with_progress("build", |control| {
-        load_or_build(
-            design,
-            &opts,
-            cache_dir,
-            &mut |line| eprintln!("build: {line}"),
-            control,
-        )
-    })?;
+    let (roadmap, provenance) = cli::progress::load_or_build_with_bar(design, &opts, cache_dir)?;
     if let Provenance::Loaded(path) = &provenance {
         eprintln!("plan: loaded the roadmap from {}", path.display());
     }

@@ -324,8 +324,10 @@ impl FivebarApp {
                 self.modes = Some(node_modes(&self.design, &roadmap.graph, &roadmap.keep));
                 let m = self.modes.as_ref().expect("just set");
                 let n = roadmap.graph.nodes.len();
-                let min =
-                    ((BuildOptions::default().min_mode_fraction * n as f64).ceil() as usize).max(1);
+                let min = crate::roadmap::build::min_mode_size(
+                    BuildOptions::default().min_mode_fraction,
+                    n,
+                );
                 let line = format!(
                     "roadmap {how}: {n} nodes, ε = {:.4}, T = {:.4}; {} input, {} output, {} io modes",
                     roadmap.epsilon,
@@ -456,8 +458,10 @@ impl FivebarApp {
                 self.modes = Some(node_modes(&self.design, &roadmap.graph, &roadmap.keep));
                 let m = self.modes.as_ref().expect("just set");
                 let n = roadmap.graph.nodes.len();
-                let min =
-                    ((BuildOptions::default().min_mode_fraction * n as f64).ceil() as usize).max(1);
+                let min = crate::roadmap::build::min_mode_size(
+                    BuildOptions::default().min_mode_fraction,
+                    n,
+                );
                 let pruned = roadmap.keep.iter().filter(|k| !**k).count();
                 let line = format!(
                     "T = {:.4}: {pruned} of {} edges pruned ({solved} solved anew, the rest from stored brackets); {} input, {} output, {} io modes",

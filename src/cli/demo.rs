@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use fivebar::model::{Config, Design};
 use fivebar::roadmap::build::{BuildOptions, node_modes};
-use fivebar::roadmap::cache::{CachedRoadmap, Provenance, load_or_build};
+use fivebar::roadmap::cache::{CachedRoadmap, Provenance};
 use fivebar::roadmap::cases::{ceiling_and_floor, perpendicular_ellipses};
 use fivebar::roadmap::plan::{PlanResult, Planner, clearance_along};
 
@@ -96,15 +96,7 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
         threshold: a.threshold,
         ..BuildOptions::default()
     };
-    let (r, provenance) = super::progress::with_progress("build", |control| {
-        load_or_build(
-            &design,
-            &opts,
-            a.cache,
-            &mut |l| eprintln!("build: {l}"),
-            control,
-        )
-    })?;
+    let (r, provenance) = super::progress::load_or_build_with_bar(&design, &opts, a.cache)?;
     let roadmap = match &provenance {
         Provenance::Loaded(p) => format!("loaded {}", p.display()),
         Provenance::Built { path, reason } => format!("built ({reason}), saved {}", path.display()),
@@ -131,7 +123,7 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
         None => (Vec::new(), 0),
     };
     let n = r.graph.nodes.len();
-    let min_mode_size = ((opts.min_mode_fraction * n as f64).ceil() as usize).max(1);
+    let min_mode_size = fivebar::roadmap::build::min_mode_size(opts.min_mode_fraction, n);
     let modes = node_modes(&design, &r.graph, &r.keep);
     let mut report = DemoReport {
         case: a.case.to_string(),

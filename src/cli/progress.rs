@@ -55,3 +55,26 @@ pub fn with_progress<T>(label: &str, f: impl FnOnce(&Control) -> T) -> T {
     let _ = painter.join();
     out
 }
+
+/// [`fivebar::roadmap::cache::load_or_build`] with stage lines and the progress bar on stderr.
+pub fn load_or_build_with_bar(
+    design: &fivebar::model::Design,
+    options: &fivebar::roadmap::build::BuildOptions,
+    cache_dir: &std::path::Path,
+) -> Result<
+    (
+        fivebar::roadmap::cache::CachedRoadmap,
+        fivebar::roadmap::cache::Provenance,
+    ),
+    fivebar::roadmap::build::BuildError,
+> {
+    with_progress("build", |control| {
+        fivebar::roadmap::cache::load_or_build(
+            design,
+            options,
+            cache_dir,
+            &mut |line| eprintln!("build: {line}"),
+            control,
+        )
+    })
+}

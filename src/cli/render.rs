@@ -10,7 +10,7 @@ use fivebar::render::coloring::{Coloring, scene_points};
 use fivebar::render::export::{animate, render_view, save_png};
 use fivebar::render::{AdapterChoice, Gpu, Renderer, Scene, ScenePath, View, palette};
 use fivebar::roadmap::build::BuildOptions;
-use fivebar::roadmap::cache::{CachedRoadmap, load_or_build};
+use fivebar::roadmap::cache::CachedRoadmap;
 use fivebar::roadmap::plan::Planner;
 
 /// Options shared by render and animate.
@@ -54,15 +54,7 @@ fn roadmap(design: &Design, a: &SceneArgs) -> Result<CachedRoadmap> {
         threshold: a.threshold,
         ..BuildOptions::default()
     };
-    let (r, _) = super::progress::with_progress("build", |control| {
-        load_or_build(
-            design,
-            &opts,
-            &a.cache,
-            &mut |l| eprintln!("build: {l}"),
-            control,
-        )
-    })?;
+    let (r, _) = super::progress::load_or_build_with_bar(design, &opts, &a.cache)?;
     Ok(r)
 }
 

@@ -174,7 +174,7 @@ pub fn scene_points(
         return Ok((pts, c, l));
     };
     let pts = r.graph.nodes.clone();
-    let min_size = ((min_mode_fraction * pts.len() as f64).ceil() as usize).max(1);
+    let min_size = crate::roadmap::build::min_mode_size(min_mode_fraction, pts.len());
     let (c, l) = match coloring {
         Coloring::Clearance => by_clearance(&r.node_clearance),
         Coloring::WorkingMode => by_working_mode(design, &pts),

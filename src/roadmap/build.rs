@@ -85,6 +85,12 @@ fn mode_branches(design: &Design, graph: &RadiusGraph, input: &Components) -> Ve
     out
 }
 
+/// Components smaller than this are listed but not counted as modes: `fraction` of the
+/// `nodes`, rounded up, at least 1.
+pub fn min_mode_size(fraction: f64, nodes: usize) -> usize {
+    ((fraction * nodes as f64).ceil() as usize).max(1)
+}
+
 /// Build settings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct BuildOptions {
@@ -329,7 +335,7 @@ pub fn build_roadmap_with(
     let NodeModes { input, output, io } = node_modes(design, &graph, &keep);
     times.modes_ms = ms(t);
     let n = graph.nodes.len();
-    let min_mode_size = ((options.min_mode_fraction * n as f64).ceil() as usize).max(1);
+    let min_mode_size = min_mode_size(options.min_mode_fraction, n);
     let mut sorted = dn.clone();
     sorted.sort_by(f64::total_cmp);
     let report = BuildReport {
