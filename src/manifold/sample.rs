@@ -9,12 +9,20 @@
 //!    chart's neighbours are within δ where the chart is well conditioned; each grid cell
 //!    whose corners are farther apart than δ, or that touches the chart's edge, is split into
 //!    four, recursively (up to 6 levels).
-//! 2. Greedy subsampling with radius ρ = 2ε/3 (a point is kept unless a kept point lies within
-//!    ρ), streamed through a hash grid on (x, y, cos φ) with cells of size ρ (a 6-D ball of
+//! 2. Greedy subsampling with radius ρ (a point is kept unless a kept point lies within ρ),
+//!    streamed through a hash grid on (x, y, cos φ) with cells of size ρ (a 6-D ball of
 //!    radius ρ projects into the 27 neighbouring cells).
 //!
+//! Two densities ([`SampleDensity`]), both with δ_f + ρ = ε: `Net` (the default) refines cells
+//! down to δ_f = ε/10 and keeps points at ρ = 0.9 ε, so the sample is close to an ε-net
+//! (measured coverage just under ε); a cell is not refined when each of its corners already
+//! has a kept point within ρ − (the cell's corner spread), because then, to first order,
+//! every point the split would emit lies within ρ of a kept point and would be rejected — so
+//! the fine cover costs little more than the coarse one. `Dense` is the first sampler
+//! (δ = δ_f = ε/3, ρ = 2ε/3: coverage ≈ 0.67 ε, twice the points).
+//!
 //! Guarantee and its limits: every point of U is within ρ of the sample, so if U is a
-//! δ-sample of C the result is a (δ + ρ) = ε-sample. That U is a δ-sample is not proven here
+//! δ_f-sample of C the result is a (δ_f + ρ) = ε-sample. That U is a δ-sample is not proven here
 //! (it needs bounds on the charts' derivatives near the points where input and output
 //! singularities meet); it is **measured** against an independent, denser check set
 //! ([`check_set`]): FK and IK grids offset by half a step and finer, and points along I.
@@ -65,20 +73,86 @@ pub enum SampleError {
 /// Largest fine cover attempted.
 pub const MAX_FINE_POINTS: f64 = 4e7;
 
+/// A multiplicative hash for the subsampler's integer cell keys (std's SipHash is built to
+/// resist adversarial keys, which these are not, and costs most of the greedy step).
+#[derive(Default, Clone, Copy)]
+pub struct CellHasher(u64);
+
+impl std::hash::Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.write_u64(u64::from(*b));
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_i64(&mut self, v: i64) {
+        self.write_u64(v as u64);
+    }
+    fn write_usize(&mut self, v: usize) {
+        self.write_u64(v as u64);
+    }
+}
+
+type CellMap = HashMap<u64, Vec<u32>, std::hash::BuildHasherDefault<CellHasher>>;
+
+/// Packs a cell index (21 bits per coordinate, two's complement) into one hash key.
+fn cell_key(c: [i64; 3]) -> u64 {
+    let m = (1u64 << 21) - 1;
+    ((c[0] as u64) & m) | (((c[1] as u64) & m) << 21) | (((c[2] as u64) & m) << 42)
+}
+
+/// Size of the subsampler's ring of recent answers.
+const RECENT: usize = 16;
+
 /// Streams points, keeping each unless a kept point lies within `radius`.
 pub struct GreedySubsampler {
     radius: f64,
-    cells: HashMap<[i64; 3], Vec<u32>>,
+    cells: CellMap,
     kept: Vec<[f64; 6]>,
+    /// The kept points that answered the last queries (a ring): points arrive in grid order,
+    /// so one of them usually answers the next query too, without a look-up.
+    recent: std::cell::Cell<[u32; RECENT]>,
+    /// Next slot of `recent` to overwrite.
+    recent_next: std::cell::Cell<usize>,
 }
+
+/// The 27 cell offsets, the point's own cell first (most rejections are found there).
+const OFFSETS: [[i64; 3]; 27] = {
+    let mut out = [[0i64; 3]; 27];
+    let mut k = 1;
+    let mut a = -1;
+    while a <= 1 {
+        let mut b = -1;
+        while b <= 1 {
+            let mut c = -1;
+            while c <= 1 {
+                if !(a == 0 && b == 0 && c == 0) {
+                    out[k] = [a, b, c];
+                    k += 1;
+                }
+                c += 1;
+            }
+            b += 1;
+        }
+        a += 1;
+    }
+    out
+};
 
 impl GreedySubsampler {
     /// An empty subsampler.
     pub fn new(radius: f64) -> Self {
         Self {
             radius,
-            cells: HashMap::new(),
+            cells: CellMap::default(),
             kept: Vec::new(),
+            recent: std::cell::Cell::new([u32::MAX; RECENT]),
+            recent_next: std::cell::Cell::new(0),
         }
     }
 
@@ -86,31 +160,58 @@ impl GreedySubsampler {
         [0, 1, 2].map(|i| (z[i] / self.radius).floor() as i64)
     }
 
-    /// Offers a point; returns whether it was kept.
-    pub fn offer(&mut self, z: [f64; 6]) -> bool {
-        let c = self.cell(&z);
-        let r2 = self.radius * self.radius;
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                for dc in -1..=1 {
-                    if let Some(v) = self.cells.get(&[c[0] + dx, c[1] + dy, c[2] + dc]) {
-                        for &k in v {
-                            let p = &self.kept[k as usize];
-                            let d2: f64 = p.iter().zip(&z).map(|(a, b)| (a - b) * (a - b)).sum();
-                            if d2 <= r2 {
-                                return false;
-                            }
-                        }
-                    }
-                }
+    /// Whether a kept point lies within `r` ≤ the subsampling radius of `z`.
+    pub fn has_within(&self, z: &[f64; 6], r: f64) -> bool {
+        debug_assert!(r <= self.radius);
+        let r2 = r * r;
+        let near = |k: u32| {
+            let p = &self.kept[k as usize];
+            p.iter().zip(z).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() <= r2
+        };
+        let recent = self.recent.get();
+        if recent.iter().any(|&k| k != u32::MAX && near(k)) {
+            return true;
+        }
+        let c = self.cell(z);
+        for o in &OFFSETS {
+            if let Some(v) = self
+                .cells
+                .get(&cell_key([c[0] + o[0], c[1] + o[1], c[2] + o[2]]))
+                && let Some(&k) = v.iter().find(|&&k| near(k))
+            {
+                let mut ring = recent;
+                let slot = self.recent_next.get();
+                ring[slot] = k;
+                self.recent.set(ring);
+                self.recent_next.set((slot + 1) % RECENT);
+                return true;
             }
         }
+        false
+    }
+
+    /// Offers a point; returns whether it was kept.
+    pub fn offer(&mut self, z: [f64; 6]) -> bool {
+        if self.has_within(&z, self.radius) {
+            return false;
+        }
+        let c = self.cell(&z);
         self.cells
-            .entry(c)
+            .entry(cell_key(c))
             .or_default()
             .push(self.kept.len() as u32);
         self.kept.push(z);
         true
+    }
+
+    /// Number of kept points.
+    pub fn len(&self) -> usize {
+        self.kept.len()
+    }
+
+    /// Whether none is kept yet.
+    pub fn is_empty(&self) -> bool {
+        self.kept.is_empty()
     }
 
     /// The kept points.
@@ -119,25 +220,70 @@ impl GreedySubsampler {
     }
 }
 
+/// Where the chart cover's points go.
+pub trait CoverSink {
+    /// Takes one point of the cover.
+    fn offer(&mut self, z: [f64; 6]);
+    /// Whether every point within `margin` of each of `corners` is already within the
+    /// subsampling radius of a kept point, so that a cell with these corners (every point of
+    /// which is within `margin` of a corner) need not be refined. Plain sinks say no.
+    fn covers(&self, _corners: &[&[f64; 6]], _margin: f64) -> bool {
+        false
+    }
+}
+
+impl<F: FnMut([f64; 6])> CoverSink for F {
+    fn offer(&mut self, z: [f64; 6]) {
+        self(z)
+    }
+}
+
+/// The greedy subsampler as a sink, counting the points offered.
+struct GreedySink {
+    greedy: GreedySubsampler,
+    offered: usize,
+}
+
+impl CoverSink for GreedySink {
+    fn offer(&mut self, z: [f64; 6]) {
+        self.offered += 1;
+        self.greedy.offer(z);
+    }
+    fn covers(&self, corners: &[&[f64; 6]], margin: f64) -> bool {
+        let r = self.greedy.radius - margin;
+        r > 0.0 && corners.iter().all(|c| self.greedy.has_within(c, r))
+    }
+}
+
+/// How far cells are refined.
+#[derive(Clone, Copy, Debug)]
+struct Refinement {
+    /// Cells whose corners are at most this far apart are not split.
+    fine: f64,
+    /// Extra levels, beyond the base depth, allowed to reach `fine` from the grid spacing.
+    extra_depth: u32,
+}
+
 /// Emits the points of a chart on a grid; each grid cell (of one branch) whose corners are
-/// farther apart than `delta` is split into four, recursively (up to 6 levels).
-/// `chart(u, v)` returns the configurations there, one per branch, or `None` per branch.
+/// farther apart than `refine.fine` is split into four, recursively, unless the sink says the
+/// cell is already covered. `chart(u, v)` returns the configurations there, one per branch,
+/// or `None` per branch.
 fn chart_cover<const B: usize>(
     u_range: (f64, f64),
     v_range: (f64, f64),
     steps: (usize, usize),
-    delta: f64,
+    refine: Refinement,
     chart: &dyn Fn(f64, f64) -> [Option<[f64; 6]>; B],
-    emit: &mut dyn FnMut([f64; 6]),
+    emit: &mut dyn CoverSink,
 ) {
     let (nu, nv) = steps;
     let hu = (u_range.1 - u_range.0) / nu as f64;
     let hv = (v_range.1 - v_range.0) / nv as f64;
     let at = |i: usize, j: usize| chart(u_range.0 + hu * i as f64, v_range.0 + hv * j as f64);
-    let emit_row = |row: &[[Option<[f64; 6]>; B]], emit: &mut dyn FnMut([f64; 6])| {
+    let emit_row = |row: &[[Option<[f64; 6]>; B]], emit: &mut dyn CoverSink| {
         for cell in row {
             for z in cell.iter().flatten() {
-                emit(*z);
+                emit.offer(*z);
             }
         }
     };
@@ -149,10 +295,8 @@ fn chart_cover<const B: usize>(
         let u0 = u_range.0 + hu * (i - 1) as f64;
         for j in 1..=nv {
             let v0 = v_range.0 + hv * (j - 1) as f64;
-            for b in 0..B {
-                let corners = [prev_row[j - 1][b], row[j - 1][b], prev_row[j][b], row[j][b]];
-                refine_cell(u0, v0, hu, hv, b, corners, 0, delta, chart, emit);
-            }
+            let corners = [prev_row[j - 1], row[j - 1], prev_row[j], row[j]];
+            refine_cell(u0, v0, hu, hv, corners, [true; B], 0, refine, chart, emit);
         }
         prev_row = row;
     }
@@ -163,48 +307,64 @@ const PARTIAL_CELL_DEPTH: u32 = 3;
 /// Refinement depth of cells inside the chart.
 const FULL_CELL_DEPTH: u32 = 3;
 
-/// Quad refinement of one cell of one branch; corners in the order (u0,v0), (u1,v0), (u0,v1),
-/// (u1,v1). Missing corners (the chart's edge) count as far away.
+/// Quad refinement of one cell, all branches at once (one chart evaluation serves every
+/// branch); corners in the order (u0,v0), (u1,v0), (u0,v1), (u1,v1). Missing corners (the
+/// chart's edge) count as far away. `active[b]`: branch b still wants refining.
 #[allow(clippy::too_many_arguments)]
 fn refine_cell<const B: usize>(
     u0: f64,
     v0: f64,
     hu: f64,
     hv: f64,
-    b: usize,
-    corners: [Option<[f64; 6]>; 4],
+    corners: [[Option<[f64; 6]>; B]; 4],
+    mut active: [bool; B],
     depth: u32,
-    delta: f64,
+    refine: Refinement,
     chart: &dyn Fn(f64, f64) -> [Option<[f64; 6]>; B],
-    emit: &mut dyn FnMut([f64; 6]),
+    emit: &mut dyn CoverSink,
 ) {
-    let present: Vec<&[f64; 6]> = corners.iter().flatten().collect();
-    // Cells at the chart's edge (a corner missing) are refined less deep: the other chart
-    // covers beyond the edge.
-    let max_depth = if present.len() == 4 {
-        FULL_CELL_DEPTH
-    } else {
-        PARTIAL_CELL_DEPTH
-    };
-    if depth >= max_depth || present.is_empty() {
-        return;
+    for b in 0..B {
+        if !active[b] {
+            continue;
+        }
+        let present: Vec<&[f64; 6]> = corners.iter().filter_map(|c| c[b].as_ref()).collect();
+        // Cells at the chart's edge (a corner missing) are refined less deep: the other chart
+        // covers beyond the edge.
+        let max_depth = if present.len() == 4 {
+            FULL_CELL_DEPTH + refine.extra_depth
+        } else {
+            PARTIAL_CELL_DEPTH
+        };
+        if depth >= max_depth || present.is_empty() {
+            active[b] = false;
+            continue;
+        }
+        let spread = present
+            .iter()
+            .flat_map(|a| present.iter().map(move |c| dist(a, c)))
+            .fold(0.0, f64::max);
+        // Fine enough, or (to first order, every point of the cell being within `spread` of a
+        // corner) already covered: whatever a split would emit, the greedy step would reject.
+        if present.len() == 4 && (spread <= refine.fine || emit.covers(&present, spread)) {
+            active[b] = false;
+        }
     }
-    let spread = present
-        .iter()
-        .flat_map(|a| present.iter().map(move |c| dist(a, c)))
-        .fold(0.0, f64::max);
-    if present.len() == 4 && spread <= delta {
+    if !active.iter().any(|&a| a) {
         return;
     }
     let (hu2, hv2) = (0.5 * hu, 0.5 * hv);
-    let p = |du: f64, dv: f64| chart(u0 + du, v0 + dv)[b];
+    let p = |du: f64, dv: f64| chart(u0 + du, v0 + dv);
     let bottom = p(hu2, 0.0);
     let left = p(0.0, hv2);
     let center = p(hu2, hv2);
     let right = p(hu, hv2);
     let top = p(hu2, hv);
-    for z in [bottom, left, center, right, top].into_iter().flatten() {
-        emit(z);
+    for pt in [&bottom, &left, &center, &right, &top] {
+        for b in 0..B {
+            if let (true, Some(z)) = (active[b], pt[b]) {
+                emit.offer(z);
+            }
+        }
     }
     let [c00, c10, c01, c11] = corners;
     let quarters = [
@@ -219,10 +379,10 @@ fn refine_cell<const B: usize>(
             v0 + dv,
             hu2,
             hv2,
-            b,
             sub,
+            active,
             depth + 1,
-            delta,
+            refine,
             chart,
             emit,
         );
@@ -302,6 +462,18 @@ fn ik_chart(design: &Design, x: f64, y: f64) -> [Option<[f64; 6]>; 4] {
 /// Emits a fine cover of C with chart spacing `delta` (see the module docs); returns the
 /// counts from FK, IK and I.
 pub fn fine_cover(design: &Design, delta: f64, emit: &mut dyn FnMut([f64; 6])) -> [usize; 3] {
+    let mut sink = emit;
+    fine_cover_into(design, delta, delta, &mut sink)
+}
+
+/// A cover whose grids have spacing about `delta` and whose cells are refined down to
+/// `fine` ≤ `delta` where the sink does not already cover them; returns the counts from FK, IK
+/// and I.
+fn fine_cover_into(design: &Design, delta: f64, fine: f64, emit: &mut dyn CoverSink) -> [usize; 3] {
+    let refine = Refinement {
+        fine,
+        extra_depth: (delta / fine).log2().ceil().max(0.0) as u32,
+    };
     let l = design.length_scale();
     let pi = std::f64::consts::PI;
     // z moves by at most about √(1 + (2ℓ)²) per radian where FK is well conditioned.
@@ -309,15 +481,15 @@ pub fn fine_cover(design: &Design, delta: f64, emit: &mut dyn FnMut([f64; 6])) -
     let n_ang = ((2.0 * pi * speed / delta).ceil() as usize).max(8);
     let mut counts = [0usize; 3];
     {
-        let mut e = |z: [f64; 6]| {
-            counts[0] += 1;
-            emit(z);
+        let mut e = Counting {
+            inner: &mut *emit,
+            count: &mut counts[0],
         };
         chart_cover(
             (-pi, pi),
             (-pi, pi),
             (n_ang, n_ang),
-            delta,
+            refine,
             &|u, v| fk_chart(design, u, v),
             &mut e,
         );
@@ -328,32 +500,82 @@ pub fn fine_cover(design: &Design, delta: f64, emit: &mut dyn FnMut([f64; 6])) -
         let speed = (1.0 + 2.0 / (l * l)).sqrt();
         let nx = (((bx.1 - bx.0) * speed / delta).ceil() as usize).max(8);
         let ny = (((by.1 - by.0) * speed / delta).ceil() as usize).max(8);
-        let mut e = |z: [f64; 6]| {
-            counts[1] += 1;
-            emit(z);
+        let mut e = Counting {
+            inner: &mut *emit,
+            count: &mut counts[1],
         };
         chart_cover(
             bx,
             by,
             (nx, ny),
-            delta,
+            refine,
             &|u, v| ik_chart(design, u, v),
             &mut e,
         );
     }
-    for z in input_singularity_points(design, 4 * n_ang, 0.0) {
+    // Points along I, at the fine spacing (I is where the FK chart folds).
+    let n_i = ((n_ang as f64) * delta / fine).ceil() as usize;
+    for z in input_singularity_points(design, 4 * n_i, 0.0) {
         counts[2] += 1;
-        emit(z);
+        emit.offer(z);
     }
     counts
 }
 
-/// An ε-sample of C (see the module docs for the construction and what is guaranteed).
+/// A sink that counts what passes through it.
+struct Counting<'a> {
+    inner: &'a mut dyn CoverSink,
+    count: &'a mut usize,
+}
+
+impl CoverSink for Counting<'_> {
+    fn offer(&mut self, z: [f64; 6]) {
+        *self.count += 1;
+        self.inner.offer(z);
+    }
+    fn covers(&self, corners: &[&[f64; 6]], margin: f64) -> bool {
+        self.inner.covers(corners, margin)
+    }
+}
+
+/// How densely [`epsilon_sample_with`] samples, for the same guarantee ρ + δ_f = ε.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub enum SampleDensity {
+    /// Close to an ε-net: cover refined to δ_f = ε/10 where not yet covered, greedy radius
+    /// ρ = 0.9 ε. Measured coverage just under ε, about half the points of `Dense`.
+    #[default]
+    Net,
+    /// The first sampler's settings: cover at δ = ε/3, greedy radius ρ = 2ε/3 (coverage about
+    /// 0.67 ε, about twice the points and four times the edges).
+    Dense,
+}
+
+impl SampleDensity {
+    /// (grid spacing δ, refinement target δ_f, greedy radius ρ) for `epsilon`.
+    pub fn spacings(self, epsilon: f64) -> (f64, f64, f64) {
+        match self {
+            SampleDensity::Net => (epsilon / 3.0, epsilon / 10.0, 0.9 * epsilon),
+            SampleDensity::Dense => (epsilon / 3.0, epsilon / 3.0, 2.0 * epsilon / 3.0),
+        }
+    }
+}
+
+/// An ε-sample of C with the default density (see the module docs for the construction and
+/// what is guaranteed).
 pub fn epsilon_sample(design: &Design, epsilon: f64) -> Result<Sample, SampleError> {
+    epsilon_sample_with(design, epsilon, SampleDensity::default())
+}
+
+/// An ε-sample of C at the given density.
+pub fn epsilon_sample_with(
+    design: &Design,
+    epsilon: f64,
+    density: SampleDensity,
+) -> Result<Sample, SampleError> {
     if !(epsilon.is_finite() && epsilon > 0.0) {
         return Err(SampleError::BadEpsilon(epsilon));
     }
-    let delta = epsilon / 3.0;
+    let (delta, fine, rho) = density.spacings(epsilon);
     let l = design.length_scale();
     let speed = (1.0 + 4.0 * l * l).sqrt();
     let n_ang = 2.0 * std::f64::consts::PI * speed / delta;
@@ -365,16 +587,15 @@ pub fn epsilon_sample(design: &Design, epsilon: f64) -> Result<Sample, SampleErr
             limit: MAX_FINE_POINTS,
         });
     }
-    let mut greedy = GreedySubsampler::new(epsilon - delta);
-    let mut fine = 0usize;
-    let counts = fine_cover(design, delta, &mut |z| {
-        fine += 1;
-        greedy.offer(z);
-    });
+    let mut sink = GreedySink {
+        greedy: GreedySubsampler::new(rho),
+        offered: 0,
+    };
+    let counts = fine_cover_into(design, delta, fine, &mut sink);
     Ok(Sample {
-        points: greedy.into_points(),
+        points: sink.greedy.into_points(),
         epsilon,
-        fine_points: fine,
+        fine_points: sink.offered,
         fine_by_chart: counts,
     })
 }
