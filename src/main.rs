@@ -95,8 +95,9 @@ enum Command {
         /// with W the weak-feature-size estimate from geometric 2-bottlenecks (slow: minutes).
         #[arg(long, allow_hyphen_values = true)]
         eps: Option<f64>,
-        /// Safety factor on ε = factor · W / 2 (≤ 1 keeps 2ε ≤ W).
-        #[arg(long, default_value_t = 1.0)]
+        /// Factor on ε = factor · W / 2 (1 is the paper's 2ε = W; the default 0.5 keeps r(ε) below
+        /// the shortest bottleneck 2W, see docs/roadmap.md).
+        #[arg(long, default_value_t = fivebar::roadmap::build::DEFAULT_EPSILON_FACTOR)]
         factor: f64,
         /// Write the sample as CSV (one configuration per line: the six z coordinates, base frame).
         #[arg(long)]
@@ -112,15 +113,17 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Build the roadmap: W, ε-sample, radius graph, clearances, pruning, modes (no cache yet).
+    /// Build the roadmap: W, ε-sample, radius graph, chords that follow C, clearances, pruning,
+    /// modes checked against the exact topology.
     Build {
         /// Design file (TOML) or built-in name (case1, case2).
         design: String,
         /// ε (default: factor · W / 2 from the wfs estimate).
         #[arg(long, allow_hyphen_values = true)]
         eps: Option<f64>,
-        /// Safety factor on ε.
-        #[arg(long, default_value_t = 1.0)]
+        /// Factor on ε = factor · W / 2 (1 is the paper's 2ε = W; the default 0.5 keeps r(ε) below
+        /// the shortest bottleneck 2W, see docs/roadmap.md).
+        #[arg(long, default_value_t = fivebar::roadmap::build::DEFAULT_EPSILON_FACTOR)]
         factor: f64,
         /// Pruning threshold T (default: r(ε)).
         #[arg(long, allow_hyphen_values = true)]
@@ -128,6 +131,10 @@ enum Command {
         /// Sample with the general coordinate-slice sampler instead of the closed-form charts.
         #[arg(long)]
         general_sampler: bool,
+        /// The paper's plain radius graph: keep the chords that leave C (shortcuts through
+        /// ambient space between sheets of C), for comparison (docs/roadmap.md).
+        #[arg(long)]
+        paper_edges: bool,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
@@ -863,6 +870,7 @@ fn build(
     factor: f64,
     threshold: Option<f64>,
     general_sampler: bool,
+    paper_edges: bool,
     json: bool,
 ) -> Result<()> {
     use fivebar::roadmap::build::BuildOptions;
@@ -877,6 +885,7 @@ fn build(
         factor,
         threshold,
         general_sampler,
+        follow_c: !paper_edges,
         ..BuildOptions::default()
     };
     let report = cli::progress::with_progress("build", |control| {
@@ -892,15 +901,29 @@ fn build(
         return print_json(&report);
     }
     println!(
-        "{}: ε = {:.6}, r = {:.6}, T = {:.6}; {} nodes, {} edges, {} pruned",
+        "{}: ε = {:.6}, r = {:.6}, T = {:.6}; {} nodes, {} edges that follow C (of {} in the \
+         radius graph), {} pruned",
         report.design,
         report.epsilon,
         report.radius,
         report.threshold,
         report.nodes,
         report.edges,
+        report.radius_graph_edges,
         report.edges_pruned
     );
+    if let Some(s) = &report.shortcut_edges_removed {
+        println!(
+            "chords removed: {} outside the tube (δ = {:.4}), {} failed projections; {} cross I \
+             ({} with ends on opposite branches); kept edges joining branches: {}",
+            s.removed_outside_tube,
+            s.tube,
+            s.removed_projection_failed,
+            s.crossing_i_opposite_ends + s.crossing_i_along_projection,
+            s.crossing_i_opposite_ends,
+            report.kept_edges_joining_branches
+        );
+    }
     println!(
         "input modes {}, output modes {}, input/output modes {} (components of ≥ {} nodes)",
         report.input_modes, report.output_modes, report.io_modes, report.min_mode_size
@@ -917,6 +940,40 @@ fn build(
         "                 io {:?}",
         &report.component_sizes.io[..report.component_sizes.io.len().min(12)]
     );
+    let t = &report.topology;
+    for (kind, m) in [("input", &t.input), ("output", &t.output), ("io", &t.io)] {
+        println!(
+            "exact topology ({}² grid), {kind}: {} exact, {} on the roadmap — {}",
+            t.grid,
+            m.exact,
+            m.roadmap,
+            if m.matches {
+                "every mode matched one to one".to_owned()
+            } else {
+                format!(
+                    "missing {:?} (label, area fraction, fraction farther than T from I), extra {:?} \
+                     (nodes, label)",
+                    m.missing, m.extra
+                )
+            }
+        );
+    }
+    if let Some(k) = &t.outside_kerf {
+        println!(
+            "exact topology outside the kerf D < T = {:.4}: input {} (areas {:.3?}), io {} (areas \
+             {:.3?}); the roadmap's counts {}",
+            k.threshold,
+            k.input,
+            k.input_area_fractions,
+            k.io,
+            k.io_area_fractions,
+            if k.matches_roadmap {
+                "equal these"
+            } else {
+                "differ"
+            }
+        );
+    }
     println!("times: {:?}", report.times);
     Ok(())
 }
@@ -1121,6 +1178,7 @@ fn run(cli: Cli) -> Result<()> {
             factor,
             threshold,
             general_sampler,
+            paper_edges,
             json,
         } => build(
             &load_design(&design)?,
@@ -1128,6 +1186,7 @@ fn run(cli: Cli) -> Result<()> {
             factor,
             threshold,
             general_sampler,
+            paper_edges,
             json,
         ),
         Command::Plan {

@@ -39,7 +39,6 @@ fn accelerated_bounds_bracket_the_exact_clearance() {
         // The exact solver's end points are accurate to ~1e-10 relative; allow 1e-8 · scale.
         let tol = 1e-8 * design.length_scale();
         let mut rng = Rng::new(seed);
-        let mut scratch = Vec::new();
         let (mut points, mut edges, mut widths) = (0, 0, 0.0f64);
         for _ in 0..100 {
             let c = random_config(&design, &mut rng);
@@ -57,7 +56,7 @@ fn accelerated_bounds_bracket_the_exact_clearance() {
             };
             let s = exact.segment(&c, &c1, Parallelism::Sequential);
             let d = s.min_distance.expect("finite");
-            let (lo, hi) = accel.segment_bounds(&c.z, &c1.z, &mut scratch);
+            let (lo, hi) = accel.segment_bounds(&c.z, &c1.z);
             assert!(
                 lo - tol <= d && d <= hi + tol,
                 "{name}: edge {d} not in [{lo}, {hi}] (|e| = {})",

@@ -23,7 +23,8 @@ fn cached(
             epsilon: b.report.epsilon,
             threshold: b.report.threshold,
             graph: b.graph,
-            node_clearance: b.node_clearance,
+            node_clearance: b.node_clearance.hi,
+            node_clearance_lo: b.node_clearance.lo,
             keep: b.keep,
             edge_clearance: b.edge_clearance,
         },
@@ -36,11 +37,20 @@ fn changing_t_reuses_the_brackets_and_matches_a_fresh_build() {
     let design = Design::builtin("case2").unwrap();
     let (t1, t2) = (0.15, 0.3);
     let (r1, s1) = cached(&design, 0.45, t1);
-    // Every edge was decided: by node bounds, by the accelerated brackets, or by a solve.
+    // Every edge was decided: as crossing I, by node bounds, by the accelerated brackets, by
+    // exact end points or by an interior solve.
     assert_eq!(
-        s1.kept_by_bound + s1.pruned_by_bound + s1.kept_by_accel + s1.pruned_by_accel + s1.solved,
-        s1.edges
+        s1.crossing_i
+            + s1.kept_by_bound
+            + s1.pruned_by_bound
+            + s1.kept_by_accel
+            + s1.pruned_by_accel
+            + s1.decided_by_exact_ends
+            + s1.solved,
+        s1.edges,
+        "{s1:?}"
     );
+    assert_eq!(s1.undecided_pruned, 0, "no solve failed for good: {s1:?}");
     assert_eq!(
         s1.inconsistent_brackets, 0,
         "node bounds and accelerated brackets disagree"
@@ -59,16 +69,18 @@ fn changing_t_reuses_the_brackets_and_matches_a_fresh_build() {
     );
     let (_, undecided) = rethreshold(&r1.edge_clearance, t2);
     let (r2, solved) = r1
-        .with_threshold(&design, t2, 1, &Control::default())
+        .with_threshold(&design, t2, &BuildOptions::default(), &Control::default())
         .unwrap();
-    assert_eq!(solved, undecided.len());
+    // The exact solves are a small part of the edges whose stored bracket contains T2 (most
+    // are settled by the accelerated bracket), and of all edges.
     assert!(
-        solved < r1.keep.len() / 20,
-        "{solved} of {} edges needed a solve",
+        solved <= undecided.len() && solved < r1.keep.len() / 20,
+        "{solved} exact solves for {} undecided of {} edges",
+        undecided.len(),
         r1.keep.len()
     );
     println!(
-        "T = {t1}: {s1:?}; re-pruning at T = {t2} solved {solved} of {} edges",
+        "T = {t1}: {s1:?}; re-pruning at T = {t2}: {solved} exact solves, {} edges",
         r1.keep.len()
     );
     let (fresh, _) = cached(&design, 0.45, t2);

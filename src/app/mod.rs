@@ -444,7 +444,7 @@ impl FivebarApp {
             "threshold",
             format!("T = {t:.4}: solving {} edges", undecided.len()),
             move || {
-                r.with_threshold(&design, t, BuildOptions::default().seed, &c)
+                r.with_threshold(&design, t, &BuildOptions::default(), &c)
                     .map_err(|e| e.to_string())
             },
         );

@@ -84,6 +84,8 @@ pub struct CriticalPoints {
     pub counts: PathCounts,
     /// Real critical points (finite end points, nonsingular or singular).
     pub real: Vec<RealCritical>,
+    /// How many of `real` are singular (ill-conditioned) end points: used, and counted.
+    pub singular_real: usize,
     /// The full tracking result.
     pub result: SolveResult,
 }
@@ -380,14 +382,21 @@ impl DistanceSolver {
         );
         let n = self.n;
         let mut real = Vec::new();
+        let mut singular_real = 0;
         for p in &result.paths {
-            if !p.is_nonsingular() || !p.is_real(self.options.real_tol) {
+            // Finite end points, singular (ill-conditioned) ones included: a real one is still
+            // a point of V, so its distance bounds the minimum from above and may be it.
+            let finite = matches!(
+                p.status,
+                crate::nag::PathStatus::Nonsingular | crate::nag::PathStatus::Singular { .. }
+            );
+            if !finite || !p.is_real(self.options.real_tol) {
                 continue;
             }
-            let x = p
-                .solution
-                .as_ref()
-                .expect("nonsingular paths carry a solution");
+            let Some(x) = p.solution.as_ref() else {
+                continue;
+            };
+            singular_real += usize::from(!p.is_nonsingular());
             let w: Vec<f64> = x[..n].iter().map(|v| v.re).collect();
             let s = match self.kind {
                 DistanceKind::Endpoint => 0.0,
@@ -408,6 +417,7 @@ impl DistanceSolver {
         CriticalPoints {
             counts: result.counts(),
             real,
+            singular_real,
             result,
         }
     }

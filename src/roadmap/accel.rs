@@ -1,5 +1,6 @@
 //! Accelerated clearance: certified bounds on the distance from a configuration or a segment
-//! to the input singularities I, from a dense sample of I and a KD-tree.
+//! to the input singularities I, from a dense sample of I searched through a two-level
+//! hierarchy of bounding spheres over runs of consecutive curve points.
 //!
 //! The real points of I on C are exactly the input-singularity curves of
 //! [`crate::model::curves`] (C, D, F collinear ⇔ g = 0 on C). They are traced in closed form
@@ -12,18 +13,58 @@
 //!   an end; θ is estimated from the turning of the neighbouring chords, doubled for safety,
 //!   and δ = max_i δ_i.
 //!
+//! The δ above is a **heuristic** bound, not a proof: the turning between samples is
+//! estimated from the chords, not bounded from the curvature of I. It is checked against the
+//! exact homotopies in `tests/accel_clearance.rs`, and the build report says so
+//! (`accel_delta_is_heuristic`).
+//!
+//! Search: the sample is a dense set on a curve, and its nearest point to a query is usually
+//! far compared with the spacing, where a KD-tree has to open most cells inside the query
+//! ball. Runs of consecutive points lie in small spheres instead: chunks of [`CHUNK`] points,
+//! groups of [`CHUNK`] chunks; a sphere whose lower bound |q − centre| − radius is not below
+//! the best distance so far is skipped, so the answer is exact (the minimum over all points).
+//!
 //! So [D_pts − δ, D_pts] brackets the exact clearance, and the homotopy solve is needed only
 //! when the threshold T falls inside that bracket. `tests/accel_clearance.rs` checks the
 //! bracket against the exact 24/36-path homotopy on random configurations and edges.
 
-use crate::manifold::kdtree::KdTree;
 use crate::model::Design;
 
-/// The sample of I with its certified gap.
+/// Points per chunk and chunks per group of the sphere hierarchy.
+pub const CHUNK: usize = 16;
+
+/// A bounding sphere of a run of items.
+#[derive(Clone, Copy, Debug)]
+struct Sphere {
+    centre: [f64; 6],
+    radius: f64,
+    start: usize,
+    end: usize,
+}
+
+fn bound(points: &[[f64; 6]], start: usize, end: usize) -> Sphere {
+    let n = (end - start) as f64;
+    let centre: [f64; 6] =
+        std::array::from_fn(|i| points[start..end].iter().map(|p| p[i]).sum::<f64>() / n);
+    let radius = points[start..end]
+        .iter()
+        .map(|p| norm(&sub(p, &centre)))
+        .fold(0.0, f64::max);
+    Sphere {
+        centre,
+        radius,
+        start,
+        end,
+    }
+}
+
+/// The sample of I with its bracket width.
 pub struct AccelClearance {
     points: Vec<[f64; 6]>,
-    tree: KdTree<6>,
-    /// Largest distance from a point of I to the nearest sample (the bracket width).
+    chunks: Vec<Sphere>,
+    groups: Vec<Sphere>,
+    /// Largest distance from a point of I to the nearest sample (the bracket width; a
+    /// heuristic bound, see the module docs).
     pub delta: f64,
 }
 
@@ -85,12 +126,65 @@ impl AccelClearance {
             }
             points.extend(zs);
         }
-        let tree = KdTree::new(&points);
+        let chunks: Vec<Sphere> = (0..points.len())
+            .step_by(CHUNK)
+            .map(|s| bound(&points, s, (s + CHUNK).min(points.len())))
+            .collect();
+        let groups: Vec<Sphere> = (0..chunks.len())
+            .step_by(CHUNK)
+            .map(|g| {
+                let end = (g + CHUNK).min(chunks.len());
+                let pts = bound(&points, chunks[g].start, chunks[end - 1].end);
+                // The group's radius must cover its chunks' spheres (it does: they bound the
+                // same points), kept as the points' bound; chunk indices in start..end.
+                Sphere {
+                    start: g,
+                    end,
+                    ..pts
+                }
+            })
+            .collect();
         Self {
             points,
-            tree,
+            chunks,
+            groups,
             delta,
         }
+    }
+
+    /// The least of `dist(k)` over all sample points, given `lower(sphere)`, a lower bound of
+    /// `dist` over the points inside a sphere.
+    fn min_over_points(
+        &self,
+        dist: &dyn Fn(&[f64; 6]) -> f64,
+        lower: &dyn Fn(&Sphere) -> f64,
+    ) -> Option<f64> {
+        if self.points.is_empty() {
+            return None;
+        }
+        let mut order: Vec<(f64, usize)> = self
+            .groups
+            .iter()
+            .enumerate()
+            .map(|(k, g)| (lower(g), k))
+            .collect();
+        order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        let mut best = f64::INFINITY;
+        for (lb, g) in order {
+            if lb >= best {
+                break;
+            }
+            let group = &self.groups[g];
+            for chunk in &self.chunks[group.start..group.end] {
+                if lower(chunk) >= best {
+                    continue;
+                }
+                for p in &self.points[chunk.start..chunk.end] {
+                    best = best.min(dist(p));
+                }
+            }
+        }
+        Some(best)
     }
 
     /// Number of sample points of I.
@@ -105,33 +199,24 @@ impl AccelClearance {
 
     /// Bracket [lo, hi] of the distance from `z` to I.
     pub fn point_bounds(&self, z: &[f64; 6]) -> (f64, f64) {
-        match self.tree.nearest(z) {
-            Some((_, d)) => ((d - self.delta).max(0.0), d),
+        let d = self.min_over_points(&|p| norm(&sub(p, z)), &|s| {
+            norm(&sub(&s.centre, z)) - s.radius
+        });
+        match d {
+            Some(d) => ((d - self.delta).max(0.0), d),
             None => (f64::INFINITY, f64::INFINITY),
         }
     }
 
     /// Bracket [lo, hi] of the distance from the segment a → b to I.
-    pub fn segment_bounds(
-        &self,
-        a: &[f64; 6],
-        b: &[f64; 6],
-        scratch: &mut Vec<usize>,
-    ) -> (f64, f64) {
-        let m: [f64; 6] = std::array::from_fn(|i| 0.5 * (a[i] + b[i]));
-        let half = 0.5 * norm(&sub(b, a));
-        let Some((_, d_mid)) = self.tree.nearest(&m) else {
-            return (f64::INFINITY, f64::INFINITY);
-        };
-        // Any sample nearer the segment than the nearest-to-midpoint one lies within
-        // d_mid + |e|/2 of the midpoint.
-        scratch.clear();
-        self.tree.within(&m, d_mid + half, scratch);
-        let mut best = d_mid;
-        for &k in scratch.iter() {
-            best = best.min(point_segment_distance(&self.points[k], a, b));
+    pub fn segment_bounds(&self, a: &[f64; 6], b: &[f64; 6]) -> (f64, f64) {
+        let d = self.min_over_points(&|p| point_segment_distance(p, a, b), &|s| {
+            point_segment_distance(&s.centre, a, b) - s.radius
+        });
+        match d {
+            Some(d) => ((d - self.delta).max(0.0), d),
+            None => (f64::INFINITY, f64::INFINITY),
         }
-        ((best - self.delta).max(0.0), best)
     }
 }
 
@@ -161,6 +246,21 @@ mod tests {
         assert!(fine.len() > 3 * coarse.len());
         assert!(coarse.delta <= 0.6 * 0.02 && coarse.delta >= 0.4 * 0.005);
         assert!(fine.delta <= 0.6 * 0.005, "δ = {}", fine.delta);
+        // The hierarchy's answer is the brute-force minimum over the sample.
+        let z = [0.3, 0.9, 1.0, 0.0, 0.0, 1.0];
+        let w = [0.1, 1.1, 0.6, 0.8, 0.8, 0.6];
+        let brute = fine
+            .points
+            .iter()
+            .map(|p| norm(&sub(p, &z)))
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(fine.point_bounds(&z).1, brute);
+        let brute = fine
+            .points
+            .iter()
+            .map(|p| point_segment_distance(p, &z, &w))
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(fine.segment_bounds(&z, &w).1, brute);
         // Samples of I are on I: g vanishes there.
         let sys = d.system();
         for z in fine.points.iter().step_by(97) {

@@ -8,14 +8,13 @@ use serde::Serialize;
 use crate::manifold::sample::epsilon_sample;
 use crate::manifold::wfs::{WfsEstimate, WfsOptions, estimate_wfs};
 use crate::model::Design;
-use crate::nag::SolveOptions;
 
 use super::accel::AccelClearance;
-use super::clearance::ClearanceSolver;
 use super::graph::{
-    Components, Control, EdgeClearance, EdgeStats, RadiusGraph, components,
-    crosses_output_singularity, node_clearances_with, prune_edges_with, radius_for_epsilon,
+    Components, Control, RadiusGraph, components, crosses_output_singularity, radius_for_epsilon,
 };
+use super::prune::{Brackets, EdgeClearance, EdgeStats, Solvers, node_brackets, settle_edges};
+use super::shortcut::{ChordTest, ShortcutStats, remove_shortcuts};
 
 /// The three mode labellings of the nodes.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -91,12 +90,20 @@ pub fn min_mode_size(fraction: f64, nodes: usize) -> usize {
     ((fraction * nodes as f64).ceil() as usize).max(1)
 }
 
+/// Default factor on ε = factor · W / 2. The paper's 2ε = W (factor 1) makes r(ε) ≈ 5.24 ε ≈
+/// 2.6 W, longer than the shortest bottleneck 2W, so chords can span it and T = r(ε) is a kerf
+/// wide enough to cut the sheets of C ∖ I apart (Case 2: 4 input modes instead of 2). With
+/// factor 1/2, r(ε) ≈ 1.31 W < 2W: no edge is long enough to span the narrowest bottleneck,
+/// and at T = r(ε) both paper designs keep their exact input and output modes
+/// (docs/roadmap.md has the table).
+pub const DEFAULT_EPSILON_FACTOR: f64 = 0.5;
+
 /// Build settings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct BuildOptions {
     /// ε; `None` derives it from the wfs estimate as `factor · W / 2`.
     pub epsilon: Option<f64>,
-    /// Safety factor on ε.
+    /// Factor on ε = factor · W / 2 ([`DEFAULT_EPSILON_FACTOR`]).
     pub factor: f64,
     /// Pruning threshold T; `None` means T = r(ε), the paper's choice.
     pub threshold: Option<f64>,
@@ -110,18 +117,23 @@ pub struct BuildOptions {
     /// Sample C with the general coordinate-slice sampler (parameter homotopies) instead of
     /// the closed-form charts.
     pub general_sampler: bool,
+    /// Keep only the chords that follow C (tube and sign tests, [`super::shortcut`]). `false`
+    /// is the paper's plain radius graph, for comparison: its chords can join sheets of C
+    /// through ambient space and merge input modes.
+    pub follow_c: bool,
 }
 
 impl Default for BuildOptions {
     fn default() -> Self {
         Self {
             epsilon: None,
-            factor: 1.0,
+            factor: DEFAULT_EPSILON_FACTOR,
             threshold: None,
             min_mode_fraction: 0.01,
             seed: 1,
             accel_spacing: 0.02,
             general_sampler: false,
+            follow_c: true,
         }
     }
 }
@@ -135,6 +147,8 @@ pub struct StageTimes {
     pub sample_ms: f64,
     /// Radius graph.
     pub graph_ms: f64,
+    /// Tube and sign tests of the chords.
+    pub shortcut_ms: f64,
     /// Generic solves of the clearance homotopies.
     pub clearance_setup_ms: f64,
     /// Node clearances.
@@ -164,8 +178,18 @@ pub struct BuildReport {
     pub nodes: usize,
     /// Undirected edges of the radius graph.
     pub edges: usize,
-    /// Edges removed at T.
+    /// Edges removed at T (of `edges`, which follow C).
     pub edges_pruned: usize,
+    /// Edges of the plain radius graph, before the chords that do not follow C were removed.
+    pub radius_graph_edges: usize,
+    /// The tube and sign tests ([`super::shortcut`]); `None` when switched off.
+    pub shortcut_edges_removed: Option<ShortcutStats>,
+    /// Bracket width δ of the accelerated clearance (0 when off). δ comes from the chords and
+    /// turning of the sampled curve of I with the turning doubled: a heuristic bound, checked
+    /// against the exact homotopies in tests, not a proof.
+    pub accel_delta: f64,
+    /// Whether `accel_delta` is a heuristic rather than a proved bound (it is).
+    pub accel_delta_is_heuristic: bool,
     /// Nodes left without an edge after pruning (removed).
     pub isolated_nodes_removed: usize,
     /// Kept edges whose end points lie on different assembly branches (sign of g). On C the
@@ -177,9 +201,9 @@ pub struct BuildReport {
     pub input_mode_branches: Vec<[usize; 2]>,
     /// How edge clearances were settled.
     pub edge_stats: EdgeStats,
-    /// Smallest, median and largest node clearance.
+    /// Smallest, median and largest node clearance (upper ends of the node brackets).
     pub node_clearance_min_median_max: [f64; 3],
-    /// Failed paths in node clearances.
+    /// Failed paths in node clearances (after retries; the affected brackets start at 0).
     pub node_clearance_failures: usize,
     /// Input modes (components of the pruned graph of at least `min_mode_size` nodes).
     pub input_modes: usize,
@@ -191,8 +215,155 @@ pub struct BuildReport {
     pub min_mode_size: usize,
     /// Every component's size, per kind.
     pub component_sizes: ComponentSizes,
+    /// The modes against the exact topology.
+    pub topology: TopologyCheck,
     /// Stage times.
     pub times: StageTimes,
+}
+
+/// One kind of mode, roadmap against the exact topology (`fivebar topology`'s grid, sizes as
+/// areas on C, [`super::topology`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct ModeCheck {
+    /// Modes counted on the roadmap (components of at least `min_mode_size` nodes).
+    pub roadmap: usize,
+    /// Modes of the exact topology (components of at least `min_mode_fraction` of C's area).
+    pub exact: usize,
+    /// Whether the counts agree and every counted roadmap mode is a distinct exact mode.
+    pub matches: bool,
+    /// Counted roadmap modes: (nodes, exact label, fraction of its nodes in that label).
+    pub modes: Vec<(usize, u32, f64)>,
+    /// Exact modes that no counted roadmap mode lies in: (label, area fraction, area fraction
+    /// of its part farther than T from I). The second small means the kerf of width T around
+    /// I leaves too little of the region for a mode of `min_mode_size` nodes.
+    pub missing: Vec<(u32, f64, f64)>,
+    /// Counted roadmap modes in the same exact mode as a larger one: (nodes, label).
+    pub extra: Vec<(usize, u32)>,
+}
+
+/// The roadmap's modes against the exact topology.
+#[derive(Clone, Debug, Serialize)]
+pub struct TopologyCheck {
+    /// Grid cells per angle.
+    pub grid: usize,
+    /// Input modes.
+    pub input: ModeCheck,
+    /// Output modes.
+    pub output: ModeCheck,
+    /// Input/output modes.
+    pub io: ModeCheck,
+    /// The exact modes of C minus the kerf {D < T} around I (T > 0 with the accelerated
+    /// clearance on): what pruning at T can resolve at best.
+    pub outside_kerf: Option<KerfCheck>,
+}
+
+/// Exact modes of C minus the kerf of width T around I.
+#[derive(Clone, Debug, Serialize)]
+pub struct KerfCheck {
+    /// T.
+    pub threshold: f64,
+    /// Input modes outside the kerf (of at least the mode fraction of C's area).
+    pub input: usize,
+    /// Input/output modes outside the kerf.
+    pub io: usize,
+    /// Their areas as fractions of C, largest first (the first 12).
+    pub input_area_fractions: Vec<f64>,
+    /// Likewise for the input/output modes.
+    pub io_area_fractions: Vec<f64>,
+    /// Whether the roadmap's input and input/output mode counts equal these.
+    pub matches_roadmap: bool,
+}
+
+/// Grid size of the exact topology every build is checked against. 400² cells give the
+/// same counts, but Case 1 has two input/output regions joined by a channel about 2π/700 wide
+/// in (φ, ψ), which 600² cells still cut and 800², 1200², 1600² all resolve (docs/roadmap.md).
+pub const TOPOLOGY_GRID: usize = 800;
+
+/// Grid size for the exact modes outside the kerf (each cell needs a clearance query).
+pub const KERF_GRID: usize = 400;
+
+/// Compares the three mode labellings of a roadmap with the exact topology.
+pub fn check_topology(
+    design: &Design,
+    nodes: &[[f64; 6]],
+    modes: &NodeModes,
+    min_mode_size: usize,
+    min_fraction: f64,
+    threshold: f64,
+    accel: Option<&AccelClearance>,
+) -> TopologyCheck {
+    use super::topology::{compare_components, grid_topology};
+    let grid = grid_topology(design, TOPOLOGY_GRID, min_fraction);
+    let one = |exact: &super::topology::GridComponents, roadmap: &Components| {
+        let m = compare_components(
+            design,
+            &grid,
+            exact,
+            nodes,
+            roadmap,
+            min_mode_size,
+            min_fraction,
+        );
+        let counted: Vec<(usize, u32, f64)> = m
+            .roadmap
+            .iter()
+            .copied()
+            .filter(|r| r.0 >= min_mode_size)
+            .collect();
+        let missing = m
+            .missing
+            .iter()
+            .map(|&(label, area)| {
+                let total: f64 = grid.cell_area.iter().sum();
+                let outside = accel.map_or(f64::NAN, |a| {
+                    exact
+                        .labels
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, l)| **l == label)
+                        .filter_map(|(c, _)| grid.cell_config(design, c).map(|z| (c, z)))
+                        .filter(|(_, z)| a.point_bounds(z).1 >= threshold)
+                        .map(|(c, _)| grid.cell_area[c])
+                        .sum::<f64>()
+                        / total
+                });
+                (label, area, outside)
+            })
+            .collect::<Vec<_>>();
+        ModeCheck {
+            roadmap: counted.len(),
+            exact: exact.count,
+            matches: counted.len() == exact.count && missing.is_empty() && m.extra.is_empty(),
+            modes: counted,
+            missing,
+            extra: m.extra,
+        }
+    };
+    let (input, output, io) = (
+        one(&grid.input, &modes.input),
+        one(&grid.output, &modes.output),
+        one(&grid.io, &modes.io),
+    );
+    let outside_kerf = accel.filter(|_| threshold > 0.0).map(|a| {
+        let coarse = grid_topology(design, KERF_GRID, min_fraction);
+        let (kerf_input, kerf_io) =
+            coarse.outside_kerf(design, &|z| a.point_bounds(z).1, threshold, min_fraction);
+        KerfCheck {
+            threshold,
+            input: kerf_input.count,
+            io: kerf_io.count,
+            input_area_fractions: kerf_input.area_fractions.into_iter().take(12).collect(),
+            io_area_fractions: kerf_io.area_fractions.into_iter().take(12).collect(),
+            matches_roadmap: kerf_input.count == input.roadmap && kerf_io.count == io.roadmap,
+        }
+    });
+    TopologyCheck {
+        grid: TOPOLOGY_GRID,
+        input,
+        output,
+        io,
+        outside_kerf,
+    }
 }
 
 /// Component sizes, largest first.
@@ -301,18 +472,31 @@ pub fn build_roadmap_with(
     let graph = RadiusGraph::build(points, radius);
     times.graph_ms = ms(t);
     check()?;
+    let radius_graph_edges = graph.n_edges();
     progress(&format!(
-        "radius graph: {} edges (r = {radius:.6})",
-        graph.n_edges()
+        "radius graph: {radius_graph_edges} edges (r = {radius:.6})"
     ));
     let t = Instant::now();
-    let solver = ClearanceSolver::new(design, options.seed, &SolveOptions::default())?;
-    times.clearance_setup_ms = ms(t);
-    let t = Instant::now();
-    let (dn, node_failures) = node_clearances_with(&solver, &graph.nodes, control);
-    times.node_clearance_ms = ms(t);
+    let (graph, crosses_i, shortcuts) = if options.follow_c {
+        let test = ChordTest::for_epsilon(epsilon);
+        let (g, c, s) = remove_shortcuts(design, graph, &test, control);
+        progress(&format!(
+            "chords that follow C: {} removed outside the tube δ = {:.4}, {} failed projections, \
+             {} cross I",
+            s.removed_outside_tube,
+            test.tube,
+            s.removed_projection_failed,
+            s.crossing_i_opposite_ends + s.crossing_i_along_projection
+        ));
+        (g, c, Some(s))
+    } else {
+        (graph, Vec::new(), None)
+    };
+    times.shortcut_ms = ms(t);
     check()?;
-    progress("node clearances done");
+    let t = Instant::now();
+    let solvers = Solvers::new(design, options.seed)?;
+    times.clearance_setup_ms = ms(t);
     let t = Instant::now();
     let accel = (options.accel_spacing > 0.0).then(|| {
         let a = AccelClearance::new(design, options.accel_spacing * epsilon);
@@ -323,19 +507,54 @@ pub fn build_roadmap_with(
         ));
         a
     });
-    let (keep, edge_stats, edge_clearance) =
-        prune_edges_with(&solver, accel.as_ref(), &graph, &dn, threshold, control);
+    let (mut nodes, mut edge_stats) =
+        node_brackets(&solvers, accel.as_ref(), &graph.nodes, control);
+    times.node_clearance_ms = ms(t);
+    let node_failures = edge_stats.path_failures;
+    check()?;
+    progress("node clearances done");
+    let t = Instant::now();
+    let mut edge_clearance = EdgeClearance::default();
+    let keep = settle_edges(
+        &solvers,
+        accel.as_ref(),
+        &graph,
+        &mut nodes,
+        &crosses_i,
+        &mut edge_clearance,
+        threshold,
+        control,
+        &mut edge_stats,
+    );
     times.edge_clearance_ms = ms(t);
     check()?;
     progress(&format!(
-        "edges: {} kept by bound, {} pruned by bound, {} solved",
-        edge_stats.kept_by_bound, edge_stats.pruned_by_bound, edge_stats.solved
+        "edges: {} cross I, {} kept and {} pruned by node bounds, {} and {} by the accelerated \
+         brackets, {} end points and {} interiors solved",
+        edge_stats.crossing_i,
+        edge_stats.kept_by_bound,
+        edge_stats.pruned_by_bound,
+        edge_stats.kept_by_accel,
+        edge_stats.pruned_by_accel,
+        edge_stats.node_solves,
+        edge_stats.solved
     ));
     let t = Instant::now();
-    let NodeModes { input, output, io } = node_modes(design, &graph, &keep);
-    times.modes_ms = ms(t);
+    let modes = node_modes(design, &graph, &keep);
     let n = graph.nodes.len();
     let min_mode_size = min_mode_size(options.min_mode_fraction, n);
+    let topology = check_topology(
+        design,
+        &graph.nodes,
+        &modes,
+        min_mode_size,
+        options.min_mode_fraction,
+        threshold,
+        accel.as_ref(),
+    );
+    let NodeModes { input, output, io } = modes;
+    times.modes_ms = ms(t);
+    let dn = nodes.hi.clone();
     let mut sorted = dn.clone();
     sorted.sort_by(f64::total_cmp);
     let report = BuildReport {
@@ -348,6 +567,10 @@ pub fn build_roadmap_with(
         nodes: n,
         edges: graph.n_edges(),
         edges_pruned: keep.iter().filter(|k| !**k).count(),
+        radius_graph_edges,
+        shortcut_edges_removed: shortcuts,
+        accel_delta: accel.as_ref().map_or(0.0, |a| a.delta),
+        accel_delta_is_heuristic: accel.is_some(),
         isolated_nodes_removed: input.labels.iter().filter(|l| l.is_none()).count(),
         kept_edges_joining_branches: edges_joining_branches(design, &graph, &keep),
         input_mode_branches: mode_branches(design, &graph, &input),
@@ -363,12 +586,13 @@ pub fn build_roadmap_with(
             output: output.sizes,
             io: io.sizes,
         },
+        topology,
         times,
     };
     Ok(Built {
         report,
         graph,
-        node_clearance: dn,
+        node_clearance: nodes,
         keep,
         edge_clearance,
     })
@@ -380,8 +604,8 @@ pub struct Built {
     pub report: BuildReport,
     /// The radius graph.
     pub graph: RadiusGraph,
-    /// D(c) per node.
-    pub node_clearance: Vec<f64>,
+    /// Bracket of D(c) per node.
+    pub node_clearance: Brackets,
     /// Undirected edges kept at T.
     pub keep: Vec<bool>,
     /// Clearance bracket of every undirected edge (exact where solved).

@@ -4,7 +4,8 @@
 //!
 //! Layout (little endian): magic `FIVEBAR-ROADMAP`, u32 version, u64 key, f64 epsilon, f64
 //! radius, f64 threshold, u64 n_nodes, u64 n_directed, then nodes (n × 6 f64), node clearances
-//! (n f64), CSR offsets (n + 1 u32), neighbours (u32), lengths (f32), keep mask (u8 per
+//! (n f64; upper ends of the brackets), node clearance lower ends (n f64; version 3), CSR
+//! offsets (n + 1 u32), neighbours (u32), lengths (f32), keep mask (u8 per
 //! undirected edge, in `undirected_edges` order), the edge clearance brackets (lo then hi, f64
 //! per undirected edge; version 2), and a trailing u64 FNV-1a checksum of everything before
 //! it.
@@ -17,7 +18,9 @@ use crate::model::Design;
 
 const MAGIC: &[u8; 15] = b"FIVEBAR-ROADMAP";
 /// Format version; bump on any change of layout or meaning.
-pub const VERSION: u32 = 2;
+/// Version 3: the graph holds only chords that follow C, edges crossing I have bracket
+/// [0, 0], node clearances are brackets.
+pub const VERSION: u32 = 3;
 
 /// A built roadmap as stored.
 #[derive(Clone, Debug)]
@@ -28,8 +31,11 @@ pub struct CachedRoadmap {
     pub threshold: f64,
     /// The radius graph.
     pub graph: RadiusGraph,
-    /// D(c) per node.
+    /// D(c) per node: the upper end of its bracket (within the accelerated bracket width of
+    /// the exact value, or exact).
     pub node_clearance: Vec<f64>,
+    /// Lower ends of the node brackets.
+    pub node_clearance_lo: Vec<f64>,
     /// Undirected edges kept at T.
     pub keep: Vec<bool>,
     /// Clearance bracket per undirected edge (re-thresholding needs no solve outside them).
@@ -100,7 +106,7 @@ pub fn save(path: &Path, key: u64, r: &CachedRoadmap) -> std::io::Result<()> {
             b.extend_from_slice(&v.to_le_bytes());
         }
     }
-    for v in &r.node_clearance {
+    for v in r.node_clearance.iter().chain(&r.node_clearance_lo) {
         b.extend_from_slice(&v.to_le_bytes());
     }
     for v in &g.offsets {
@@ -207,6 +213,10 @@ pub fn load(path: &Path, key: u64) -> Result<CachedRoadmap, CacheError> {
         .map(|_| r.f64())
         .collect::<Option<Vec<_>>>()
         .ok_or_else(short)?;
+    let node_clearance_lo = (0..n)
+        .map(|_| r.f64())
+        .collect::<Option<Vec<_>>>()
+        .ok_or_else(short)?;
     let offsets = (0..=n)
         .map(|_| r.u32())
         .collect::<Option<Vec<_>>>()
@@ -251,6 +261,7 @@ pub fn load(path: &Path, key: u64) -> Result<CachedRoadmap, CacheError> {
             radius,
         },
         node_clearance,
+        node_clearance_lo,
         keep,
         edge_clearance,
     })
@@ -270,6 +281,7 @@ mod tests {
             epsilon: 0.1,
             threshold: 0.3,
             node_clearance: vec![0.5; 5],
+            node_clearance_lo: vec![0.4; 5],
             keep: (0..m).map(|k| k % 2 == 0).collect(),
             edge_clearance: super::super::graph::EdgeClearance {
                 lo: (0..m).map(|k| 0.1 * k as f64).collect(),
@@ -341,6 +353,7 @@ pub fn load_or_build(
             options.min_mode_fraction,
             options.accel_spacing,
             f64::from(u8::from(options.general_sampler)),
+            f64::from(u8::from(options.follow_c)),
         ],
     );
     let path = cache_dir.join(format!(
@@ -357,7 +370,8 @@ pub fn load_or_build(
         epsilon: built.report.epsilon,
         threshold: built.report.threshold,
         graph: built.graph,
-        node_clearance: built.node_clearance,
+        node_clearance: built.node_clearance.hi,
+        node_clearance_lo: built.node_clearance.lo,
         keep: built.keep,
         edge_clearance: built.edge_clearance,
     };
@@ -372,43 +386,57 @@ pub fn load_or_build(
 }
 
 impl CachedRoadmap {
-    /// The roadmap pruned at another threshold from the stored brackets: the node clearances
-    /// and every decided edge are reused; only edges whose bracket contains `threshold` are
-    /// solved (36-path homotopy), and their count is returned.
+    /// The roadmap pruned at another threshold from the stored brackets: every decided edge
+    /// is reused; only edges whose bracket contains `threshold` are settled again (the
+    /// accelerated bracket, then exact end points and interiors, [`super::prune`]). Returns
+    /// the number of exact solves (end points and interiors) that took.
     pub fn with_threshold(
         &self,
         design: &Design,
         threshold: f64,
-        seed: u64,
+        options: &super::build::BuildOptions,
         control: &super::graph::Control,
     ) -> Result<(CachedRoadmap, usize), crate::nag::critical::CriticalError> {
         let (_, undecided) = super::graph::rethreshold(&self.edge_clearance, threshold);
         let mut edge_clearance = self.edge_clearance.clone();
-        if !undecided.is_empty() {
-            let solver = super::clearance::ClearanceSolver::new(
-                design,
-                seed,
-                &crate::nag::SolveOptions::default(),
-            )?;
-            super::graph::solve_edges(
-                &solver,
+        let mut nodes = super::prune::Brackets {
+            lo: self.node_clearance_lo.clone(),
+            hi: self.node_clearance.clone(),
+        };
+        let mut exact_solves = 0;
+        let keep = if undecided.is_empty() {
+            super::graph::rethreshold(&edge_clearance, threshold).0
+        } else {
+            let solvers = super::prune::Solvers::new(design, options.seed)?;
+            let accel = (options.accel_spacing > 0.0).then(|| {
+                super::accel::AccelClearance::new(design, options.accel_spacing * self.epsilon)
+            });
+            let mut stats = super::prune::EdgeStats::default();
+            let keep = super::prune::settle_edges(
+                &solvers,
+                accel.as_ref(),
                 &self.graph,
+                &mut nodes,
+                &[],
                 &mut edge_clearance,
-                &undecided,
+                threshold,
                 control,
+                &mut stats,
             );
-        }
-        let (keep, _) = super::graph::rethreshold(&edge_clearance, threshold);
+            exact_solves = stats.node_solves + stats.solved;
+            keep
+        };
         Ok((
             CachedRoadmap {
                 epsilon: self.epsilon,
                 threshold,
                 graph: self.graph.clone(),
-                node_clearance: self.node_clearance.clone(),
+                node_clearance: nodes.hi,
+                node_clearance_lo: nodes.lo,
                 keep,
                 edge_clearance,
             },
-            undecided.len(),
+            exact_solves,
         ))
     }
 }

@@ -112,6 +112,23 @@ impl ClearanceSolver {
         }
     }
 
+    /// The interior part of a segment's clearance: the least critical distance with
+    /// 0 < t < 1 (`None` if there is none) and the path counts of the 36-path line homotopy.
+    pub fn interior(
+        &self,
+        c0: &Config,
+        c1: &Config,
+        par: Parallelism,
+    ) -> (Option<f64>, PathCounts) {
+        let a = self.design.frame().z_to_canonical(&c0.z);
+        let b = self.design.frame().z_to_canonical(&c1.z);
+        let (r, len) = self.line.solve_segment(&a, &b, par);
+        (
+            r.min_distance(Some((0.0, len))).map(|i| i.distance),
+            r.counts,
+        )
+    }
+
     /// Clearance of the segment c0 → c1 (base frame).
     pub fn segment(&self, c0: &Config, c1: &Config, par: Parallelism) -> SegmentClearance {
         let start = self.point(c0, par);

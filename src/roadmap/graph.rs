@@ -3,12 +3,8 @@
 //! Conventions: nodes are base-frame configurations; edge weights are Euclidean lengths in
 //! ℝ⁶; the graph is stored as a symmetric CSR (each undirected edge twice).
 //!
-//! Clearance of an edge e = (c0, c1) without solving: every point of the segment is within
-//! |e|/2 of an end point, so min(D(c0), D(c1)) − |e|/2 ≤ D(e) ≤ min(D(c0), D(c1)), and also
-//! D(e) ≥ (D(c0) + D(c1) − |e|)/2 (the bound; the larger of the two lower bounds is
-//! used). For a threshold T an edge is **kept unsolved** when its lower bound is ≥ T and
-//! **pruned unsolved** when its upper bound is < T; only the edges in between need the exact
-//! 36-path homotopy, and each is counted.
+//! Clearances and pruning live in [`super::prune`]; which edges follow C in
+//! [`super::shortcut`].
 
 // Index loops over nodes and CSR ranges read best as index loops.
 #![allow(clippy::needless_range_loop)]
@@ -22,9 +18,8 @@ use serde::Serialize;
 use crate::manifold::kdtree::KdTree;
 use crate::model::config::distance as dist;
 use crate::model::{Config, Design};
-use crate::nag::Parallelism;
 
-use super::clearance::ClearanceSolver;
+pub use super::prune::{EdgeClearance, EdgeStats, edge_bounds, rethreshold};
 
 /// r(ε) = 4ε√(2n/(n+1)) for n = 6.
 pub fn radius_for_epsilon(epsilon: f64) -> f64 {
@@ -112,36 +107,6 @@ impl RadiusGraph {
     }
 }
 
-/// Clearance bounds of an edge from its end-point clearances (see the module docs).
-pub fn edge_bounds(d0: f64, d1: f64, length: f64) -> (f64, f64) {
-    let lower = ((d0 + d1 - length) / 2.0).max(d0.min(d1) - length / 2.0);
-    (lower, d0.min(d1))
-}
-
-/// How each edge's clearance was settled.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
-pub struct EdgeStats {
-    /// Undirected edges.
-    pub edges: usize,
-    /// Kept because the lower bound was ≥ T.
-    pub kept_by_bound: usize,
-    /// Pruned because the upper bound was < T.
-    pub pruned_by_bound: usize,
-    /// Solved exactly (36-path homotopy).
-    pub solved: usize,
-    /// Of those, pruned.
-    pub pruned_solved: usize,
-    /// Failed paths in the exact solves.
-    pub path_failures: usize,
-    /// Kept because the accelerated bracket's lower bound was ≥ T (node bounds undecided).
-    pub kept_by_accel: usize,
-    /// Pruned because the accelerated bracket's upper bound was < T.
-    pub pruned_by_accel: usize,
-    /// Edges whose node bounds and accelerated bracket did not overlap (solved exactly; a
-    /// non-zero count means a bound is wrong somewhere and deserves a look).
-    pub inconsistent_brackets: usize,
-}
-
 /// Progress counters and a cancel flag shared with long stages (read from other threads).
 #[derive(Debug, Default)]
 pub struct Control {
@@ -166,226 +131,9 @@ impl Control {
             .store(total, std::sync::atomic::Ordering::Relaxed);
     }
 
-    fn tick(&self) {
+    pub(crate) fn tick(&self) {
         self.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     }
-}
-
-/// Node clearances D(c), by the 24-path homotopy, in parallel over nodes.
-pub fn node_clearances(solver: &ClearanceSolver, nodes: &[[f64; 6]]) -> (Vec<f64>, usize) {
-    node_clearances_with(solver, nodes, &Control::default())
-}
-
-/// [`node_clearances`] with progress and cancel (cancelled nodes get +∞ and no solve).
-pub fn node_clearances_with(
-    solver: &ClearanceSolver,
-    nodes: &[[f64; 6]],
-    control: &Control,
-) -> (Vec<f64>, usize) {
-    control.begin(nodes.len());
-    let results: Vec<(f64, usize)> = nodes
-        .par_iter()
-        .map(|z| {
-            if control.cancelled() {
-                return (f64::INFINITY, 0);
-            }
-            let c = solver.point(&Config { z: *z }, Parallelism::Sequential);
-            control.tick();
-            (c.min_distance.unwrap_or(f64::INFINITY), c.counts.failed)
-        })
-        .collect();
-    let failures = results.iter().map(|r| r.1).sum();
-    (results.into_iter().map(|r| r.0).collect(), failures)
-}
-
-/// Which undirected edges survive the threshold T, solving only the undecided ones.
-pub fn prune_edges(
-    solver: &ClearanceSolver,
-    graph: &RadiusGraph,
-    node_clearance: &[f64],
-    threshold: f64,
-) -> (Vec<bool>, EdgeStats) {
-    let (keep, stats, _) = prune_edges_with(
-        solver,
-        None,
-        graph,
-        node_clearance,
-        threshold,
-        &Control::default(),
-    );
-    (keep, stats)
-}
-
-/// Per undirected edge, a bracket [lo, hi] of its clearance D(e) (lo = hi = D(e) where it was
-/// solved exactly). Any threshold can be applied to it again; only edges whose bracket
-/// contains the new T need a solve ([`rethreshold`]).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct EdgeClearance {
-    /// Lower bounds.
-    pub lo: Vec<f64>,
-    /// Upper bounds.
-    pub hi: Vec<f64>,
-}
-
-/// Keep mask at `threshold` from the brackets, and the edges it cannot decide (their bracket
-/// strictly contains T; they need an exact solve). T ≤ 0 keeps every edge.
-pub fn rethreshold(c: &EdgeClearance, threshold: f64) -> (Vec<bool>, Vec<usize>) {
-    let mut undecided = Vec::new();
-    let keep =
-        c.lo.iter()
-            .zip(&c.hi)
-            .enumerate()
-            .map(|(k, (&lo, &hi))| {
-                if threshold <= 0.0 || lo >= threshold {
-                    true
-                } else if hi < threshold {
-                    false
-                } else {
-                    undecided.push(k);
-                    false
-                }
-            })
-            .collect();
-    (keep, undecided)
-}
-
-/// Solve the listed edges exactly and narrow their brackets to the value; returns the
-/// number of failed paths.
-pub fn solve_edges(
-    solver: &ClearanceSolver,
-    graph: &RadiusGraph,
-    clearance: &mut EdgeClearance,
-    which: &[usize],
-    control: &Control,
-) -> usize {
-    let edges = graph.undirected_edges();
-    control.begin(which.len());
-    let solved: Vec<(usize, Option<f64>, usize)> = which
-        .par_iter()
-        .map(|&k| {
-            if control.cancelled() {
-                return (k, None, 0);
-            }
-            let (i, j, _) = edges[k];
-            let s = solver.segment(
-                &Config {
-                    z: graph.nodes[i as usize],
-                },
-                &Config {
-                    z: graph.nodes[j as usize],
-                },
-                Parallelism::Sequential,
-            );
-            control.tick();
-            let failed = s.start.counts.failed + s.end.counts.failed + s.interior.failed;
-            (k, Some(s.min_distance.unwrap_or(f64::INFINITY)), failed)
-        })
-        .collect();
-    let mut failures = 0;
-    for (k, d, f) in solved {
-        if let Some(d) = d {
-            clearance.lo[k] = d;
-            clearance.hi[k] = d;
-        }
-        failures += f;
-    }
-    failures
-}
-
-/// [`prune_edges`] with the accelerated brackets (when given), progress and cancel (after
-/// cancel, undecided edges are left unsolved; the caller must discard the result). Returns the
-/// keep mask, the statistics and every edge's clearance bracket.
-pub fn prune_edges_with(
-    solver: &ClearanceSolver,
-    accel: Option<&super::accel::AccelClearance>,
-    graph: &RadiusGraph,
-    node_clearance: &[f64],
-    threshold: f64,
-    control: &Control,
-) -> (Vec<bool>, EdgeStats, EdgeClearance) {
-    let edges = graph.undirected_edges();
-    control.begin(edges.len());
-    // Brackets: node bounds ∩ accelerated bounds.
-    let brackets: Vec<(f64, f64, bool)> = edges
-        .par_iter()
-        .map_init(Vec::new, |scratch, &(i, j, w)| {
-            control.tick();
-            let (lo, hi) = edge_bounds(
-                node_clearance[i as usize],
-                node_clearance[j as usize],
-                f64::from(w),
-            );
-            match accel {
-                Some(a) => {
-                    let (alo, ahi) = a.segment_bounds(
-                        &graph.nodes[i as usize],
-                        &graph.nodes[j as usize],
-                        scratch,
-                    );
-                    // Both are rigorous up to rounding; an empty intersection beyond the
-                    // solvers' accuracy means one is wrong: flag it (solved exactly).
-                    let tol = 1e-8 * (1.0 + ahi.abs());
-                    if alo > hi + tol || lo > ahi + tol {
-                        (lo.min(alo), hi.max(ahi), true)
-                    } else {
-                        (lo.max(alo), hi.min(ahi).max(lo.max(alo)), false)
-                    }
-                }
-                None => (lo, hi, false),
-            }
-        })
-        .collect();
-    let node_only: Vec<(f64, f64)> = edges
-        .iter()
-        .map(|&(i, j, w)| {
-            edge_bounds(
-                node_clearance[i as usize],
-                node_clearance[j as usize],
-                f64::from(w),
-            )
-        })
-        .collect();
-    let mut clearance = EdgeClearance {
-        lo: brackets.iter().map(|b| b.0).collect(),
-        hi: brackets.iter().map(|b| b.1).collect(),
-    };
-    let inconsistent: Vec<usize> = brackets
-        .iter()
-        .enumerate()
-        .filter(|(_, b)| b.2)
-        .map(|(k, _)| k)
-        .collect();
-    let (_, mut undecided) = rethreshold(&clearance, threshold);
-    undecided.extend(inconsistent.iter().copied().filter(|_| threshold > 0.0));
-    undecided.sort_unstable();
-    undecided.dedup();
-    let mut stats = EdgeStats {
-        edges: edges.len(),
-        inconsistent_brackets: inconsistent.len(),
-        ..EdgeStats::default()
-    };
-    stats.path_failures = solve_edges(solver, graph, &mut clearance, &undecided, control);
-    let (keep, still) = rethreshold(&clearance, threshold);
-    debug_assert!(control.cancelled() || still.is_empty());
-    stats.solved = undecided.len();
-    let solved: std::collections::HashSet<usize> = undecided.iter().copied().collect();
-    for (k, &kept) in keep.iter().enumerate() {
-        if solved.contains(&k) {
-            if !kept {
-                stats.pruned_solved += 1;
-            }
-            continue;
-        }
-        let (nlo, nhi) = node_only[k];
-        let by_nodes = threshold <= 0.0 || nlo >= threshold || nhi < threshold;
-        match (kept, by_nodes) {
-            (true, true) => stats.kept_by_bound += 1,
-            (false, true) => stats.pruned_by_bound += 1,
-            (true, false) => stats.kept_by_accel += 1,
-            (false, false) => stats.pruned_by_accel += 1,
-        }
-    }
-    (keep, stats, clearance)
 }
 
 /// Union–find.
@@ -617,11 +365,5 @@ mod tests {
         let (path, len) = astar(&g, &all, 0, 5).unwrap();
         assert_eq!(path, vec![0, 1, 2, 3, 4, 5]);
         assert!((len - 5.0).abs() < 1e-6);
-    }
-
-    #[test]
-    fn edge_bounds_bracket_the_clearance() {
-        let (lo, hi) = edge_bounds(1.0, 0.8, 0.4);
-        assert!((lo - 0.7).abs() < 1e-15 && hi == 0.8);
     }
 }

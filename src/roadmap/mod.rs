@@ -1,5 +1,9 @@
-//! The roadmap layer: radius graph, clearance to the input singularities I, modes and
-//! planning. So far: exact clearance by homotopy continuation ([`clearance`]).
+//! The roadmap layer: the radius graph on an ε-sample ([`graph`]), which of its chords follow
+//! C ([`shortcut`]), clearance to the input singularities I (exact by homotopy continuation in
+//! [`clearance`], certified brackets from a sample of I in [`accel`], both combined and pruned
+//! at T in [`prune`]), the whole pipeline ([`build`]), cache files ([`cache`]), modes checked
+//! against the exact topology ([`topology`]), planning ([`plan`]) and the case studies
+//! ([`cases`]).
 
 pub mod accel;
 pub mod build;
@@ -8,4 +12,6 @@ pub mod cases;
 pub mod clearance;
 pub mod graph;
 pub mod plan;
+pub mod prune;
+pub mod shortcut;
 pub mod topology;

@@ -13,8 +13,15 @@
 //!   components, summed over the four working modes, of the workspace cells where that mode's
 //!   IK solution exists. An independent count of the same number.
 //!
-//! Sizes are in cells, largest first; a mode counts when it has at least `min_fraction` of the
-//! cells (as for the roadmap), so the grid and the roadmap are compared on the same footing.
+//! Sizes are in cells and, for the torus, also as **areas on C** (each cell weighted by the
+//! area element of the FK chart, √det(JᵀJ) dφ dψ with J = ∂z/∂(φ, ψ) by central differences),
+//! largest first. A torus mode counts when it has at least `min_fraction` of C's area: an
+//! ε-sample has about as many nodes per unit of area everywhere, so this is the footing on which
+//! the roadmap's node counts are compared (a cell count would weigh the (φ, ψ) square instead:
+//! near I the chart stretches, and narrow bands along I hold few cells and many nodes). The
+//! per-cell labels are kept so that any configuration can be mapped to its exact mode
+//! ([`GridTopology::labels_of`]), and a roadmap's components compared with the exact ones one
+//! by one ([`compare_components`]).
 
 use serde::Serialize;
 
@@ -23,10 +30,16 @@ use crate::model::Design;
 /// Component sizes of one labelling.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct GridComponents {
-    /// Sizes in cells, largest first.
+    /// Sizes in cells, in label order (largest area first on the torus, largest cell count
+    /// first in the workspace).
     pub sizes: Vec<usize>,
-    /// How many have at least the minimum size.
+    /// Areas on C as fractions of the whole, in label order (torus only; empty otherwise).
+    pub area_fractions: Vec<f64>,
+    /// How many have at least the minimum size (area fraction on the torus, cells otherwise).
     pub count: usize,
+    /// Label of each cell (`u32::MAX` where the cell is not on C).
+    #[serde(skip)]
+    pub labels: Vec<u32>,
 }
 
 /// The exact counts.
@@ -42,6 +55,12 @@ pub struct GridTopology {
     pub io: GridComponents,
     /// Output modes again, from the workspace IK grid.
     pub output_from_workspace: GridComponents,
+    /// Area on C of each torus cell (index as in the labels).
+    #[serde(skip)]
+    pub cell_area: Vec<f64>,
+    /// (ACP > 0, BDF > 0) of each torus cell's centre.
+    #[serde(skip)]
+    cell_sign: Vec<(bool, bool)>,
 }
 
 struct Dsu(Vec<u32>);
@@ -65,20 +84,81 @@ impl Dsu {
     }
 }
 
-fn components(dsu: &mut Dsu, alive: &[bool], min_fraction: f64) -> GridComponents {
-    let mut sizes = std::collections::HashMap::new();
-    let mut total = 0;
+/// Components of the alive cells, weighted by `weight` (`None`: by cell count).
+fn components(
+    dsu: &mut Dsu,
+    alive: &[bool],
+    weight: Option<&[f64]>,
+    min_fraction: f64,
+) -> GridComponents {
+    let mut by_root: std::collections::HashMap<u32, (usize, f64)> =
+        std::collections::HashMap::new();
+    let mut total = 0.0;
     for (k, &a) in alive.iter().enumerate() {
         if a {
-            *sizes.entry(dsu.find(k as u32)).or_insert(0usize) += 1;
-            total += 1;
+            let w = weight.map_or(1.0, |w| w[k]);
+            let e = by_root.entry(dsu.find(k as u32)).or_insert((0, 0.0));
+            e.0 += 1;
+            e.1 += w;
+            total += w;
         }
     }
-    let mut sizes: Vec<usize> = sizes.into_values().collect();
-    sizes.sort_unstable_by(|a, b| b.cmp(a));
-    let min = ((min_fraction * total as f64).ceil() as usize).max(1);
-    let count = sizes.iter().filter(|&&s| s >= min).count();
-    GridComponents { sizes, count }
+    let mut roots: Vec<(u32, usize, f64)> =
+        by_root.into_iter().map(|(r, (n, a))| (r, n, a)).collect();
+    roots.sort_by(|a, b| b.2.total_cmp(&a.2).then(b.1.cmp(&a.1)).then(a.0.cmp(&b.0)));
+    let label_of: std::collections::HashMap<u32, u32> = roots
+        .iter()
+        .enumerate()
+        .map(|(k, r)| (r.0, k as u32))
+        .collect();
+    let labels = (0..alive.len())
+        .map(|k| {
+            if alive[k] {
+                label_of[&dsu.find(k as u32)]
+            } else {
+                u32::MAX
+            }
+        })
+        .collect();
+    let count = roots.iter().filter(|r| r.2 >= min_fraction * total).count();
+    GridComponents {
+        sizes: roots.iter().map(|r| r.1).collect(),
+        area_fractions: if weight.is_some() {
+            roots.iter().map(|r| r.2 / total).collect()
+        } else {
+            Vec::new()
+        },
+        count,
+        labels,
+    }
+}
+
+/// Area element of the FK chart of `branch` at (φ, ψ): √det(JᵀJ), J = ∂z/∂(φ, ψ), by central
+/// differences (one-sided where a side is not assemblable; 0 if neither is).
+fn area_element(design: &Design, phi: f64, psi: f64, branch: usize) -> f64 {
+    let h = 1e-6;
+    let p_at = |a: f64, b: f64| {
+        design
+            .forward_kinematics(a, b)
+            .ok()
+            .map(|s| s[branch].config.p_in_base())
+    };
+    let Some(p0) = p_at(phi, psi) else { return 0.0 };
+    let diff = |dp: f64, dq: f64| -> Option<[f64; 2]> {
+        match (p_at(phi + dp, psi + dq), p_at(phi - dp, psi - dq)) {
+            (Some(a), Some(b)) => Some([(a[0] - b[0]) / (2.0 * h), (a[1] - b[1]) / (2.0 * h)]),
+            (Some(a), None) => Some([(a[0] - p0[0]) / h, (a[1] - p0[1]) / h]),
+            (None, Some(b)) => Some([(p0[0] - b[0]) / h, (p0[1] - b[1]) / h]),
+            (None, None) => None,
+        }
+    };
+    let (Some(pu), Some(pv)) = (diff(h, 0.0), diff(0.0, h)) else {
+        return 0.0;
+    };
+    let a = pu[0] * pu[0] + pu[1] * pu[1] + 1.0;
+    let c = pv[0] * pv[0] + pv[1] * pv[1] + 1.0;
+    let b = pu[0] * pv[0] + pu[1] * pv[1];
+    (a * c - b * b).max(0.0).sqrt()
 }
 
 /// Signs (ACP > 0, BDF > 0) of a configuration.
@@ -94,6 +174,7 @@ pub fn grid_topology(design: &Design, n: usize, min_fraction: f64) -> GridTopolo
     let idx = |i: usize, j: usize, b: usize| (b * n + i) * n + j;
     let mut feasible = vec![false; 2 * n * n];
     let mut sign = vec![(false, false); 2 * n * n];
+    let mut area = vec![0.0; 2 * n * n];
     for i in 0..n {
         let phi = -std::f64::consts::PI + (i as f64 + 0.5) * cell;
         for j in 0..n {
@@ -102,6 +183,7 @@ pub fn grid_topology(design: &Design, n: usize, min_fraction: f64) -> GridTopolo
                 for (b, s) in sols.iter().enumerate().take(2) {
                     feasible[idx(i, j, b)] = true;
                     sign[idx(i, j, b)] = signs(design, &s.config);
+                    area[idx(i, j, b)] = area_element(design, phi, psi, b) * cell * cell;
                 }
             }
         }
@@ -183,10 +265,203 @@ pub fn grid_topology(design: &Design, n: usize, min_fraction: f64) -> GridTopolo
     }
     GridTopology {
         n,
-        input: components(&mut input, &feasible, min_fraction),
-        output: components(&mut output, &feasible, min_fraction),
-        io: components(&mut io, &feasible, min_fraction),
-        output_from_workspace: components(&mut ws, &exists, min_fraction),
+        input: components(&mut input, &feasible, Some(&area), min_fraction),
+        output: components(&mut output, &feasible, Some(&area), min_fraction),
+        io: components(&mut io, &feasible, Some(&area), min_fraction),
+        output_from_workspace: components(&mut ws, &exists, None, min_fraction),
+        cell_area: area,
+        cell_sign: sign,
+    }
+}
+
+impl GridTopology {
+    /// The torus cell of a configuration (base frame): its (φ, ψ) cell and assembly branch
+    /// (index 0 for cross(F − C, F − D) > 0, as [`Design::forward_kinematics`] orders them).
+    fn cell_of(&self, design: &Design, z: &[f64; 6]) -> usize {
+        let n = self.n;
+        let cell = std::f64::consts::TAU / n as f64;
+        let k = |c: f64, s: f64| {
+            let a = s.atan2(c) + std::f64::consts::PI;
+            ((a / cell).floor() as usize).min(n - 1)
+        };
+        let (i, j) = (k(z[2], z[3]), k(z[4], z[5]));
+        let b = usize::from(
+            design
+                .singularities(&crate::model::Config { z: *z })
+                .input_cdf
+                <= 0.0,
+        );
+        (b * n + i) * n + j
+    }
+
+    /// Input and input/output modes of C minus the kerf {D < T} around I: the torus cells
+    /// whose centre has `clearance` ≥ `threshold`, joined as in [`grid_topology`]. This is
+    /// what a roadmap pruned at T can resolve at best: a mode whose part outside the kerf is
+    /// small disappears, a sheet that the kerf cuts falls apart.
+    pub fn outside_kerf(
+        &self,
+        design: &Design,
+        clearance: &(dyn Fn(&[f64; 6]) -> f64 + Sync),
+        threshold: f64,
+        min_fraction: f64,
+    ) -> (GridComponents, GridComponents) {
+        use rayon::prelude::*;
+        let n = self.n;
+        let cells = 2 * n * n;
+        let alive: Vec<bool> = (0..cells)
+            .into_par_iter()
+            .map(|c| {
+                self.input.labels[c] != u32::MAX
+                    && self
+                        .cell_config(design, c)
+                        .is_some_and(|z| clearance(&z) >= threshold)
+            })
+            .collect();
+        let idx = |i: usize, j: usize, b: usize| (b * n + i) * n + j;
+        let mut input = Dsu::new(cells);
+        let mut io = Dsu::new(cells);
+        for b in 0..2 {
+            for i in 0..n {
+                for j in 0..n {
+                    let k = idx(i, j, b);
+                    if !alive[k] {
+                        continue;
+                    }
+                    for (a, c) in [((i + 1) % n, j), (i, (j + 1) % n)] {
+                        let m = idx(a, c, b);
+                        if alive[m] {
+                            input.union(k as u32, m as u32);
+                            if self.cell_sign[k] == self.cell_sign[m] {
+                                io.union(k as u32, m as u32);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // Fractions of the whole of C, so that they compare with the unpruned modes.
+        let scale: f64 = self.cell_area.iter().sum();
+        let fix = |mut g: GridComponents| {
+            let kept: f64 = alive
+                .iter()
+                .zip(&self.cell_area)
+                .filter(|(a, _)| **a)
+                .map(|(_, w)| w)
+                .sum();
+            for a in &mut g.area_fractions {
+                *a *= kept / scale;
+            }
+            g.count = g
+                .area_fractions
+                .iter()
+                .filter(|&&a| a >= min_fraction)
+                .count();
+            g
+        };
+        (
+            fix(components(&mut input, &alive, Some(&self.cell_area), 0.0)),
+            fix(components(&mut io, &alive, Some(&self.cell_area), 0.0)),
+        )
+    }
+
+    /// The configuration at the centre of a torus cell (index as in the labels), if any.
+    pub fn cell_config(&self, design: &Design, cell: usize) -> Option<[f64; 6]> {
+        let n = self.n;
+        let h = std::f64::consts::TAU / n as f64;
+        let (b, rest) = (cell / (n * n), cell % (n * n));
+        let (i, j) = (rest / n, rest % n);
+        let phi = -std::f64::consts::PI + (i as f64 + 0.5) * h;
+        let psi = -std::f64::consts::PI + (j as f64 + 0.5) * h;
+        design
+            .forward_kinematics(phi, psi)
+            .ok()
+            .map(|s| s[b.min(1)].config.z)
+    }
+
+    /// The exact (input, output, io) labels of a configuration's cell (`None` where the cell's
+    /// centre is not assemblable: the configuration is within a cell of I).
+    pub fn labels_of(&self, design: &Design, z: &[f64; 6]) -> Option<(u32, u32, u32)> {
+        let c = self.cell_of(design, z);
+        let l = (
+            self.input.labels[c],
+            self.output.labels[c],
+            self.io.labels[c],
+        );
+        (l.0 != u32::MAX).then_some(l)
+    }
+}
+
+/// How a roadmap's components match the exact ones.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ComponentMatch {
+    /// Per roadmap component (largest first): its size in nodes, the exact label most of its
+    /// nodes carry, and the fraction that carry it (left out: nodes whose cell centre is not
+    /// on C, or has other output-singularity signs than the node, i.e. nodes within a cell
+    /// of a singular curve).
+    pub roadmap: Vec<(usize, u32, f64)>,
+    /// Exact components of at least `min_fraction` of C's area that no roadmap component of at
+    /// least `min_size` nodes falls in: (label, area fraction).
+    pub missing: Vec<(u32, f64)>,
+    /// Roadmap components of at least `min_size` nodes that fall in the same exact component
+    /// as a larger one: (size, label) — an exact mode split in two.
+    pub extra: Vec<(usize, u32)>,
+}
+
+/// Matches a roadmap's components over `nodes` against the exact components `exact` (one of
+/// the three labellings of `grid`).
+pub fn compare_components(
+    design: &Design,
+    grid: &GridTopology,
+    exact: &GridComponents,
+    nodes: &[[f64; 6]],
+    roadmap: &super::graph::Components,
+    min_size: usize,
+    min_fraction: f64,
+) -> ComponentMatch {
+    let (labels, sizes) = (&roadmap.labels, &roadmap.sizes);
+    let mut votes: Vec<std::collections::HashMap<u32, usize>> =
+        vec![Default::default(); sizes.len()];
+    for (z, l) in nodes.iter().zip(labels) {
+        let Some(l) = l else { continue };
+        let c = grid.cell_of(design, z);
+        let e = exact.labels[c];
+        // A node whose output-singularity signs differ from its cell centre's lies within a
+        // cell of an output-singular curve: its cell's label says nothing about it.
+        let s = design.singularities(&crate::model::Config { z: *z });
+        if e != u32::MAX && grid.cell_sign[c] == (s.output_acp > 0.0, s.output_bdf > 0.0) {
+            *votes[*l as usize].entry(e).or_insert(0) += 1;
+        }
+    }
+    let roadmap: Vec<(usize, u32, f64)> = votes
+        .iter()
+        .zip(sizes)
+        .map(|(v, &size)| {
+            let total: usize = v.values().sum();
+            let best = v
+                .iter()
+                .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)))
+                .map_or((u32::MAX, 0), |(&l, &c)| (l, c));
+            (size, best.0, best.1 as f64 / total.max(1) as f64)
+        })
+        .collect();
+    let mut seen = std::collections::HashSet::new();
+    let mut extra = Vec::new();
+    for &(size, label, _) in roadmap.iter().filter(|r| r.0 >= min_size) {
+        if !seen.insert(label) {
+            extra.push((size, label));
+        }
+    }
+    let missing = exact
+        .area_fractions
+        .iter()
+        .enumerate()
+        .filter(|&(l, &a)| a >= min_fraction && !seen.contains(&(l as u32)))
+        .map(|(l, &a)| (l as u32, a))
+        .collect();
+    ComponentMatch {
+        roadmap,
+        missing,
+        extra,
     }
 }
 

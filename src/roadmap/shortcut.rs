@@ -1,0 +1,287 @@
+//! Edges that follow C: the radius graph's chords of ℝ⁶ that stand for paths on C, and the
+//! ones that do not (shortcuts through ambient space between parts of C that are close in ℝ⁶).
+//!
+//! An edge of the radius graph is a chord c(t) = (1 − t) c0 + t c1 of ℝ⁶. The paper weighs it
+//! by the chord's distance to I, on the heuristic that the chord approximates the geodesic of
+//! C between its ends. That fails when r(ε) ≈ 5.24 ε exceeds the length of a bottleneck of C
+//! (at the paper's ε = W/2, r ≈ 2.6 W > 2 W): the chord then jumps between two sheets of C
+//! that are close in ℝ⁶ without any path on C between them near the chord. Two tests decide
+//! what an edge stands for (`docs/roadmap.md` has the arguments in full):
+//!
+//! 1. **Tube test.** The chord is sampled at t_k = k/(m + 1), k = 1..m, with spacing
+//!    |c1 − c0|/(m + 1) ≤ h, and each c(t_k) is projected onto C by minimum-norm Gauss–Newton
+//!    ([`crate::model::projection`]). The edge follows C when every projection converges and
+//!    lands within the tube radius δ of its chord point. Then the projected points p_0 = c0,
+//!    p_1, …, p_m, p_{m+1} = c1 are consecutive points of C at most h + 2δ apart, and the
+//!    polyline through them is the path on C that the edge stands for. With δ = ε and h = ε
+//!    (the defaults, [`ChordTest::for_epsilon`]): a chord between two sheets that are locally
+//!    parallel at distance b has a point at distance b/2 from C, and b ≥ 2W (the shortest
+//!    bottleneck) ≥ 4ε for ε ≤ W/2, so it fails by a factor of two; a chord of length L ≤ r
+//!    inside one sheet with curvature radius R deviates from C by its sagitta ≈ L²/(8R),
+//!    within δ = ε wherever R ≥ r²/(8ε) ≈ 3.4 ε. Edges that fail are removed from the graph
+//!    for every T (they stand for no path on C), counted by cause.
+//! 2. **Sign test.** On C, sign(g) = sign(cross(F − C, F − D)) is the assembly branch, and g is
+//!    continuous on C and vanishes exactly on I. So every path on C between configurations
+//!    with opposite signs of g crosses I (intermediate value theorem), and so does a projected
+//!    polyline whose interior points change sign. Such an edge stands for a path through I:
+//!    its clearance is 0. It stays in the graph (planning without avoidance and the output
+//!    modes may use it) and is pruned at every T > 0.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::model::{Config, Design};
+
+use super::graph::{Control, RadiusGraph};
+
+/// Parameters of the tube test.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ChordTest {
+    /// Tube radius δ: every sampled chord point must project onto C within δ.
+    pub tube: f64,
+    /// Largest spacing h of the sampled chord points.
+    pub spacing: f64,
+}
+
+impl ChordTest {
+    /// δ = h = ε (see the module docs for why).
+    pub fn for_epsilon(epsilon: f64) -> Self {
+        Self {
+            tube: epsilon,
+            spacing: epsilon,
+        }
+    }
+}
+
+/// What an edge stands for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum ChordVerdict {
+    /// A path on C that keeps the sign of g.
+    Follows,
+    /// A path on C that crosses I (opposite signs of g at the ends, or along the projection).
+    CrossesI,
+    /// A sampled chord point is farther than δ from C: a shortcut through ambient space.
+    OutsideTube,
+    /// A projection did not converge (counted; the edge is removed, conservatively).
+    ProjectionFailed,
+}
+
+/// What the two tests found over a graph.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct ShortcutStats {
+    /// Tube radius δ used.
+    pub tube: f64,
+    /// Chord sampling spacing h used.
+    pub spacing: f64,
+    /// Undirected edges tested.
+    pub edges_tested: usize,
+    /// Chord points projected.
+    pub projections: usize,
+    /// Removed: a chord point farther than δ from C.
+    pub removed_outside_tube: usize,
+    /// Removed: a projection failed to converge.
+    pub removed_projection_failed: usize,
+    /// Kept with clearance 0: ends on opposite assembly branches.
+    pub crossing_i_opposite_ends: usize,
+    /// Kept with clearance 0: ends on the same branch, but the projected path changes sign.
+    pub crossing_i_along_projection: usize,
+    /// Largest distance from a chord point to C among the edges that follow C.
+    pub max_tube_distance_kept: f64,
+}
+
+/// Assembly branch of a configuration: the sign of cross(F − C, F − D), i.e. of g on C.
+pub fn branch_of(design: &Design, z: &[f64; 6]) -> bool {
+    design.singularities(&Config { z: *z }).input_cdf > 0.0
+}
+
+/// The verdict on the chord a → b whose ends have branches `branch_a`, `branch_b`, and the
+/// largest chord-to-C distance seen; `projections` counts the points projected.
+pub fn chord_verdict(
+    design: &Design,
+    a: &[f64; 6],
+    b: &[f64; 6],
+    branches: (bool, bool),
+    test: &ChordTest,
+    projections: &mut usize,
+) -> (ChordVerdict, f64) {
+    let length = crate::model::config::distance(a, b);
+    let m = ((length / test.spacing).ceil() as usize)
+        .saturating_sub(1)
+        .max(1);
+    let mut crosses = branches.0 != branches.1;
+    let mut worst: f64 = 0.0;
+    for k in 1..=m {
+        let t = k as f64 / (m + 1) as f64;
+        let c: [f64; 6] = std::array::from_fn(|i| a[i] + t * (b[i] - a[i]));
+        *projections += 1;
+        match design.project_onto_c(&c) {
+            Ok(p) => {
+                worst = worst.max(p.distance);
+                if p.distance > test.tube {
+                    return (ChordVerdict::OutsideTube, worst);
+                }
+                crosses |= branch_of(design, &p.z_in_base) != branches.0;
+            }
+            Err(_) => return (ChordVerdict::ProjectionFailed, worst),
+        }
+    }
+    let verdict = if crosses {
+        ChordVerdict::CrossesI
+    } else {
+        ChordVerdict::Follows
+    };
+    (verdict, worst)
+}
+
+/// The graph with the edges that do not follow C removed, a flag per undirected edge of the
+/// result (in [`RadiusGraph::undirected_edges`] order) for edges that cross I, and the counts.
+pub fn remove_shortcuts(
+    design: &Design,
+    graph: RadiusGraph,
+    test: &ChordTest,
+    control: &Control,
+) -> (RadiusGraph, Vec<bool>, ShortcutStats) {
+    let n = graph.nodes.len();
+    let branch: Vec<bool> = graph
+        .nodes
+        .par_iter()
+        .map(|z| branch_of(design, z))
+        .collect();
+    control.begin(n);
+    // Verdicts on the slots (i, j) with j > i, per node.
+    let per_node: Vec<(Vec<ChordVerdict>, usize, f64)> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let mut projections = 0;
+            let mut worst: f64 = 0.0;
+            let out = graph
+                .edges_of(i)
+                .filter(|&(j, _)| j > i)
+                .map(|(j, _)| {
+                    let (v, w) = chord_verdict(
+                        design,
+                        &graph.nodes[i],
+                        &graph.nodes[j],
+                        (branch[i], branch[j]),
+                        test,
+                        &mut projections,
+                    );
+                    if matches!(v, ChordVerdict::Follows | ChordVerdict::CrossesI) {
+                        worst = worst.max(w);
+                    }
+                    v
+                })
+                .collect();
+            control.tick();
+            (out, projections, worst)
+        })
+        .collect();
+    let mut stats = ShortcutStats {
+        tube: test.tube,
+        spacing: test.spacing,
+        ..ShortcutStats::default()
+    };
+    for (v, p, w) in &per_node {
+        stats.projections += p;
+        stats.max_tube_distance_kept = stats.max_tube_distance_kept.max(*w);
+        for verdict in v {
+            stats.edges_tested += 1;
+            match verdict {
+                ChordVerdict::Follows => {}
+                ChordVerdict::CrossesI => {}
+                ChordVerdict::OutsideTube => stats.removed_outside_tube += 1,
+                ChordVerdict::ProjectionFailed => stats.removed_projection_failed += 1,
+            }
+        }
+    }
+    // The verdict of any slot: from i's own list for j > i, else from j's list.
+    let verdict = |i: usize, j: usize| -> ChordVerdict {
+        let (lo, hi) = if i < j { (i, j) } else { (j, i) };
+        let (a, b) = (graph.offsets[lo] as usize, graph.offsets[lo + 1] as usize);
+        let row = &graph.neighbors[a..b];
+        let first_above = row.partition_point(|&k| (k as usize) <= lo);
+        let pos = row
+            .binary_search(&(hi as u32))
+            .expect("the radius graph is symmetric");
+        per_node[lo].0[pos - first_above]
+    };
+    let mut offsets = Vec::with_capacity(n + 1);
+    let mut neighbors = Vec::new();
+    let mut lengths = Vec::new();
+    let mut crosses_i = Vec::new();
+    offsets.push(0u32);
+    for i in 0..n {
+        let (a, b) = (graph.offsets[i] as usize, graph.offsets[i + 1] as usize);
+        for k in a..b {
+            let j = graph.neighbors[k] as usize;
+            let v = verdict(i, j);
+            if matches!(v, ChordVerdict::Follows | ChordVerdict::CrossesI) {
+                neighbors.push(j as u32);
+                lengths.push(graph.lengths[k]);
+                if j > i {
+                    let c = v == ChordVerdict::CrossesI;
+                    crosses_i.push(c);
+                    if c {
+                        if branch[i] == branch[j] {
+                            stats.crossing_i_along_projection += 1;
+                        } else {
+                            stats.crossing_i_opposite_ends += 1;
+                        }
+                    }
+                }
+            }
+        }
+        offsets.push(neighbors.len() as u32);
+    }
+    let filtered = RadiusGraph {
+        nodes: graph.nodes,
+        offsets,
+        neighbors,
+        lengths,
+        radius: graph.radius,
+    };
+    (filtered, crosses_i, stats)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_short_chord_follows_c_and_a_chord_between_branches_crosses_i() {
+        let d = Design::builtin("case2").unwrap();
+        let fk = d.forward_kinematics(1.0, -0.5).unwrap();
+        let near = d.forward_kinematics(1.02, -0.49).unwrap();
+        let test = ChordTest::for_epsilon(0.05);
+        let mut n = 0;
+        let (a, b) = (fk[0].config.z, near[0].config.z);
+        let br = (branch_of(&d, &a), branch_of(&d, &b));
+        assert_eq!(br.0, br.1);
+        let (v, w) = chord_verdict(&d, &a, &b, br, &test, &mut n);
+        assert_eq!(v, ChordVerdict::Follows);
+        assert!(w < 1e-3 && n >= 1);
+        // The two FK solutions at the same inputs are on opposite branches.
+        let (a, b) = (fk[0].config.z, fk[1].config.z);
+        let br = (branch_of(&d, &a), branch_of(&d, &b));
+        assert_ne!(br.0, br.1);
+        let wide = ChordTest::for_epsilon(10.0);
+        let (v, _) = chord_verdict(&d, &a, &b, br, &wide, &mut n);
+        assert_eq!(v, ChordVerdict::CrossesI);
+    }
+
+    #[test]
+    fn a_chord_far_from_c_is_outside_the_tube() {
+        // The two FK solutions at the same inputs differ only in P; the chord's midpoint
+        // has the mean P, which is far from C when the two P are far apart.
+        let d = Design::builtin("case2").unwrap();
+        let fk = d.forward_kinematics(1.0, -0.5).unwrap();
+        let (a, b) = (fk[0].config.z, fk[1].config.z);
+        let gap = crate::model::config::distance(&a, &b);
+        assert!(gap > 0.2, "{gap}");
+        let test = ChordTest::for_epsilon(0.05 * gap);
+        let mut n = 0;
+        let br = (branch_of(&d, &a), branch_of(&d, &b));
+        let (v, w) = chord_verdict(&d, &a, &b, br, &test, &mut n);
+        assert_eq!(v, ChordVerdict::OutsideTube, "worst distance {w}");
+    }
+}

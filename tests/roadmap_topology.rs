@@ -1,0 +1,101 @@
+//! The roadmap's modes are the exact topology of C ∖ I (and of C minus the output
+//! singularities), mode for mode, on both paper designs at a coarse ε; no kept edge joins the
+//! two assembly branches; the paper's plain radius graph, for contrast, does join them.
+//!
+//! The exact modes come from `fivebar topology`'s grid ([`fivebar::roadmap::topology`]), an
+//! independent computation: cells of the (φ, ψ) torus by FK, glued along I, sized by area on C.
+
+use fivebar::model::Design;
+use fivebar::roadmap::build::{BuildOptions, BuildReport, ModeCheck, build_roadmap};
+
+fn build(name: &str, eps: f64, threshold: Option<f64>, follow_c: bool) -> BuildReport {
+    let design = Design::builtin(name).unwrap();
+    let opts = BuildOptions {
+        epsilon: Some(eps),
+        threshold,
+        follow_c,
+        ..BuildOptions::default()
+    };
+    build_roadmap(&design, &opts, &mut |_| {}).unwrap().report
+}
+
+/// Counts agree mode for mode, and every mode's nodes lie in its exact mode (nodes within a
+/// grid cell of a singular curve are left out of that vote) except a fraction `stray`.
+fn assert_matches(name: &str, kind: &str, m: &ModeCheck, stray: f64) {
+    assert!(
+        m.matches,
+        "{name} {kind}: {} exact, {} on the roadmap: {m:?}",
+        m.exact, m.roadmap
+    );
+    for &(nodes, label, purity) in &m.modes {
+        assert!(
+            purity >= 1.0 - stray,
+            "{name} {kind}: a mode of {nodes} nodes is only {purity} inside exact mode {label}"
+        );
+    }
+}
+
+#[test]
+fn modes_equal_the_exact_topology_and_no_edge_joins_the_branches() {
+    // ε near W/2 (the paper's resolution, the coarsest the method allows) and a thin kerf.
+    for (name, eps, exact) in [("case1", 0.12, (2, 4, 8)), ("case2", 0.2, (2, 6, 9))] {
+        let r = build(name, eps, Some(0.05), true);
+        let s = r.shortcut_edges_removed.expect("tube test on by default");
+        println!(
+            "{name}: {} nodes, {} of {} edges follow C; {s:?}; modes {}/{}/{}",
+            r.nodes, r.edges, r.radius_graph_edges, r.input_modes, r.output_modes, r.io_modes
+        );
+        assert_eq!(r.kept_edges_joining_branches, 0, "{name}");
+        assert!(
+            s.removed_outside_tube > 0 && s.crossing_i_opposite_ends > 0,
+            "{name}: {s:?}"
+        );
+        assert_eq!(s.removed_projection_failed, 0, "{name}");
+        assert!(s.max_tube_distance_kept <= s.tube, "{name}");
+        assert_eq!(
+            (r.input_modes, r.output_modes, r.io_modes),
+            exact,
+            "{name}: {:?}",
+            r.topology
+        );
+        let t = &r.topology;
+        assert_eq!((t.input.exact, t.output.exact, t.io.exact), exact, "{name}");
+        assert_matches(name, "input", &t.input, 0.0);
+        assert_matches(name, "output", &t.output, 0.0);
+        // At ε ≈ W/2 a few nodes (1.2 % of one mode of ~90 on Case 2, 0.9 % on Case 1) of an
+        // input/output mode fall in a neighbouring exact one; at ε = 0.06 none do (below).
+        assert_matches(name, "io", &t.io, 0.02);
+        // Both input modes are single sheets: every node of a mode has one sign of g.
+        for b in &r.input_mode_branches[..2] {
+            assert!(
+                b[0] == 0 || b[1] == 0,
+                "{name}: an input mode mixes the branches {b:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn at_t_equal_r_input_and_output_modes_still_match() {
+    // The paper's T = r(ε) at ε = 0.06 ≈ W/4 (Case 1): the kerf is 0.31 wide and still leaves
+    // every mode, io included, one to one.
+    let r = build("case1", 0.06, None, true);
+    assert_eq!(r.kept_edges_joining_branches, 0);
+    let t = &r.topology;
+    assert_matches("case1", "input", &t.input, 0.0);
+    assert_matches("case1", "output", &t.output, 0.0);
+    assert_matches("case1", "io", &t.io, 0.0);
+}
+
+#[test]
+fn the_papers_plain_radius_graph_joins_the_branches() {
+    // Without the tube and sign tests, chords between the two sheets survive pruning at the
+    // paper's T = r(ε) and merge what should be two input modes (or at least join them).
+    let r = build("case1", 0.12, None, false);
+    assert!(r.shortcut_edges_removed.is_none());
+    assert!(
+        r.kept_edges_joining_branches > 0,
+        "expected shortcuts between the sheets: {:?}",
+        r.input_mode_branches
+    );
+}
