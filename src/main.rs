@@ -1270,15 +1270,24 @@ fn run(cli: Cli) -> Result<()> {
             }
             println!(
                 "{} on a {n}×{n} grid: input modes {}, output modes {} (workspace IK grid: {}), \
-                 input/output modes {} (components ≥ 1 % of the cells)",
+                 input/output modes {} (components ≥ 1 % of C's area)",
                 d.name(),
                 t.input.count,
                 t.output.count,
                 t.output_from_workspace.count,
                 t.io.count
             );
+            let area = |a: &[f64]| -> Vec<String> {
+                a.iter().take(12).map(|v| format!("{v:.4}")).collect()
+            };
             println!(
-                "sizes: input {:?}",
+                "areas (fractions of C): input {:?}\n                        output {:?}\n                        io {:?}",
+                area(&t.input.area_fractions),
+                area(&t.output.area_fractions),
+                area(&t.io.area_fractions)
+            );
+            println!(
+                "sizes (cells): input {:?}",
                 &t.input.sizes[..t.input.sizes.len().min(12)]
             );
             println!(

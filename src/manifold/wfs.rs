@@ -22,12 +22,17 @@
 //! **Early stop**: after `stale_rounds` rounds in a row without a shorter geometric bottleneck
 //! (or when monodromy saturates, or after `max_rounds`), the shortest so far is the estimate.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::model::Design;
 use crate::nag::critical::{DistanceKind, DistanceSolver};
 use crate::nag::monodromy::{MonodromyOptions, monodromy_solve};
-use crate::nag::solve::track_parameter_paths;
+use crate::nag::solve::{track_parameter_paths, track_paths};
+
+/// Largest winding number the Cauchy endgame tries on the paths to the real target.
+pub const TARGET_MAX_WINDING: usize = 4;
+/// Most endgame radii on the paths to the real target.
+pub const TARGET_ENDGAME_ROUNDS: usize = 6;
 use crate::nag::{C64, Coordinates, Parallelism, PolySystem, Rng, SolveOptions};
 use crate::poly::Poly;
 
@@ -54,7 +59,7 @@ impl Default for WfsOptions {
 
 /// A real 2-bottleneck (base frame for designs; the equations' frame for
 /// [`estimate_wfs_of`]).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Bottleneck {
     /// One end.
     pub z1: Vec<f64>,
@@ -69,7 +74,7 @@ pub struct Bottleneck {
 }
 
 /// The estimate and how it was reached.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WfsEstimate {
     /// W: half the shortest geometric bottleneck; `None` if none was found.
     pub w: Option<f64>,
@@ -85,12 +90,20 @@ pub struct WfsEstimate {
     pub rounds: usize,
     /// Paths tracked to the real target.
     pub target_paths: usize,
-    /// Of those, failed.
+    /// Of those, failed (after the retries).
     pub target_failures: usize,
     /// Monodromy path segments that did not end nonsingular.
     pub monodromy_lost: usize,
     /// Why the search stopped.
-    pub stop: &'static str,
+    pub stop: String,
+    /// Time in monodromy rounds, milliseconds.
+    pub monodromy_ms: f64,
+    /// Time tracking new solutions to the real target, milliseconds.
+    pub target_ms: f64,
+    /// Time in the geometric (midpoint) tests, milliseconds.
+    pub geometric_test_ms: f64,
+    /// Time setting up the distance solver of C for those tests, milliseconds.
+    pub setup_ms: f64,
 }
 
 // Index loops over the equations read best as index loops.
@@ -180,6 +193,7 @@ pub fn estimate_wfs_of(
     // Equation i carries parameter i with coefficient −1, so p_i = value at p = 0.
     let p0 = v.clone();
     // The distance solver of C itself, for the midpoint test.
+    let clock = std::time::Instant::now();
     let to_c = DistanceSolver::new(
         &f,
         DistanceKind::Endpoint,
@@ -190,6 +204,14 @@ pub fn estimate_wfs_of(
     )?;
 
     let target = vec![C64::default(); np];
+    let target_solve = SolveOptions {
+        cauchy: crate::nag::endgame::CauchyOptions {
+            max_winding: TARGET_MAX_WINDING,
+            max_rounds: TARGET_ENDGAME_ROUNDS,
+            ..solve.cauchy
+        },
+        ..solve
+    };
     let mut known: Vec<Vec<C64>> = vec![x0];
     let mut tracked = 0usize; // known[..tracked] already tracked to the target
     let mut est = WfsEstimate {
@@ -202,8 +224,13 @@ pub fn estimate_wfs_of(
         target_paths: 0,
         target_failures: 0,
         monodromy_lost: 0,
-        stop: "max_rounds",
+        stop: "max_rounds".into(),
+        monodromy_ms: 0.0,
+        target_ms: 0.0,
+        geometric_test_ms: 0.0,
+        setup_ms: clock.elapsed().as_secs_f64() * 1e3,
     };
+    let ms = |t: std::time::Instant| t.elapsed().as_secs_f64() * 1e3;
     let mut pairs: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
     let mut stale = 0;
     let mono = MonodromyOptions {
@@ -214,6 +241,7 @@ pub fn estimate_wfs_of(
     };
     while est.rounds < options.max_rounds {
         est.rounds += 1;
+        let clock = std::time::Instant::now();
         let r = monodromy_solve(
             &system,
             &Coordinates::Affine,
@@ -224,25 +252,58 @@ pub fn estimate_wfs_of(
             Parallelism::Rayon,
         );
         est.monodromy_lost += r.paths_lost;
+        est.monodromy_ms += ms(clock);
+        let clock = std::time::Instant::now();
         let grew = r.solutions.len() > known.len();
         known = r.solutions;
         est.generic_solutions = known.len();
         // New solutions to the real target.
         let fresh = &known[tracked..];
-        let res = track_parameter_paths(
-            &system,
-            &Coordinates::Affine,
-            &p0,
-            &target,
+        // Most of these paths end on the diagonal z1 = z2, a surface of singular solutions at
+        // the target: the Cauchy endgame cannot close a loop around a positive-dimensional
+        // set. Bottlenecks are isolated (nonsingular) solutions, reached without a long
+        // endgame, so the target tracking uses a short one; what still fails after the
+        // detours is counted in `target_failures`.
+        let direct = crate::nag::ParameterHomotopy {
+            system: &system,
+            p_start: p0.clone(),
+            p_target: target.clone(),
+        };
+        let mut res = track_paths(
+            &direct,
             fresh,
-            &solve,
+            &Coordinates::Affine,
+            &target_solve,
             Parallelism::Rayon,
         );
+        // Failed paths get the detours (through random complex parameters), still with the
+        // short endgame.
+        let failed: Vec<usize> = (0..res.paths.len())
+            .filter(|&i| matches!(res.paths[i].status, crate::nag::PathStatus::Failed(_)))
+            .collect();
+        if !failed.is_empty() {
+            let starts: Vec<Vec<C64>> = failed.iter().map(|&i| fresh[i].clone()).collect();
+            let again = track_parameter_paths(
+                &system,
+                &Coordinates::Affine,
+                &p0,
+                &target,
+                &starts,
+                &target_solve,
+                Parallelism::Rayon,
+            );
+            for (&i, p) in failed.iter().zip(again.paths) {
+                res.paths[i] = crate::nag::PathResult { index: i, ..p };
+            }
+        }
         tracked = known.len();
         let counts = res.counts();
         est.target_paths += counts.paths;
         est.target_failures += counts.failed;
-        let mut improved = false;
+        est.target_ms += ms(clock);
+        let clock = std::time::Instant::now();
+        // New real pairs off the diagonal, each once.
+        let mut fresh_pairs: Vec<(Vec<f64>, Vec<f64>, f64)> = Vec::new();
         for p in &res.paths {
             let finite = matches!(
                 p.status,
@@ -264,35 +325,49 @@ pub fn estimate_wfs_of(
                 continue; // the diagonal
             }
             let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(p, q)| (p - q).abs() <= 1e-7);
-            if pairs
-                .iter()
-                .any(|(a, b)| (same(a, &z1) && same(b, &z2)) || (same(a, &z2) && same(b, &z1)))
+            let seen = |(a, b): (&[f64], &[f64])| {
+                (same(a, &z1) && same(b, &z2)) || (same(a, &z2) && same(b, &z1))
+            };
+            if pairs.iter().any(|(a, b)| seen((a, b)))
+                || fresh_pairs.iter().any(|(a, b, _)| seen((a, b)))
             {
                 continue;
             }
-            pairs.push((z1.clone(), z2.clone()));
+            fresh_pairs.push((z1, z2, length));
+        }
+        // The midpoint tests, in parallel (each is an independent 24-path-class solve).
+        use rayon::prelude::*;
+        let tested: Vec<Bottleneck> = fresh_pairs
+            .into_par_iter()
+            .map(|(z1, z2, length)| {
+                let mid: Vec<f64> = z1.iter().zip(&z2).map(|(a, b)| 0.5 * (a + b)).collect();
+                let crit = to_c.solve(&mid, Parallelism::Sequential);
+                let clearance = crit
+                    .min_distance(None)
+                    .map_or(f64::INFINITY, |c| c.distance);
+                let geometric = clearance >= 0.5 * length * (1.0 - 1e-9);
+                Bottleneck {
+                    z1,
+                    z2,
+                    length,
+                    midpoint_clearance: clearance,
+                    geometric,
+                }
+            })
+            .collect();
+        let mut improved = false;
+        for b in tested {
+            pairs.push((b.z1.clone(), b.z2.clone()));
             est.real_bottlenecks += 1;
-            let mid: Vec<f64> = z1.iter().zip(&z2).map(|(a, b)| 0.5 * (a + b)).collect();
-            let crit = to_c.solve(&mid, Parallelism::Sequential);
-            let clearance = crit
-                .min_distance(None)
-                .map_or(f64::INFINITY, |c| c.distance);
-            let geometric = clearance >= 0.5 * length * (1.0 - 1e-9);
-            let b = Bottleneck {
-                z1,
-                z2,
-                length,
-                midpoint_clearance: clearance,
-                geometric,
-            };
-            if geometric {
+            if b.geometric {
                 est.geometric_bottlenecks += 1;
-                if est.shortest.as_ref().is_none_or(|s| length < s.length) {
+                if est.shortest.as_ref().is_none_or(|s| b.length < s.length) {
                     est.shortest = Some(b);
                     improved = true;
                 }
             }
         }
+        est.geometric_test_ms += ms(clock);
         if improved {
             stale = 0;
         } else {
@@ -300,11 +375,11 @@ pub fn estimate_wfs_of(
         }
         progress(&est);
         if !grew {
-            est.stop = "monodromy_saturated";
+            est.stop = "monodromy_saturated".into();
             break;
         }
         if stale >= options.stale_rounds && est.shortest.is_some() {
-            est.stop = "no_shorter_bottleneck";
+            est.stop = "no_shorter_bottleneck".into();
             break;
         }
     }

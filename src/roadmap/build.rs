@@ -415,6 +415,40 @@ pub fn build_roadmap_with(
     progress: &mut dyn FnMut(&str),
     control: &Control,
 ) -> Result<Built, BuildError> {
+    build_roadmap_from(design, options, None, progress, control)
+}
+
+/// The wfs search with the build's seed, reporting each round to `progress`.
+pub fn estimate_design_wfs(
+    design: &Design,
+    options: &BuildOptions,
+    progress: &mut dyn FnMut(&str),
+) -> Result<WfsEstimate, BuildError> {
+    Ok(estimate_wfs(
+        design,
+        &WfsOptions {
+            seed: options.seed,
+            ..WfsOptions::default()
+        },
+        &mut |e| {
+            progress(&format!(
+                "wfs round {}: {} generic solutions, {} geometric bottlenecks",
+                e.rounds, e.generic_solutions, e.geometric_bottlenecks
+            ))
+        },
+    )?)
+}
+
+/// [`build_roadmap_with`] with the wfs estimate already known (`Some`: it is used when ε is
+/// to be derived from W instead of searching again; the caller vouches that it is this
+/// design's, with this seed).
+pub fn build_roadmap_from(
+    design: &Design,
+    options: &BuildOptions,
+    known_wfs: Option<WfsEstimate>,
+    progress: &mut dyn FnMut(&str),
+    control: &Control,
+) -> Result<Built, BuildError> {
     let check = || {
         if control.cancelled() {
             Err(BuildError::Cancelled)
@@ -427,19 +461,10 @@ pub fn build_roadmap_with(
     let (epsilon, wfs) = match options.epsilon {
         Some(e) => (e, None),
         None => {
-            let est = estimate_wfs(
-                design,
-                &WfsOptions {
-                    seed: options.seed,
-                    ..WfsOptions::default()
-                },
-                &mut |e| {
-                    progress(&format!(
-                        "wfs round {}: {} generic solutions, {} geometric bottlenecks",
-                        e.rounds, e.generic_solutions, e.geometric_bottlenecks
-                    ))
-                },
-            )?;
+            let est = match known_wfs {
+                Some(est) => est,
+                None => estimate_design_wfs(design, options, progress)?,
+            };
             let w = est.w.ok_or(BuildError::NoBottleneck)?;
             (options.factor * w / 2.0, Some(est))
         }

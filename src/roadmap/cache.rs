@@ -333,6 +333,52 @@ pub enum Provenance {
     },
 }
 
+/// Version of the wfs files; bump when the bottleneck search changes what it finds.
+pub const WFS_VERSION: u32 = 2;
+
+/// The wfs estimate of `design` (with the build's seed) from `cache_dir`, or searched and
+/// saved there (`DESIGN-KEY.wfs.json`, keyed by the design's dimensions, the seed, the search
+/// settings and [`WFS_VERSION`]). W depends on nothing else, so every roadmap of the design
+/// with ε derived from W shares it. An unreadable or mismatched file is searched again.
+pub fn load_or_estimate_wfs(
+    design: &Design,
+    options: &super::build::BuildOptions,
+    cache_dir: &Path,
+    progress: &mut dyn FnMut(&str),
+) -> Result<crate::manifold::wfs::WfsEstimate, super::build::BuildError> {
+    let w = crate::manifold::wfs::WfsOptions::default();
+    let key = cache_key(
+        design,
+        &[
+            f64::from(WFS_VERSION),
+            options.seed as f64,
+            w.stale_rounds as f64,
+            w.max_rounds as f64,
+        ],
+    );
+    let path = cache_dir.join(format!(
+        "{}-{key:016x}.wfs.json",
+        design.name().replace(['/', ' ', '\\'], "_")
+    ));
+    if let Ok(text) = std::fs::read_to_string(&path)
+        && let Ok(est) = serde_json::from_str::<crate::manifold::wfs::WfsEstimate>(&text)
+    {
+        progress(&format!("loaded W = {:?} from {}", est.w, path.display()));
+        return Ok(est);
+    }
+    let est = super::build::estimate_design_wfs(design, options, progress)?;
+    let saved = std::fs::create_dir_all(cache_dir).and_then(|()| {
+        let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+        std::fs::write(&tmp, serde_json::to_string(&est).unwrap_or_default())?;
+        std::fs::rename(tmp, &path)
+    });
+    match saved {
+        Ok(()) => progress(&format!("saved W to {}", path.display())),
+        Err(e) => progress(&format!("could not save W to {}: {e}", path.display())),
+    }
+    Ok(est)
+}
+
 /// Load the roadmap of `design` with `options` from `cache_dir`, or build and save it.
 /// A stale or corrupt file is rebuilt (the reason is in the provenance), never trusted.
 /// `control` reports progress and can cancel the build.
@@ -365,7 +411,11 @@ pub fn load_or_build(
         Err(e) => e.to_string(),
     };
     progress(&format!("{reason}; building the roadmap"));
-    let built = super::build::build_roadmap_with(design, options, progress, control)?;
+    let wfs = match options.epsilon {
+        Some(_) => None,
+        None => Some(load_or_estimate_wfs(design, options, cache_dir, progress)?),
+    };
+    let built = super::build::build_roadmap_from(design, options, wfs, progress, control)?;
     let r = CachedRoadmap {
         epsilon: built.report.epsilon,
         threshold: built.report.threshold,
