@@ -901,15 +901,17 @@ fn build(
         return print_json(&report);
     }
     println!(
-        "{}: ε = {:.6}, r = {:.6}, T = {:.6}; {} nodes, {} edges that follow C (of {} in the \
-         radius graph), {} pruned",
+        "{}: ε = {:.6}, r = {:.6}, T = {:.6}; {} nodes (spacing > {:.4}), {} edges that follow C \
+         (of {} in the radius graph; mean degree {:.1}), {} pruned",
         report.design,
         report.epsilon,
         report.radius,
         report.threshold,
         report.nodes,
+        report.sample_spacing,
         report.edges,
         report.radius_graph_edges,
+        report.mean_degree,
         report.edges_pruned
     );
     if let Some(s) = &report.shortcut_edges_removed {

@@ -27,6 +27,7 @@ fn cached(
             node_clearance_lo: b.node_clearance.lo,
             keep: b.keep,
             edge_clearance: b.edge_clearance,
+            crosses_output: b.crosses_output,
         },
         stats,
     )

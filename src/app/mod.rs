@@ -321,7 +321,11 @@ impl FivebarApp {
                         format!("built ({reason}); saved {}", path.display())
                     }
                 };
-                self.modes = Some(node_modes(&self.design, &roadmap.graph, &roadmap.keep));
+                self.modes = Some(node_modes(
+                    &roadmap.graph,
+                    &roadmap.keep,
+                    &roadmap.crosses_output,
+                ));
                 let m = self.modes.as_ref().expect("just set");
                 let n = roadmap.graph.nodes.len();
                 let min = crate::roadmap::build::min_mode_size(
@@ -455,7 +459,11 @@ impl FivebarApp {
         self.threshold_job = None;
         match r {
             Ok((roadmap, solved)) => {
-                self.modes = Some(node_modes(&self.design, &roadmap.graph, &roadmap.keep));
+                self.modes = Some(node_modes(
+                    &roadmap.graph,
+                    &roadmap.keep,
+                    &roadmap.crosses_output,
+                ));
                 let m = self.modes.as_ref().expect("just set");
                 let n = roadmap.graph.nodes.len();
                 let min = crate::roadmap::build::min_mode_size(

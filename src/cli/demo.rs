@@ -124,7 +124,7 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
     };
     let n = r.graph.nodes.len();
     let min_mode_size = fivebar::roadmap::build::min_mode_size(opts.min_mode_fraction, n);
-    let modes = node_modes(&design, &r.graph, &r.keep);
+    let modes = node_modes(&r.graph, &r.keep, &r.crosses_output);
     let mut report = DemoReport {
         case: a.case.to_string(),
         design: design.name().to_string(),

@@ -180,7 +180,7 @@ pub fn scene_points(
         Coloring::WorkingMode => by_working_mode(design, &pts),
         Coloring::Branch => by_branch(design, &pts),
         modes => {
-            let m = crate::roadmap::build::node_modes(design, &r.graph, &r.keep);
+            let m = crate::roadmap::build::node_modes(&r.graph, &r.keep, &r.crosses_output);
             match modes {
                 Coloring::InputMode => by_labels(&m.input, min_size, "input"),
                 Coloring::OutputMode => by_labels(&m.output, min_size, "output"),

@@ -916,6 +916,31 @@ pub fn legend_entries(scene: &Scene) -> Vec<(String, Rgba)> {
     out
 }
 
+/// Width of one legend entry at text size `t`.
+fn legend_entry_width(atlas: &FontAtlas, name: &str, t: f32) -> f32 {
+    t * 1.6 + 6.0 + atlas.text_width(name, t) + 18.0
+}
+
+/// Rows the legend's entries take in a strip `width` wide (the wrapping of [`draw_legend`]).
+pub fn legend_rows_needed(
+    atlas: &FontAtlas,
+    entries: &[(String, Rgba)],
+    width: f32,
+    t: f32,
+) -> usize {
+    let mut rows = usize::from(!entries.is_empty());
+    let mut x = 10.0;
+    for (name, _) in entries {
+        let w = legend_entry_width(atlas, name, t);
+        if x + w > width && x > 10.0 {
+            x = 10.0;
+            rows += 1;
+        }
+        x += w;
+    }
+    rows
+}
+
 /// A legend laid out in rows inside `rect`.
 pub fn draw_legend(
     canvas: &mut Canvas,
@@ -929,7 +954,7 @@ pub fn draw_legend(
     let (mut x, mut y) = (rect.x + 10.0, rect.y + 6.0);
     let lh = atlas.line_height(t) + 4.0;
     for (name, color) in entries {
-        let w = t * 1.6 + 6.0 + atlas.text_width(name, t) + 18.0;
+        let w = legend_entry_width(atlas, name, t);
         if x + w > rect.x + rect.w && x > rect.x + 10.0 {
             x = rect.x + 10.0;
             y += lh;
@@ -982,7 +1007,11 @@ pub fn compose(
     let mut layout = Layout::default();
     let legend = legend_entries(scene);
     let t = (h / 60.0).clamp(11.0, 16.0);
-    let legend_rows = if view == View::All { 2.0 } else { 3.0 };
+    // At least 2 rows (composite) or 3 (single view), more when the entries need them, so that
+    // no entry is dropped (up to 5 rows).
+    let strip_w = if view == View::All { w - 12.0 } else { w };
+    let base_rows = if view == View::All { 2 } else { 3 };
+    let legend_rows = legend_rows_needed(atlas, &legend, strip_w, t).clamp(base_rows, 5) as f32;
     let legend_h = legend_rows * (atlas.line_height(t) + 4.0) + 12.0;
     match view {
         View::All => {

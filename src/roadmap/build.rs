@@ -10,11 +10,9 @@ use crate::manifold::wfs::{WfsEstimate, WfsOptions, estimate_wfs};
 use crate::model::Design;
 
 use super::accel::AccelClearance;
-use super::graph::{
-    Components, Control, RadiusGraph, components, crosses_output_singularity, radius_for_epsilon,
-};
+use super::graph::{Components, Control, RadiusGraph, components, radius_for_epsilon};
 use super::prune::{Brackets, EdgeClearance, EdgeStats, Solvers, node_brackets, settle_edges};
-use super::shortcut::{ChordTest, ShortcutStats, remove_shortcuts};
+use super::shortcut::{ChordTest, ShortcutStats, output_flags_from_ends, remove_shortcuts};
 
 /// The three mode labellings of the nodes.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -27,20 +25,17 @@ pub struct NodeModes {
     pub io: Components,
 }
 
-/// Input, output and input/output modes of a radius graph with `keep` (aligned with
-/// [`RadiusGraph::undirected_edges`]).
-pub fn node_modes(design: &Design, graph: &RadiusGraph, keep: &[bool]) -> NodeModes {
-    let crossing: Vec<bool> = graph
-        .undirected_edges()
-        .iter()
-        .map(|&(i, j, _)| {
-            crosses_output_singularity(design, &graph.nodes[i as usize], &graph.nodes[j as usize])
-        })
-        .collect();
+/// Input, output and input/output modes of a radius graph with `keep` and `crosses_output`
+/// (both aligned with [`RadiusGraph::undirected_edges`]; see [`super::shortcut`]).
+pub fn node_modes(graph: &RadiusGraph, keep: &[bool], crosses_output: &[bool]) -> NodeModes {
     let input = components(graph, keep, true);
-    let output_keep: Vec<bool> = crossing.iter().map(|c| !c).collect();
+    let output_keep: Vec<bool> = crosses_output.iter().map(|c| !c).collect();
     let output = components(graph, &output_keep, true);
-    let io_keep: Vec<bool> = keep.iter().zip(&crossing).map(|(k, c)| *k && !c).collect();
+    let io_keep: Vec<bool> = keep
+        .iter()
+        .zip(crosses_output)
+        .map(|(k, c)| *k && !c)
+        .collect();
     let io = components(graph, &io_keep, true);
     NodeModes { input, output, io }
 }
@@ -176,8 +171,13 @@ pub struct BuildReport {
     pub threshold: f64,
     /// Nodes of the radius graph.
     pub nodes: usize,
+    /// Greedy subsampling radius ρ of the sample: its points are more than ρ apart, and
+    /// the measured coverage (`fivebar sample --check`) is just under ε.
+    pub sample_spacing: f64,
     /// Undirected edges of the radius graph.
     pub edges: usize,
+    /// 2 · edges / nodes.
+    pub mean_degree: f64,
     /// Edges removed at T (of `edges`, which follow C).
     pub edges_pruned: usize,
     /// Edges of the plain radius graph, before the chords that do not follow C were removed.
@@ -486,6 +486,13 @@ pub fn build_roadmap_from(
     } else {
         epsilon_sample(design, epsilon)?.points
     };
+    let sample_spacing = if options.general_sampler {
+        epsilon / 2.0
+    } else {
+        crate::manifold::sample::SampleDensity::default()
+            .spacings(epsilon)
+            .2
+    };
     times.sample_ms = ms(t);
     progress(&format!(
         "sample: {} points (ε = {epsilon:.6})",
@@ -502,9 +509,9 @@ pub fn build_roadmap_from(
         "radius graph: {radius_graph_edges} edges (r = {radius:.6})"
     ));
     let t = Instant::now();
-    let (graph, crosses_i, shortcuts) = if options.follow_c {
+    let (graph, flags, shortcuts) = if options.follow_c {
         let test = ChordTest::for_epsilon(epsilon);
-        let (g, c, s) = remove_shortcuts(design, graph, &test, control);
+        let (g, f, s) = remove_shortcuts(design, graph, &test, control);
         progress(&format!(
             "chords that follow C: {} removed outside the tube δ = {:.4}, {} failed projections, \
              {} cross I",
@@ -513,9 +520,14 @@ pub fn build_roadmap_from(
             s.removed_projection_failed,
             s.crossing_i_opposite_ends + s.crossing_i_along_projection
         ));
-        (g, c, Some(s))
+        (g, f, Some(s))
     } else {
-        (graph, Vec::new(), None)
+        let crosses_output = output_flags_from_ends(design, &graph);
+        let flags = super::shortcut::EdgeFlags {
+            crosses_i: Vec::new(),
+            crosses_output,
+        };
+        (graph, flags, None)
     };
     times.shortcut_ms = ms(t);
     check()?;
@@ -545,7 +557,7 @@ pub fn build_roadmap_from(
         accel.as_ref(),
         &graph,
         &mut nodes,
-        &crosses_i,
+        &flags.crosses_i,
         &mut edge_clearance,
         threshold,
         control,
@@ -565,7 +577,7 @@ pub fn build_roadmap_from(
         edge_stats.solved
     ));
     let t = Instant::now();
-    let modes = node_modes(design, &graph, &keep);
+    let modes = node_modes(&graph, &keep, &flags.crosses_output);
     let n = graph.nodes.len();
     let min_mode_size = min_mode_size(options.min_mode_fraction, n);
     let topology = check_topology(
@@ -590,7 +602,9 @@ pub fn build_roadmap_from(
         radius,
         threshold,
         nodes: n,
+        sample_spacing,
         edges: graph.n_edges(),
+        mean_degree: 2.0 * graph.n_edges() as f64 / n.max(1) as f64,
         edges_pruned: keep.iter().filter(|k| !**k).count(),
         radius_graph_edges,
         shortcut_edges_removed: shortcuts,
@@ -620,6 +634,7 @@ pub fn build_roadmap_from(
         node_clearance: nodes,
         keep,
         edge_clearance,
+        crosses_output: flags.crosses_output,
     })
 }
 
@@ -635,4 +650,6 @@ pub struct Built {
     pub keep: Vec<bool>,
     /// Clearance bracket of every undirected edge (exact where solved).
     pub edge_clearance: EdgeClearance,
+    /// Per undirected edge: it crosses an output singularity ([`super::shortcut`]).
+    pub crosses_output: Vec<bool>,
 }

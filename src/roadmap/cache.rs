@@ -7,7 +7,8 @@
 //! (n f64; upper ends of the brackets), node clearance lower ends (n f64; version 3), CSR
 //! offsets (n + 1 u32), neighbours (u32), lengths (f32), keep mask (u8 per
 //! undirected edge, in `undirected_edges` order), the edge clearance brackets (lo then hi, f64
-//! per undirected edge; version 2), and a trailing u64 FNV-1a checksum of everything before
+//! per undirected edge; version 2), the output-crossing flags (u8 per undirected edge; version
+//! 4), and a trailing u64 FNV-1a checksum of everything before
 //! it.
 
 use std::io::{Read, Write};
@@ -19,8 +20,8 @@ use crate::model::Design;
 const MAGIC: &[u8; 15] = b"FIVEBAR-ROADMAP";
 /// Format version; bump on any change of layout or meaning.
 /// Version 3: the graph holds only chords that follow C, edges crossing I have bracket
-/// [0, 0], node clearances are brackets.
-pub const VERSION: u32 = 3;
+/// [0, 0], node clearances are brackets. Version 4: the output-crossing flag per edge.
+pub const VERSION: u32 = 4;
 
 /// A built roadmap as stored.
 #[derive(Clone, Debug)]
@@ -40,6 +41,8 @@ pub struct CachedRoadmap {
     pub keep: Vec<bool>,
     /// Clearance bracket per undirected edge (re-thresholding needs no solve outside them).
     pub edge_clearance: super::graph::EdgeClearance,
+    /// Per undirected edge: it crosses an output singularity (for the output and io modes).
+    pub crosses_output: Vec<bool>,
 }
 
 /// Why a cache file was not used.
@@ -122,6 +125,7 @@ pub fn save(path: &Path, key: u64, r: &CachedRoadmap) -> std::io::Result<()> {
     for v in r.edge_clearance.lo.iter().chain(&r.edge_clearance.hi) {
         b.extend_from_slice(&v.to_le_bytes());
     }
+    b.extend(r.crosses_output.iter().map(|&k| u8::from(k)));
     let sum = fnv1a(&b);
     b.extend_from_slice(&sum.to_le_bytes());
     if let Some(dir) = path.parent() {
@@ -244,6 +248,12 @@ pub fn load(path: &Path, key: u64) -> Result<CachedRoadmap, CacheError> {
     let lo = bracket()?;
     let hi = bracket()?;
     let edge_clearance = super::graph::EdgeClearance { lo, hi };
+    let crosses_output: Vec<bool> = r
+        .take(m / 2)
+        .ok_or_else(short)?
+        .iter()
+        .map(|&v| v != 0)
+        .collect();
     if r.at != body.len() {
         return Err(stale("trailing bytes"));
     }
@@ -264,6 +274,7 @@ pub fn load(path: &Path, key: u64) -> Result<CachedRoadmap, CacheError> {
         node_clearance_lo,
         keep,
         edge_clearance,
+        crosses_output,
     })
 }
 
@@ -287,6 +298,7 @@ mod tests {
                 lo: (0..m).map(|k| 0.1 * k as f64).collect(),
                 hi: (0..m).map(|k| 0.2 * k as f64).collect(),
             },
+            crosses_output: (0..m).map(|k| k % 3 == 0).collect(),
             graph,
         }
     }
@@ -301,6 +313,7 @@ mod tests {
         assert_eq!(back.graph.nodes, r.graph.nodes);
         assert_eq!(back.graph.neighbors, r.graph.neighbors);
         assert_eq!(back.keep, r.keep);
+        assert_eq!(back.crosses_output, r.crosses_output);
         assert_eq!(back.edge_clearance, r.edge_clearance);
         assert!(matches!(load(&path, 43), Err(CacheError::Stale { .. })));
         // Flip one byte in the middle: the checksum catches it.
@@ -424,6 +437,7 @@ pub fn load_or_build(
         node_clearance_lo: built.node_clearance.lo,
         keep: built.keep,
         edge_clearance: built.edge_clearance,
+        crosses_output: built.crosses_output,
     };
     match save(&path, key, &r) {
         Ok(()) => progress(&format!("saved the roadmap to {}", path.display())),
@@ -485,6 +499,7 @@ impl CachedRoadmap {
                 node_clearance_lo: nodes.lo,
                 keep,
                 edge_clearance,
+                crosses_output: self.crosses_output.clone(),
             },
             exact_solves,
         ))

@@ -17,7 +17,6 @@ use serde::Serialize;
 
 use crate::manifold::kdtree::KdTree;
 use crate::model::config::distance as dist;
-use crate::model::{Config, Design};
 
 pub use super::prune::{EdgeClearance, EdgeStats, edge_bounds, rethreshold};
 
@@ -221,15 +220,6 @@ pub fn components(graph: &RadiusGraph, keep: &[bool], drop_isolated: bool) -> Co
         labels,
         sizes: roots.into_iter().map(|r| r.1).collect(),
     }
-}
-
-/// Whether the edge between two configurations crosses an output singularity: the sign of
-/// the A,C,P or of the B,D,F collinearity function differs at its ends.
-pub fn crosses_output_singularity(design: &Design, a: &[f64; 6], b: &[f64; 6]) -> bool {
-    let sa = design.singularities(&Config { z: *a });
-    let sb = design.singularities(&Config { z: *b });
-    sa.output_acp.signum() != sb.output_acp.signum()
-        || sa.output_bdf.signum() != sb.output_bdf.signum()
 }
 
 #[derive(Copy, Clone, PartialEq)]

@@ -85,31 +85,54 @@ pub struct ShortcutStats {
     pub crossing_i_opposite_ends: usize,
     /// Kept with clearance 0: ends on the same branch, but the projected path changes sign.
     pub crossing_i_along_projection: usize,
+    /// Kept edges whose ends agree in the signs of ACP and BDF but whose projection does not:
+    /// they cross an output singularity twice (read at the ends alone they would not).
+    pub crossing_output_along_projection: usize,
     /// Largest distance from a chord point to C among the edges that follow C.
     pub max_tube_distance_kept: f64,
 }
 
-/// Assembly branch of a configuration: the sign of cross(F − C, F − D), i.e. of g on C.
-pub fn branch_of(design: &Design, z: &[f64; 6]) -> bool {
-    design.singularities(&Config { z: *z }).input_cdf > 0.0
+/// Signs (assembly branch: cross(F − C, F − D) > 0, i.e. g > 0 on C; ACP > 0; BDF > 0) of a
+/// configuration.
+pub fn signs_of(design: &Design, z: &[f64; 6]) -> (bool, bool, bool) {
+    let s = design.singularities(&Config { z: *z });
+    (s.input_cdf > 0.0, s.output_acp > 0.0, s.output_bdf > 0.0)
 }
 
-/// The verdict on the chord a → b whose ends have branches `branch_a`, `branch_b`, and the
-/// largest chord-to-C distance seen; `projections` counts the points projected.
+/// What a chord was found to be.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChordFinding {
+    /// The verdict.
+    pub verdict: ChordVerdict,
+    /// Largest distance from a sampled chord point to C.
+    pub worst: f64,
+    /// Whether the ends or the projected points differ in the signs of ACP or BDF.
+    pub crosses_output: bool,
+}
+
+/// The verdict on the chord a → b whose ends have the signs `ends` ([`signs_of`]);
+/// `projections` counts the points projected.
 pub fn chord_verdict(
     design: &Design,
     a: &[f64; 6],
     b: &[f64; 6],
-    branches: (bool, bool),
+    ends: ((bool, bool, bool), (bool, bool, bool)),
     test: &ChordTest,
     projections: &mut usize,
-) -> (ChordVerdict, f64) {
+) -> ChordFinding {
     let length = crate::model::config::distance(a, b);
     let m = ((length / test.spacing).ceil() as usize)
         .saturating_sub(1)
         .max(1);
-    let mut crosses = branches.0 != branches.1;
+    let (sa, sb) = ends;
+    let mut crosses = sa.0 != sb.0;
+    let mut crosses_output = (sa.1, sa.2) != (sb.1, sb.2);
     let mut worst: f64 = 0.0;
+    let found = |verdict, worst, crosses_output| ChordFinding {
+        verdict,
+        worst,
+        crosses_output,
+    };
     for k in 1..=m {
         let t = k as f64 / (m + 1) as f64;
         let c: [f64; 6] = std::array::from_fn(|i| a[i] + t * (b[i] - a[i]));
@@ -118,11 +141,13 @@ pub fn chord_verdict(
             Ok(p) => {
                 worst = worst.max(p.distance);
                 if p.distance > test.tube {
-                    return (ChordVerdict::OutsideTube, worst);
+                    return found(ChordVerdict::OutsideTube, worst, true);
                 }
-                crosses |= branch_of(design, &p.z_in_base) != branches.0;
+                let s = signs_of(design, &p.z_in_base);
+                crosses |= s.0 != sa.0;
+                crosses_output |= (s.1, s.2) != (sa.1, sa.2);
             }
-            Err(_) => return (ChordVerdict::ProjectionFailed, worst),
+            Err(_) => return found(ChordVerdict::ProjectionFailed, worst, true),
         }
     }
     let verdict = if crosses {
@@ -130,26 +155,54 @@ pub fn chord_verdict(
     } else {
         ChordVerdict::Follows
     };
-    (verdict, worst)
+    found(verdict, worst, crosses_output)
 }
 
-/// The graph with the edges that do not follow C removed, a flag per undirected edge of the
-/// result (in [`RadiusGraph::undirected_edges`] order) for edges that cross I, and the counts.
+/// Per undirected edge of a filtered graph (in [`RadiusGraph::undirected_edges`] order).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct EdgeFlags {
+    /// The edge stands for a path through I (clearance 0).
+    pub crosses_i: Vec<bool>,
+    /// The edge crosses an output singularity (at its ends or along its projection).
+    pub crosses_output: Vec<bool>,
+}
+
+/// The output-singularity flags from the end points alone (for a graph whose chords were not
+/// projected, the paper's variant).
+pub fn output_flags_from_ends(design: &Design, graph: &RadiusGraph) -> Vec<bool> {
+    let signs: Vec<(bool, bool, bool)> = graph
+        .nodes
+        .par_iter()
+        .map(|z| signs_of(design, z))
+        .collect();
+    graph
+        .undirected_edges()
+        .iter()
+        .map(|&(i, j, _)| {
+            let (a, b) = (signs[i as usize], signs[j as usize]);
+            (a.1, a.2) != (b.1, b.2)
+        })
+        .collect()
+}
+
+/// The graph with the edges that do not follow C removed, the flags of the remaining edges,
+/// and the counts.
 pub fn remove_shortcuts(
     design: &Design,
     graph: RadiusGraph,
     test: &ChordTest,
     control: &Control,
-) -> (RadiusGraph, Vec<bool>, ShortcutStats) {
+) -> (RadiusGraph, EdgeFlags, ShortcutStats) {
     let n = graph.nodes.len();
-    let branch: Vec<bool> = graph
+    let signs: Vec<(bool, bool, bool)> = graph
         .nodes
         .par_iter()
-        .map(|z| branch_of(design, z))
+        .map(|z| signs_of(design, z))
         .collect();
+    let branch: Vec<bool> = signs.iter().map(|s| s.0).collect();
     control.begin(n);
     // Verdicts on the slots (i, j) with j > i, per node.
-    let per_node: Vec<(Vec<ChordVerdict>, usize, f64)> = (0..n)
+    let per_node: Vec<(Vec<ChordFinding>, usize, f64)> = (0..n)
         .into_par_iter()
         .map(|i| {
             let mut projections = 0;
@@ -158,18 +211,18 @@ pub fn remove_shortcuts(
                 .edges_of(i)
                 .filter(|&(j, _)| j > i)
                 .map(|(j, _)| {
-                    let (v, w) = chord_verdict(
+                    let f = chord_verdict(
                         design,
                         &graph.nodes[i],
                         &graph.nodes[j],
-                        (branch[i], branch[j]),
+                        (signs[i], signs[j]),
                         test,
                         &mut projections,
                     );
-                    if matches!(v, ChordVerdict::Follows | ChordVerdict::CrossesI) {
-                        worst = worst.max(w);
+                    if matches!(f.verdict, ChordVerdict::Follows | ChordVerdict::CrossesI) {
+                        worst = worst.max(f.worst);
                     }
-                    v
+                    f
                 })
                 .collect();
             control.tick();
@@ -184,9 +237,9 @@ pub fn remove_shortcuts(
     for (v, p, w) in &per_node {
         stats.projections += p;
         stats.max_tube_distance_kept = stats.max_tube_distance_kept.max(*w);
-        for verdict in v {
+        for f in v {
             stats.edges_tested += 1;
-            match verdict {
+            match f.verdict {
                 ChordVerdict::Follows => {}
                 ChordVerdict::CrossesI => {}
                 ChordVerdict::OutsideTube => stats.removed_outside_tube += 1,
@@ -195,7 +248,7 @@ pub fn remove_shortcuts(
         }
     }
     // The verdict of any slot: from i's own list for j > i, else from j's list.
-    let verdict = |i: usize, j: usize| -> ChordVerdict {
+    let verdict = |i: usize, j: usize| -> ChordFinding {
         let (lo, hi) = if i < j { (i, j) } else { (j, i) };
         let (a, b) = (graph.offsets[lo] as usize, graph.offsets[lo + 1] as usize);
         let row = &graph.neighbors[a..b];
@@ -208,19 +261,23 @@ pub fn remove_shortcuts(
     let mut offsets = Vec::with_capacity(n + 1);
     let mut neighbors = Vec::new();
     let mut lengths = Vec::new();
-    let mut crosses_i = Vec::new();
+    let mut flags = EdgeFlags::default();
     offsets.push(0u32);
     for i in 0..n {
         let (a, b) = (graph.offsets[i] as usize, graph.offsets[i + 1] as usize);
         for k in a..b {
             let j = graph.neighbors[k] as usize;
-            let v = verdict(i, j);
-            if matches!(v, ChordVerdict::Follows | ChordVerdict::CrossesI) {
+            let f = verdict(i, j);
+            if matches!(f.verdict, ChordVerdict::Follows | ChordVerdict::CrossesI) {
                 neighbors.push(j as u32);
                 lengths.push(graph.lengths[k]);
                 if j > i {
-                    let c = v == ChordVerdict::CrossesI;
-                    crosses_i.push(c);
+                    let c = f.verdict == ChordVerdict::CrossesI;
+                    flags.crosses_i.push(c);
+                    flags.crosses_output.push(f.crosses_output);
+                    if f.crosses_output && (signs[i].1, signs[i].2) == (signs[j].1, signs[j].2) {
+                        stats.crossing_output_along_projection += 1;
+                    }
                     if c {
                         if branch[i] == branch[j] {
                             stats.crossing_i_along_projection += 1;
@@ -240,7 +297,7 @@ pub fn remove_shortcuts(
         lengths,
         radius: graph.radius,
     };
-    (filtered, crosses_i, stats)
+    (filtered, flags, stats)
 }
 
 #[cfg(test)]
@@ -255,18 +312,18 @@ mod tests {
         let test = ChordTest::for_epsilon(0.05);
         let mut n = 0;
         let (a, b) = (fk[0].config.z, near[0].config.z);
-        let br = (branch_of(&d, &a), branch_of(&d, &b));
+        let br = (signs_of(&d, &a), signs_of(&d, &b));
         assert_eq!(br.0, br.1);
-        let (v, w) = chord_verdict(&d, &a, &b, br, &test, &mut n);
-        assert_eq!(v, ChordVerdict::Follows);
-        assert!(w < 1e-3 && n >= 1);
+        let f = chord_verdict(&d, &a, &b, br, &test, &mut n);
+        assert_eq!(f.verdict, ChordVerdict::Follows);
+        assert!(f.worst < 1e-3 && n >= 1 && !f.crosses_output);
         // The two FK solutions at the same inputs are on opposite branches.
         let (a, b) = (fk[0].config.z, fk[1].config.z);
-        let br = (branch_of(&d, &a), branch_of(&d, &b));
-        assert_ne!(br.0, br.1);
+        let br = (signs_of(&d, &a), signs_of(&d, &b));
+        assert_ne!(br.0.0, br.1.0);
         let wide = ChordTest::for_epsilon(10.0);
-        let (v, _) = chord_verdict(&d, &a, &b, br, &wide, &mut n);
-        assert_eq!(v, ChordVerdict::CrossesI);
+        let f = chord_verdict(&d, &a, &b, br, &wide, &mut n);
+        assert_eq!(f.verdict, ChordVerdict::CrossesI);
     }
 
     #[test]
@@ -280,8 +337,13 @@ mod tests {
         assert!(gap > 0.2, "{gap}");
         let test = ChordTest::for_epsilon(0.05 * gap);
         let mut n = 0;
-        let br = (branch_of(&d, &a), branch_of(&d, &b));
-        let (v, w) = chord_verdict(&d, &a, &b, br, &test, &mut n);
-        assert_eq!(v, ChordVerdict::OutsideTube, "worst distance {w}");
+        let br = (signs_of(&d, &a), signs_of(&d, &b));
+        let f = chord_verdict(&d, &a, &b, br, &test, &mut n);
+        assert_eq!(
+            f.verdict,
+            ChordVerdict::OutsideTube,
+            "worst distance {}",
+            f.worst
+        );
     }
 }
