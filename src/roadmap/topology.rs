@@ -167,6 +167,63 @@ fn signs(design: &Design, c: &crate::model::Config) -> (bool, bool) {
     (s.output_acp > 0.0, s.output_bdf > 0.0)
 }
 
+/// Joins the neighbouring `alive` cells of each sheet of an n × n torus grid (index
+/// (b·n + i)·n + j, both angles wrapping): all of them in `input`, those of equal output signs
+/// in `io` and `output`; `output` also joins the two sheets at boundary cells (an alive cell of
+/// sheet 0 with a dead neighbour: there the sheets meet along I).
+fn join_torus_cells(
+    n: usize,
+    alive: &[bool],
+    sign: &[(bool, bool)],
+    input: &mut Dsu,
+    io: &mut Dsu,
+    mut output: Option<&mut Dsu>,
+) {
+    let idx = |i: usize, j: usize, b: usize| (b * n + i) * n + j;
+    let boundary = |i: usize, j: usize| {
+        [
+            ((i + 1) % n, j),
+            ((i + n - 1) % n, j),
+            (i, (j + 1) % n),
+            (i, (j + n - 1) % n),
+        ]
+        .iter()
+        .any(|&(a, c)| !alive[idx(a, c, 0)])
+    };
+    for b in 0..2 {
+        for i in 0..n {
+            for j in 0..n {
+                let k = idx(i, j, b);
+                if !alive[k] {
+                    continue;
+                }
+                for (a, c) in [((i + 1) % n, j), (i, (j + 1) % n)] {
+                    let m = idx(a, c, b);
+                    if !alive[m] {
+                        continue;
+                    }
+                    input.union(k as u32, m as u32);
+                    if sign[k] == sign[m] {
+                        io.union(k as u32, m as u32);
+                        if let Some(o) = output.as_deref_mut() {
+                            o.union(k as u32, m as u32);
+                        }
+                    }
+                }
+                if let Some(o) = output.as_deref_mut()
+                    && b == 0
+                    && boundary(i, j)
+                {
+                    let m = idx(i, j, 1);
+                    if alive[m] && sign[k] == sign[m] {
+                        o.union(k as u32, m as u32);
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// The grid topology with `n` cells per angle / axis.
 pub fn grid_topology(design: &Design, n: usize, min_fraction: f64) -> GridTopology {
     let n = n.max(8);
@@ -188,47 +245,10 @@ pub fn grid_topology(design: &Design, n: usize, min_fraction: f64) -> GridTopolo
             }
         }
     }
-    let neighbours = |i: usize, j: usize| [((i + 1) % n, j), (i, (j + 1) % n)];
-    let boundary = |i: usize, j: usize| {
-        [
-            ((i + 1) % n, j),
-            ((i + n - 1) % n, j),
-            (i, (j + 1) % n),
-            (i, (j + n - 1) % n),
-        ]
-        .iter()
-        .any(|&(a, c)| !feasible[idx(a, c, 0)])
-    };
     let mut input = Dsu::new(2 * n * n);
     let mut output = Dsu::new(2 * n * n);
     let mut io = Dsu::new(2 * n * n);
-    for b in 0..2 {
-        for i in 0..n {
-            for j in 0..n {
-                let k = idx(i, j, b);
-                if !feasible[k] {
-                    continue;
-                }
-                for (a, c) in neighbours(i, j) {
-                    let m = idx(a, c, b);
-                    if !feasible[m] {
-                        continue;
-                    }
-                    input.union(k as u32, m as u32);
-                    if sign[k] == sign[m] {
-                        output.union(k as u32, m as u32);
-                        io.union(k as u32, m as u32);
-                    }
-                }
-                if b == 0 && boundary(i, j) {
-                    let m = idx(i, j, 1);
-                    if feasible[m] && sign[k] == sign[m] {
-                        output.union(k as u32, m as u32);
-                    }
-                }
-            }
-        }
-    }
+    join_torus_cells(n, &feasible, &sign, &mut input, &mut io, Some(&mut output));
     // Workspace grid.
     let p = design.params();
     let reach = p.l1 + design.coupler_radius();
@@ -317,28 +337,9 @@ impl GridTopology {
                         .is_some_and(|z| clearance(&z) >= threshold)
             })
             .collect();
-        let idx = |i: usize, j: usize, b: usize| (b * n + i) * n + j;
         let mut input = Dsu::new(cells);
         let mut io = Dsu::new(cells);
-        for b in 0..2 {
-            for i in 0..n {
-                for j in 0..n {
-                    let k = idx(i, j, b);
-                    if !alive[k] {
-                        continue;
-                    }
-                    for (a, c) in [((i + 1) % n, j), (i, (j + 1) % n)] {
-                        let m = idx(a, c, b);
-                        if alive[m] {
-                            input.union(k as u32, m as u32);
-                            if self.cell_sign[k] == self.cell_sign[m] {
-                                io.union(k as u32, m as u32);
-                            }
-                        }
-                    }
-                }
-            }
-        }
+        join_torus_cells(n, &alive, &self.cell_sign, &mut input, &mut io, None);
         // Fractions of the whole of C, so that they compare with the unpruned modes.
         let scale: f64 = self.cell_area.iter().sum();
         let fix = |mut g: GridComponents| {
