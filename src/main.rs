@@ -1026,14 +1026,25 @@ fn plan(
         clearance_along_path: &'a [f64],
         clearance_along_path_min: f64,
         clearance_path_failures: usize,
+        /// Set when the path comes closer to I than T, with the reason.
+        kerf_warning: Option<String>,
     }
     let min_clearance = clearance.iter().copied().fold(f64::INFINITY, f64::min);
+    let warning = if avoid {
+        fivebar::roadmap::plan::kerf_warning(&clearance, roadmap.threshold)
+    } else {
+        None
+    };
+    if let Some(w) = &warning {
+        eprintln!("plan: warning: {w}");
+    }
     if json {
         return print_json(&PlanOut {
             plan: &result,
             clearance_along_path: &clearance,
             clearance_along_path_min: min_clearance,
             clearance_path_failures: failures,
+            kerf_warning: warning,
         });
     }
     println!(

@@ -11,7 +11,7 @@ use fivebar::model::{Config, Design};
 use fivebar::roadmap::build::{BuildOptions, node_modes};
 use fivebar::roadmap::cache::{CachedRoadmap, Provenance};
 use fivebar::roadmap::cases::{ceiling_and_floor, perpendicular_ellipses};
-use fivebar::roadmap::plan::{PlanResult, Planner, clearance_along};
+use fivebar::roadmap::plan::{PlanResult, Planner, clearance_along, kerf_warning};
 
 /// The demo report (`DIR/report.json`).
 #[derive(Serialize)]
@@ -27,6 +27,9 @@ pub struct DemoReport {
     pub path_length_not_avoiding: Option<f64>,
     /// Why a plan failed, when one did.
     pub plan_errors: Vec<String>,
+    /// Set when the avoiding path comes closer to I than T, with the reason
+    /// (`roadmap::plan::kerf_warning`).
+    pub kerf_warning: Option<String>,
     pub output_modes_crossed_avoiding: Option<usize>,
     /// Distance to I at evenly spaced points of the avoiding path (homotopy, 24 paths each).
     pub clearance_along_path: Vec<f64>,
@@ -137,6 +140,7 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
         plan_errors,
         output_modes_crossed_avoiding: avoiding.as_ref().map(|p| p.output_modes_crossed),
         clearance_along_path_min: clearance.iter().copied().reduce(f64::min),
+        kerf_warning: kerf_warning(&clearance, r.threshold),
         clearance_along_path: clearance,
         clearance_path_failures: failures,
         epsilon: r.epsilon,
@@ -176,6 +180,9 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
         report.io_modes,
         path.display()
     );
+    if let Some(w) = &report.kerf_warning {
+        eprintln!("demo: warning: {w}");
+    }
     if a.images {
         report.images = images(
             &design,

@@ -27,7 +27,11 @@ use serde::{Deserialize, Serialize};
 use crate::model::Design;
 use crate::nag::critical::{DistanceKind, DistanceSolver};
 use crate::nag::monodromy::{MonodromyOptions, monodromy_solve};
-use crate::nag::solve::{track_parameter_paths, track_paths};
+use crate::nag::solve::{track_parameter_paths_with_detours, track_paths};
+
+/// Detours tried per failed path to the real target (one finds fewer bottlenecks on Case 2:
+/// 41 real instead of 48, same W).
+pub const TARGET_DETOURS: usize = crate::nag::solve::MAX_DETOURS;
 
 /// Largest winding number the Cauchy endgame tries on the paths to the real target.
 pub const TARGET_MAX_WINDING: usize = 4;
@@ -283,7 +287,7 @@ pub fn estimate_wfs_of(
             .collect();
         if !failed.is_empty() {
             let starts: Vec<Vec<C64>> = failed.iter().map(|&i| fresh[i].clone()).collect();
-            let again = track_parameter_paths(
+            let again = track_parameter_paths_with_detours(
                 &system,
                 &Coordinates::Affine,
                 &p0,
@@ -291,6 +295,7 @@ pub fn estimate_wfs_of(
                 &starts,
                 &target_solve,
                 Parallelism::Rayon,
+                TARGET_DETOURS,
             );
             for (&i, p) in failed.iter().zip(again.paths) {
                 res.paths[i] = crate::nag::PathResult { index: i, ..p };

@@ -648,6 +648,30 @@ pub fn track_parameter_paths(
     options: &SolveOptions,
     par: Parallelism,
 ) -> SolveResult {
+    track_parameter_paths_with_detours(
+        system,
+        coords,
+        p_start,
+        p_target,
+        starts,
+        options,
+        par,
+        MAX_DETOURS,
+    )
+}
+
+/// [`track_parameter_paths`] with at most `detours` detours per failed path.
+#[allow(clippy::too_many_arguments)]
+pub fn track_parameter_paths_with_detours(
+    system: &PolySystem,
+    coords: &Coordinates,
+    p_start: &[C64],
+    p_target: &[C64],
+    starts: &[Vec<C64>],
+    options: &SolveOptions,
+    par: Parallelism,
+    detours: usize,
+) -> SolveResult {
     use super::homotopy::ParameterHomotopy;
     let direct = ParameterHomotopy {
         system,
@@ -655,11 +679,13 @@ pub fn track_parameter_paths(
         p_target: p_target.to_vec(),
     };
     let mut result = track_paths(&direct, starts, coords, options, par);
-    for i in 0..result.paths.len() {
-        if !matches!(result.paths[i].status, PathStatus::Failed(_)) {
-            continue;
-        }
-        for attempt in 0..MAX_DETOURS {
+    let failed: Vec<usize> = (0..result.paths.len())
+        .filter(|&i| matches!(result.paths[i].status, PathStatus::Failed(_)))
+        .collect();
+    // Each failed path's detours depend only on its index, so they can run in parallel
+    // (same results as one after another).
+    let detour = |i: usize| -> Option<PathResult> {
+        for attempt in 0..detours {
             let mut rng = Rng::new((i as u64) << 8 | attempt as u64);
             let scale = 1.0 + norm_inf(p_target);
             let p_mid: Vec<C64> = p_start
@@ -696,8 +722,17 @@ pub fn track_parameter_paths(
             p.retracked = true;
             p.steps += r1.paths[0].steps;
             p.rejected_steps += r1.paths[0].rejected_steps;
+            return Some(p);
+        }
+        None
+    };
+    let rerouted: Vec<(usize, Option<PathResult>)> = match par {
+        Parallelism::Sequential => failed.iter().map(|&i| (i, detour(i))).collect(),
+        _ => failed.par_iter().map(|&i| (i, detour(i))).collect(),
+    };
+    for (i, p) in rerouted {
+        if let Some(p) = p {
             result.paths[i] = p;
-            break;
         }
     }
     result

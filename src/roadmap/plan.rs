@@ -264,6 +264,46 @@ impl<'a> Planner<'a> {
     }
 }
 
+/// What a designer must know when a planned path comes closer to I than the threshold T it was
+/// planned for, given its clearances at evenly spaced points from start to goal (as
+/// [`clearance_along`] returns them); `None` when it keeps T. The graph's edges keep T as
+/// chords; the path runs on C within the tube around them, and its first and last legs join
+/// start and goal to their nearest nodes, which no threshold constrains: a start or goal
+/// inside the kerf cannot be reached keeping T at all.
+pub fn kerf_warning(clearance_along_path: &[f64], threshold: f64) -> Option<String> {
+    let min = clearance_along_path
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    if threshold <= 0.0 || clearance_along_path.is_empty() || min >= threshold {
+        return None;
+    }
+    let (start, goal) = (
+        clearance_along_path[0],
+        clearance_along_path[clearance_along_path.len() - 1],
+    );
+    let ends = match (start < threshold, goal < threshold) {
+        (true, true) => format!(
+            "start ({start:.4}) and goal ({goal:.4}) both lie inside the kerf, so no path between \
+             them keeps T"
+        ),
+        (true, false) => {
+            format!("the start itself lies inside the kerf ({start:.4} from I), so no path keeps T")
+        }
+        (false, true) => {
+            format!("the goal itself lies inside the kerf ({goal:.4} from I), so no path keeps T")
+        }
+        (false, false) => format!(
+            "start and goal keep T ({start:.4}, {goal:.4}); the path leaves it between edges, \
+             where it runs on C inside the tube around the graph's chords"
+        ),
+    };
+    Some(format!(
+        "the path comes within {min:.4} of the input singularities, closer than T = \
+         {threshold:.4}: {ends}"
+    ))
+}
+
 /// Clearance (distance to I, 24-path homotopy) at `n` evenly spaced points of a path, and the
 /// number of failed paths (counted, never dropped).
 pub fn clearance_along(
@@ -293,6 +333,19 @@ pub fn clearance_along(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn kerf_warnings_name_the_cause() {
+        assert_eq!(kerf_warning(&[0.9, 0.7, 0.8], 0.5), None);
+        assert_eq!(kerf_warning(&[0.9, 0.1, 0.8], 0.0), None);
+        let w = kerf_warning(&[0.9, 0.6, 0.39], 0.55).unwrap();
+        assert!(
+            w.contains("within 0.3900") && w.contains("goal itself"),
+            "{w}"
+        );
+        let w = kerf_warning(&[0.9, 0.4, 0.8], 0.55).unwrap();
+        assert!(w.contains("between edges"), "{w}");
+    }
     use crate::roadmap::graph::RadiusGraph;
 
     /// FK configurations of one branch of Case 1 on a coarse input grid (a chart of C).
