@@ -6,7 +6,8 @@
 //! independent computation: cells of the (φ, ψ) torus by FK, glued along I, sized by area on C.
 
 use fivebar::model::Design;
-use fivebar::roadmap::build::{BuildOptions, BuildReport, ModeCheck, build_roadmap};
+use fivebar::roadmap::build::{BuildOptions, BuildReport, build_roadmap};
+use fivebar::roadmap::mode_check::ModeCheck;
 
 fn build(name: &str, eps: f64, threshold: Option<f64>, follow_c: bool) -> BuildReport {
     let design = Design::builtin(name).unwrap();

@@ -1,6 +1,9 @@
-//! The manifold layer: ε-samples of the configuration space C (and, to come, its weak feature
-//! size from geometric bottlenecks).
+//! The manifold layer: the weak-feature-size estimate W of C from geometric 2-bottlenecks
+//! ([`wfs`]), ε-samples of C by the closed-form charts ([`sample`]) or by coordinate slices
+//! solved with parameter homotopies ([`slices`]), greedy subsampling ([`greedy`]) and a KD-tree
+//! over ℝ⁶ ([`kdtree`]).
 
+pub mod greedy;
 pub mod kdtree;
 pub mod sample;
 pub mod slices;

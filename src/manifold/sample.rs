@@ -1,17 +1,16 @@
 //! ε-samples of the configuration space C, by the closed-form charts of the five-bar.
 //!
 //! Construction (the "closed-form accelerator" of the manifold issue):
-//! 1. A fine cover U with spacing δ = ε/3: forward kinematics on a (φ, ψ) grid (both assembly
-//!    branches; FK is a chart of C away from the input singularities I), inverse kinematics on
-//!    an (x, y) grid (all four working modes; IK is a chart away from the output
+//! 1. A fine cover U on grids of spacing δ = ε/3: forward kinematics on a (φ, ψ) grid (both
+//!    assembly branches; FK is a chart of C away from the input singularities I), inverse
+//!    kinematics on an (x, y) grid (all four working modes; IK is a chart away from the output
 //!    singularities, in particular across I), and points along I itself (C, D, F collinear,
 //!    from φ and from ψ). Grid steps are chosen from the design's length scale so that the
 //!    chart's neighbours are within δ where the chart is well conditioned; each grid cell
-//!    whose corners are farther apart than δ, or that touches the chart's edge, is split into
-//!    four, recursively (up to 6 levels).
-//! 2. Greedy subsampling with radius ρ (a point is kept unless a kept point lies within ρ),
-//!    streamed through a hash grid on (x, y, cos φ) with cells of size ρ (a 6-D ball of
-//!    radius ρ projects into the 27 neighbouring cells).
+//!    whose corners are farther apart than the target δ_f, or that touches the chart's edge, is
+//!    split into four, recursively (3 levels, and the levels from δ to δ_f).
+//! 2. Greedy subsampling ([`super::greedy`]) with radius ρ: a point is kept unless a kept point
+//!    lies within ρ.
 //!
 //! Two densities ([`SampleDensity`]), both with δ_f + ρ = ε: `Net` (the default) refines cells
 //! down to δ_f = ε/10 and keeps points at ρ = 0.9 ε, so the sample is close to an ε-net
@@ -29,11 +28,10 @@
 //!
 //! All points are base-frame configurations z = (x, y, cos φ, sin φ, cos ψ, sin ψ).
 
-use std::collections::HashMap;
-
 use crate::model::Design;
 use crate::model::config::distance as dist;
 
+use super::greedy::GreedySubsampler;
 use super::kdtree::KdTree;
 
 /// A sample and how it was made.
@@ -73,153 +71,6 @@ pub enum SampleError {
 /// Largest fine cover attempted.
 pub const MAX_FINE_POINTS: f64 = 4e7;
 
-/// A multiplicative hash for the subsampler's integer cell keys (std's SipHash is built to
-/// resist adversarial keys, which these are not, and costs most of the greedy step).
-#[derive(Default, Clone, Copy)]
-pub struct CellHasher(u64);
-
-impl std::hash::Hasher for CellHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for b in bytes {
-            self.write_u64(u64::from(*b));
-        }
-    }
-    fn write_u64(&mut self, v: u64) {
-        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-    fn write_i64(&mut self, v: i64) {
-        self.write_u64(v as u64);
-    }
-    fn write_usize(&mut self, v: usize) {
-        self.write_u64(v as u64);
-    }
-}
-
-type CellMap = HashMap<u64, Vec<u32>, std::hash::BuildHasherDefault<CellHasher>>;
-
-/// Packs a cell index (21 bits per coordinate, two's complement) into one hash key.
-fn cell_key(c: [i64; 3]) -> u64 {
-    let m = (1u64 << 21) - 1;
-    ((c[0] as u64) & m) | (((c[1] as u64) & m) << 21) | (((c[2] as u64) & m) << 42)
-}
-
-/// Size of the subsampler's ring of recent answers.
-const RECENT: usize = 16;
-
-/// Streams points, keeping each unless a kept point lies within `radius`.
-pub struct GreedySubsampler {
-    radius: f64,
-    cells: CellMap,
-    kept: Vec<[f64; 6]>,
-    /// The kept points that answered the last queries (a ring): points arrive in grid order,
-    /// so one of them usually answers the next query too, without a look-up.
-    recent: std::cell::Cell<[u32; RECENT]>,
-    /// Next slot of `recent` to overwrite.
-    recent_next: std::cell::Cell<usize>,
-}
-
-/// The 27 cell offsets, the point's own cell first (most rejections are found there).
-const OFFSETS: [[i64; 3]; 27] = {
-    let mut out = [[0i64; 3]; 27];
-    let mut k = 1;
-    let mut a = -1;
-    while a <= 1 {
-        let mut b = -1;
-        while b <= 1 {
-            let mut c = -1;
-            while c <= 1 {
-                if !(a == 0 && b == 0 && c == 0) {
-                    out[k] = [a, b, c];
-                    k += 1;
-                }
-                c += 1;
-            }
-            b += 1;
-        }
-        a += 1;
-    }
-    out
-};
-
-impl GreedySubsampler {
-    /// An empty subsampler.
-    pub fn new(radius: f64) -> Self {
-        Self {
-            radius,
-            cells: CellMap::default(),
-            kept: Vec::new(),
-            recent: std::cell::Cell::new([u32::MAX; RECENT]),
-            recent_next: std::cell::Cell::new(0),
-        }
-    }
-
-    fn cell(&self, z: &[f64; 6]) -> [i64; 3] {
-        [0, 1, 2].map(|i| (z[i] / self.radius).floor() as i64)
-    }
-
-    /// Whether a kept point lies within `r` ≤ the subsampling radius of `z`.
-    pub fn has_within(&self, z: &[f64; 6], r: f64) -> bool {
-        debug_assert!(r <= self.radius);
-        let r2 = r * r;
-        let near = |k: u32| {
-            let p = &self.kept[k as usize];
-            p.iter().zip(z).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() <= r2
-        };
-        let recent = self.recent.get();
-        if recent.iter().any(|&k| k != u32::MAX && near(k)) {
-            return true;
-        }
-        let c = self.cell(z);
-        for o in &OFFSETS {
-            if let Some(v) = self
-                .cells
-                .get(&cell_key([c[0] + o[0], c[1] + o[1], c[2] + o[2]]))
-                && let Some(&k) = v.iter().find(|&&k| near(k))
-            {
-                let mut ring = recent;
-                let slot = self.recent_next.get();
-                ring[slot] = k;
-                self.recent.set(ring);
-                self.recent_next.set((slot + 1) % RECENT);
-                return true;
-            }
-        }
-        false
-    }
-
-    /// Offers a point; returns whether it was kept.
-    pub fn offer(&mut self, z: [f64; 6]) -> bool {
-        if self.has_within(&z, self.radius) {
-            return false;
-        }
-        let c = self.cell(&z);
-        self.cells
-            .entry(cell_key(c))
-            .or_default()
-            .push(self.kept.len() as u32);
-        self.kept.push(z);
-        true
-    }
-
-    /// Number of kept points.
-    pub fn len(&self) -> usize {
-        self.kept.len()
-    }
-
-    /// Whether none is kept yet.
-    pub fn is_empty(&self) -> bool {
-        self.kept.is_empty()
-    }
-
-    /// The kept points.
-    pub fn into_points(self) -> Vec<[f64; 6]> {
-        self.kept
-    }
-}
-
 /// Where the chart cover's points go.
 pub trait CoverSink {
     /// Takes one point of the cover.
@@ -250,7 +101,7 @@ impl CoverSink for GreedySink {
         self.greedy.offer(z);
     }
     fn covers(&self, corners: &[&[f64; 6]], margin: f64) -> bool {
-        let r = self.greedy.radius - margin;
+        let r = self.greedy.radius() - margin;
         r > 0.0 && corners.iter().all(|c| self.greedy.has_within(c, r))
     }
 }

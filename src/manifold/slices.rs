@@ -20,7 +20,8 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::sample::{GreedySubsampler, SampleError};
+use super::greedy::GreedySubsampler;
+use super::sample::SampleError;
 use crate::model::Design;
 use crate::nag::rng::Rng;
 use crate::nag::solve::{PathStatus, solve_total_degree, track_parameter_paths};

@@ -2,8 +2,8 @@
 //! C ([`shortcut`]), clearance to the input singularities I (exact by homotopy continuation in
 //! [`clearance`], certified brackets from a sample of I in [`accel`], both combined and pruned
 //! at T in [`prune`]), the whole pipeline ([`build`]), cache files ([`cache`]), modes checked
-//! against the exact topology ([`topology`]), planning ([`plan`]) and the case studies
-//! ([`cases`]).
+//! against the exact topology ([`topology`], [`mode_check`]), planning ([`plan`]) and the case
+//! studies ([`cases`]).
 
 pub mod accel;
 pub mod build;
@@ -11,6 +11,7 @@ pub mod cache;
 pub mod cases;
 pub mod clearance;
 pub mod graph;
+pub mod mode_check;
 pub mod plan;
 pub mod prune;
 pub mod shortcut;
