@@ -135,6 +135,9 @@ enum Command {
         /// ambient space between sheets of C), for comparison (docs/roadmap.md).
         #[arg(long)]
         paper_edges: bool,
+        /// Where the wfs estimate W is cached (when ε is derived from it).
+        #[arg(long, default_value = ".fivebar-cache")]
+        cache: std::path::PathBuf,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
@@ -864,6 +867,7 @@ fn sample(
     Ok(())
 }
 
+#[allow(clippy::too_many_arguments)]
 fn build(
     design: &Design,
     eps: Option<f64>,
@@ -871,6 +875,7 @@ fn build(
     threshold: Option<f64>,
     general_sampler: bool,
     paper_edges: bool,
+    cache_dir: &Path,
     json: bool,
 ) -> Result<()> {
     use fivebar::roadmap::build::BuildOptions;
@@ -888,10 +893,20 @@ fn build(
         follow_c: !paper_edges,
         ..BuildOptions::default()
     };
-    let report = cli::progress::with_progress("build", |control| {
-        fivebar::roadmap::build::build_roadmap_with(
+    let wfs = match eps {
+        Some(_) => None,
+        None => Some(fivebar::roadmap::cache::load_or_estimate_wfs(
             design,
             &opts,
+            cache_dir,
+            &mut |line| eprintln!("build: {line}"),
+        )?),
+    };
+    let report = cli::progress::with_progress("build", |control| {
+        fivebar::roadmap::build::build_roadmap_from(
+            design,
+            &opts,
+            wfs,
             &mut |line| eprintln!("build: {line}"),
             control,
         )
@@ -1192,6 +1207,7 @@ fn run(cli: Cli) -> Result<()> {
             threshold,
             general_sampler,
             paper_edges,
+            cache,
             json,
         } => build(
             &load_design(&design)?,
@@ -1200,6 +1216,7 @@ fn run(cli: Cli) -> Result<()> {
             threshold,
             general_sampler,
             paper_edges,
+            &cache,
             json,
         ),
         Command::Plan {
