@@ -4,7 +4,6 @@
 
 use std::time::Instant;
 
-use nalgebra::{Matrix4, Matrix4x6, Vector4, Vector6};
 use serde::Serialize;
 
 use crate::model::{Config, Design, FiveBarSystem};
@@ -73,6 +72,8 @@ pub struct PlanResult {
     pub output_modes_visited: Vec<String>,
     /// Smallest node clearance along the node path.
     pub min_node_clearance: f64,
+    /// Densified points whose projection onto C failed (kept as chord points, off C).
+    pub projection_failures: usize,
     /// The A* query alone, milliseconds.
     pub query_ms: f64,
 }
@@ -185,7 +186,7 @@ impl<'a> Planner<'a> {
             }) + goal.distance(&Config {
                 z: self.graph.nodes[g],
             });
-        let path = self.densify(&coarse, self.graph.radius / 16.0);
+        let (path, projection_failures) = self.densify(&coarse, self.graph.radius / 16.0);
         let path_length = path
             .windows(2)
             .map(|w| Config { z: w[0] }.distance(&Config { z: w[1] }))
@@ -222,45 +223,37 @@ impl<'a> Planner<'a> {
             path,
             output_modes_crossed,
             output_modes_visited,
+            projection_failures,
             query_ms,
         })
     }
 
-    /// Interpolates each segment at spacing ≤ `step` and projects the points onto C.
-    fn densify(&self, coarse: &[[f64; 6]], step: f64) -> Vec<[f64; 6]> {
+    /// Interpolates each segment at spacing ≤ `step` and projects the points onto C
+    /// ([`Design::project_onto_c`]); returns the path and the number of points whose projection
+    /// failed (kept as chord points, off C, and counted).
+    fn densify(&self, coarse: &[[f64; 6]], step: f64) -> (Vec<[f64; 6]>, usize) {
         let mut out = vec![coarse[0]];
+        let mut failures = 0;
         for w in coarse.windows(2) {
             let d = Config { z: w[0] }.distance(&Config { z: w[1] });
             let k = (d / step).ceil().max(1.0) as usize;
             for j in 1..=k {
                 let t = j as f64 / k as f64;
                 let z: [f64; 6] = std::array::from_fn(|i| w[0][i] + t * (w[1][i] - w[0][i]));
-                out.push(if j == k { w[1] } else { self.project(z) });
+                if j == k {
+                    out.push(w[1]);
+                } else {
+                    match self.design.project_onto_c(&z) {
+                        Ok(p) => out.push(p.z_in_base),
+                        Err(_) => {
+                            failures += 1;
+                            out.push(z);
+                        }
+                    }
+                }
             }
         }
-        out
-    }
-
-    /// Minimum-norm Gauss–Newton onto F = 0 (canonical frame), back in the base frame.
-    pub fn project(&self, z_in_base: [f64; 6]) -> [f64; 6] {
-        let frame = self.design.frame();
-        let mut z = frame.z_to_canonical(&z_in_base);
-        for _ in 0..20 {
-            let f = self.system.eval_f(&z);
-            let jf = self.system.eval_jacobian_f(&z);
-            let j = Matrix4x6::from_fn(|r, c| jf[r][c]);
-            let fv = Vector4::from_column_slice(&f);
-            let jjt: Matrix4<f64> = j * j.transpose();
-            let Some(y) = jjt.lu().solve(&fv) else { break };
-            let dz: Vector6<f64> = j.transpose() * y;
-            for i in 0..6 {
-                z[i] -= dz[i];
-            }
-            if dz.norm() < 1e-14 {
-                break;
-            }
-        }
-        frame.z_to_base(&z)
+        (out, failures)
     }
 }
 
