@@ -1,5 +1,7 @@
-//! The whole pipeline of the paper for one design: W → ε → sample → radius graph → node and
-//! edge clearances → pruning at T → input, output and input/output modes.
+//! The whole pipeline for one design: W → ε → sample → radius graph → the chords that follow C
+//! ([`super::shortcut`], a departure from the paper) → node and edge clearances → pruning at T
+//! → input, output and input/output modes → their check against the exact topology
+//! ([`super::mode_check`]).
 
 use std::time::Instant;
 

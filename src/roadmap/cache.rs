@@ -1,6 +1,7 @@
 //! Roadmap cache files: a versioned binary file keyed by a hash of the design and the build
 //! settings. A file whose magic, version, key or length does not match is reported and
-//! rebuilt, never trusted.
+//! rebuilt, never trusted. Beside them, the wfs estimate W of each design
+//! ([`load_or_estimate_wfs`], JSON).
 //!
 //! Layout (little endian): magic `FIVEBAR-ROADMAP`, u32 version, u64 key, f64 epsilon, f64
 //! radius, f64 threshold, u64 n_nodes, u64 n_directed, then nodes (n × 6 f64), node clearances
