@@ -15,7 +15,9 @@ use super::accel::AccelClearance;
 use super::graph::{Components, Control, RadiusGraph, components, radius_for_epsilon};
 use super::mode_check::{TopologyCheck, check_topology};
 use super::prune::{Brackets, EdgeClearance, EdgeStats, Solvers, node_brackets, settle_edges};
-use super::shortcut::{ChordTest, ShortcutStats, output_flags_from_ends, remove_shortcuts};
+use super::shortcut::{
+    ChordTest, ShortcutStats, output_flags_from_ends, remove_shortcuts, signs_of,
+};
 
 /// The three mode labellings of the nodes.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -45,16 +47,7 @@ pub fn node_modes(graph: &RadiusGraph, keep: &[bool], crosses_output: &[bool]) -
 
 /// Kept edges whose ends have opposite signs of g (different assembly branches).
 pub fn edges_joining_branches(design: &Design, graph: &RadiusGraph, keep: &[bool]) -> usize {
-    let branch: Vec<bool> = graph
-        .nodes
-        .iter()
-        .map(|z| {
-            design
-                .singularities(&crate::model::Config { z: *z })
-                .input_cdf
-                > 0.0
-        })
-        .collect();
+    let branch: Vec<bool> = graph.nodes.iter().map(|z| signs_of(design, z).0).collect();
     graph
         .undirected_edges()
         .iter()
@@ -67,12 +60,7 @@ fn mode_branches(design: &Design, graph: &RadiusGraph, input: &Components) -> Ve
     let k = input.sizes.len().min(8);
     let mut out = vec![[0usize; 2]; k + 1];
     for (z, l) in graph.nodes.iter().zip(&input.labels) {
-        let b = usize::from(
-            design
-                .singularities(&crate::model::Config { z: *z })
-                .input_cdf
-                <= 0.0,
-        );
+        let b = usize::from(!signs_of(design, z).0);
         match l {
             Some(m) if (*m as usize) < k => out[*m as usize][b] += 1,
             Some(_) => {}

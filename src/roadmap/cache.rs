@@ -158,6 +158,12 @@ impl Reader<'_> {
     fn f64(&mut self) -> Option<f64> {
         Some(f64::from_le_bytes(self.take(8)?.try_into().ok()?))
     }
+    fn f64s(&mut self, n: usize) -> Option<Vec<f64>> {
+        (0..n).map(|_| self.f64()).collect()
+    }
+    fn bools(&mut self, n: usize) -> Option<Vec<bool>> {
+        Some(self.take(n)?.iter().map(|&v| v != 0).collect())
+    }
     fn f32(&mut self) -> Option<f32> {
         Some(f32::from_le_bytes(self.take(4)?.try_into().ok()?))
     }
@@ -214,14 +220,8 @@ pub fn load(path: &Path, key: u64) -> Result<CachedRoadmap, CacheError> {
         }
         nodes.push(z);
     }
-    let node_clearance = (0..n)
-        .map(|_| r.f64())
-        .collect::<Option<Vec<_>>>()
-        .ok_or_else(short)?;
-    let node_clearance_lo = (0..n)
-        .map(|_| r.f64())
-        .collect::<Option<Vec<_>>>()
-        .ok_or_else(short)?;
+    let node_clearance = r.f64s(n).ok_or_else(short)?;
+    let node_clearance_lo = r.f64s(n).ok_or_else(short)?;
     let offsets = (0..=n)
         .map(|_| r.u32())
         .collect::<Option<Vec<_>>>()
@@ -234,27 +234,11 @@ pub fn load(path: &Path, key: u64) -> Result<CachedRoadmap, CacheError> {
         .map(|_| r.f32())
         .collect::<Option<Vec<_>>>()
         .ok_or_else(short)?;
-    let keep: Vec<bool> = r
-        .take(m / 2)
-        .ok_or_else(short)?
-        .iter()
-        .map(|&v| v != 0)
-        .collect();
-    let mut bracket = || {
-        (0..m / 2)
-            .map(|_| r.f64())
-            .collect::<Option<Vec<_>>>()
-            .ok_or_else(short)
-    };
-    let lo = bracket()?;
-    let hi = bracket()?;
+    let keep = r.bools(m / 2).ok_or_else(short)?;
+    let lo = r.f64s(m / 2).ok_or_else(short)?;
+    let hi = r.f64s(m / 2).ok_or_else(short)?;
     let edge_clearance = super::graph::EdgeClearance { lo, hi };
-    let crosses_output: Vec<bool> = r
-        .take(m / 2)
-        .ok_or_else(short)?
-        .iter()
-        .map(|&v| v != 0)
-        .collect();
+    let crosses_output = r.bools(m / 2).ok_or_else(short)?;
     if r.at != body.len() {
         return Err(stale("trailing bytes"));
     }

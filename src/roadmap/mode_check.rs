@@ -84,6 +84,7 @@ pub fn check_topology(
 ) -> TopologyCheck {
     use super::topology::{compare_components, grid_topology};
     let grid = grid_topology(design, TOPOLOGY_GRID, min_fraction);
+    let total: f64 = grid.cell_area.iter().sum();
     let one = |exact: &super::topology::GridComponents, roadmap: &Components| {
         let m = compare_components(
             design,
@@ -104,7 +105,6 @@ pub fn check_topology(
             .missing
             .iter()
             .map(|&(label, area)| {
-                let total: f64 = grid.cell_area.iter().sum();
                 let outside = accel.map_or(f64::NAN, |a| {
                     exact
                         .labels

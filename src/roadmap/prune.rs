@@ -170,49 +170,43 @@ fn exact_bracket(min_distance: Option<f64>, failed: usize) -> (f64, f64) {
     if failed == 0 { (hi, hi) } else { (0.0, hi) }
 }
 
-/// Exact clearance of one node, retried once with the second solver on a failure; returns the
-/// bracket, the failed paths of the last attempt and whether it was retried.
-fn solve_node(solvers: &Solvers, z: &[f64; 6]) -> ((f64, f64), usize, bool) {
-    let mut retried = false;
-    let mut last = (0.0, f64::INFINITY);
-    let mut failed = 0;
+/// Runs `solve` with the primary solver and, if a path failed, once more with the second one;
+/// returns the last attempt's bracket ([`exact_bracket`]), its failed paths and whether it
+/// was retried.
+fn retrying(
+    solvers: &Solvers,
+    solve: impl Fn(&ClearanceSolver) -> (Option<f64>, usize),
+) -> ((f64, f64), usize, bool) {
+    let mut last = ((0.0, f64::INFINITY), 0, false);
     for (attempt, solver) in (0..2).map_while(|k| solvers.attempt(k).map(|s| (k, s))) {
-        let c = solver.point(&Config { z: *z }, Parallelism::Sequential);
-        last = exact_bracket(c.min_distance, c.counts.failed);
-        failed = c.counts.failed;
-        retried = attempt > 0;
+        let (d, failed) = solve(solver);
+        last = (exact_bracket(d, failed), failed, attempt > 0);
         if failed == 0 {
             break;
         }
     }
-    (last, failed, retried)
+    last
 }
 
-/// Exact interior clearance of a segment with one retry, as a bracket (see [`solve_node`]).
+/// Exact clearance of one node, retried once on a failure (see [`retrying`]).
+fn solve_node(solvers: &Solvers, z: &[f64; 6]) -> ((f64, f64), usize, bool) {
+    retrying(solvers, |solver| {
+        let c = solver.point(&Config { z: *z }, Parallelism::Sequential);
+        (c.min_distance, c.counts.failed)
+    })
+}
+
+/// Exact interior clearance of a segment, retried once on a failure (see [`retrying`]). No
+/// interior critical point with 0 < t < 1 means the minimum is at an end: +∞ here.
 fn solve_interior(solvers: &Solvers, a: &[f64; 6], b: &[f64; 6]) -> ((f64, f64), usize, bool) {
-    let mut retried = false;
-    let mut last = (0.0, f64::INFINITY);
-    let mut failed = 0;
-    for (attempt, solver) in (0..2).map_while(|k| solvers.attempt(k).map(|s| (k, s))) {
+    retrying(solvers, |solver| {
         let (d, counts) = solver.interior(
             &Config { z: *a },
             &Config { z: *b },
             Parallelism::Sequential,
         );
-        // No interior critical point with 0 < t < 1: the minimum is at an end.
-        last = if counts.failed == 0 {
-            let v = d.unwrap_or(f64::INFINITY);
-            (v, v)
-        } else {
-            (0.0, d.unwrap_or(f64::INFINITY))
-        };
-        failed = counts.failed;
-        retried = attempt > 0;
-        if failed == 0 {
-            break;
-        }
-    }
-    (last, failed, retried)
+        (d, counts.failed)
+    })
 }
 
 /// Node brackets for every node: from the accelerated sample of I, or exact solves.

@@ -342,13 +342,13 @@ impl GridTopology {
         join_torus_cells(n, &alive, &self.cell_sign, &mut input, &mut io, None);
         // Fractions of the whole of C, so that they compare with the unpruned modes.
         let scale: f64 = self.cell_area.iter().sum();
+        let kept: f64 = alive
+            .iter()
+            .zip(&self.cell_area)
+            .filter(|(a, _)| **a)
+            .map(|(_, w)| w)
+            .sum();
         let fix = |mut g: GridComponents| {
-            let kept: f64 = alive
-                .iter()
-                .zip(&self.cell_area)
-                .filter(|(a, _)| **a)
-                .map(|(_, w)| w)
-                .sum();
             for a in &mut g.area_fractions {
                 *a *= kept / scale;
             }
@@ -428,8 +428,7 @@ pub fn compare_components(
         let e = exact.labels[c];
         // A node whose output-singularity signs differ from its cell centre's lies within a
         // cell of an output-singular curve: its cell's label says nothing about it.
-        let s = design.singularities(&crate::model::Config { z: *z });
-        if e != u32::MAX && grid.cell_sign[c] == (s.output_acp > 0.0, s.output_bdf > 0.0) {
+        if e != u32::MAX && grid.cell_sign[c] == signs(design, &crate::model::Config { z: *z }) {
             *votes[*l as usize].entry(e).or_insert(0) += 1;
         }
     }
