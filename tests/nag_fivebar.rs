@@ -334,3 +334,50 @@ fn distance_solves_are_identical_sequential_and_parallel() {
     let b = ep.solve(&c, Parallelism::Threads(2));
     assert_eq!(a.result, b.result);
 }
+
+#[test]
+fn random_designs_have_24_and_36_finite_solutions_at_every_sampled_target() {
+    // Property test of the tracker (Padé predictor, affine end-point chart, projective line
+    // chart): every sampled configuration of a random design has 24 finite critical points,
+    // every sampled segment 36, and no path fails.
+    let mut rng = Rng::new(2026);
+    let mut designs = 0;
+    while designs < 3 {
+        let d = random_design(&mut rng);
+        let (ep, ln) = solvers(&d);
+        if ep.n_paths() != 24 || ln.n_paths() != 36 {
+            // The generic counts have their own test; a design whose monodromy fell short is
+            // not this test's subject.
+            continue;
+        }
+        designs += 1;
+        let (mut points, mut segments) = (0, 0);
+        let mut tries = 0;
+        while (points < 40 || segments < 12) && tries < 5000 {
+            tries += 1;
+            let (phi, psi) = (rng.uniform(-3.2, 3.2), rng.uniform(-3.2, 3.2));
+            let Ok(sols) = d.forward_kinematics(phi, psi) else {
+                continue;
+            };
+            let c = d.frame().z_to_canonical(&sols[0].config.z);
+            let r = ep.solve(&c, Parallelism::Sequential);
+            assert_eq!(r.counts.failed, 0, "{}: {:?}", d.name(), r.counts);
+            assert_eq!(r.counts.finite, 24, "{} at {c:?}: {:?}", d.name(), r.counts);
+            points += 1;
+            if segments < 12
+                && let Ok(sols2) = d.forward_kinematics(phi + 0.04, psi - 0.03)
+            {
+                let c1 = d.frame().z_to_canonical(&sols2[0].config.z);
+                let (seg, _) = ln.solve_segment(&c, &c1, Parallelism::Sequential);
+                assert_eq!(seg.counts.failed, 0, "{}: {:?}", d.name(), seg.counts);
+                assert_eq!(seg.counts.finite, 36, "{}: {:?}", d.name(), seg.counts);
+                segments += 1;
+            }
+        }
+        assert!(
+            points >= 40 && segments >= 12,
+            "{}: too few targets",
+            d.name()
+        );
+    }
+}

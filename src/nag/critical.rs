@@ -38,6 +38,15 @@ pub enum DistanceKind {
     Line,
 }
 
+/// The coordinates a distance system is tracked in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum DistanceChart {
+    /// The affine unknowns (w, λ[, s]) as they are: fewer unknowns and no chart equations.
+    Affine,
+    /// A random 2-homogeneous projective chart (see [`DistanceSolver::with_chart`]).
+    Projective,
+}
+
 /// Why a distance solver could not be set up.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CriticalError {
@@ -54,6 +63,9 @@ pub enum CriticalError {
     },
 }
 
+/// The chart of end-point distance systems built by [`DistanceSolver::new`].
+pub const DEFAULT_ENDPOINT_CHART: DistanceChart = DistanceChart::Affine;
+
 /// A distance problem with its generic solutions, ready for parameter homotopies.
 #[derive(Clone, Debug)]
 pub struct DistanceSolver {
@@ -63,7 +75,17 @@ pub struct DistanceSolver {
     system: PolySystem,
     coords: Coordinates,
     generic: MonodromyResult,
+    /// The affine system and generic solutions, where targets are tracked in affine
+    /// coordinates.
+    affine: Option<AffineTracking>,
     options: SolveOptions,
+}
+
+/// The distance system in affine coordinates with the generic solutions dehomogenised.
+#[derive(Clone, Debug)]
+struct AffineTracking {
+    system: PolySystem,
+    starts: Vec<Vec<C64>>,
 }
 
 /// One real critical point.
@@ -288,10 +310,34 @@ fn seed_pair(eqs: &[Poly], kind: DistanceKind, w: Vec<C64>, rng: &mut Rng) -> (V
 
 impl DistanceSolver {
     /// Sets up the problem for V = {eqs = 0} ⊂ ℝⁿ and solves it at generic parameters by
-    /// monodromy (stopping at `expected_count` if given, else at saturation).
+    /// monodromy (stopping at `expected_count` if given, else at saturation), in the default
+    /// chart [`DEFAULT_ENDPOINT_CHART`] for end points and the projective chart for lines.
     pub fn new(
         eqs: &[Poly],
         kind: DistanceKind,
+        expected_count: Option<usize>,
+        seed: u64,
+        options: &SolveOptions,
+        par: Parallelism,
+    ) -> Result<Self, CriticalError> {
+        let chart = match kind {
+            DistanceKind::Endpoint => DEFAULT_ENDPOINT_CHART,
+            DistanceKind::Line => DistanceChart::Projective,
+        };
+        Self::with_chart(eqs, kind, chart, expected_count, seed, options, par)
+    }
+
+    /// [`Self::new`] in the given chart. The projective chart keeps paths bounded when
+    /// multipliers (or s) grow large on the way to a target; the affine one saves the two
+    /// homogenising unknowns and chart equations (13 → 11 unknowns for the five-bar's end
+    /// points), and is the default for end points because their paths stay bounded there
+    /// (measured: `tests/nag_fivebar.rs` tracks thousands of random configurations of both
+    /// designs with 24 finite solutions every time and no failure).
+    #[allow(clippy::too_many_arguments)]
+    pub fn with_chart(
+        eqs: &[Poly],
+        kind: DistanceKind,
+        chart: DistanceChart,
         expected_count: Option<usize>,
         seed: u64,
         options: &SolveOptions,
@@ -337,6 +383,26 @@ impl DistanceSolver {
             ..MonodromyOptions::default()
         };
         let generic = monodromy_solve(&system, &coords, p0, seeds, &mut rng, &mono, par);
+        // The generic solve always runs in the projective chart (monodromy loops pass near
+        // parameters where solutions go to infinity: in affine coordinates 1 of 24 was lost on
+        // a random design); targets are then tracked in the chart asked for.
+        let affine = match chart {
+            DistanceChart::Projective => None,
+            DistanceChart::Affine => {
+                let starts: Option<Vec<Vec<C64>>> = generic
+                    .solutions
+                    .iter()
+                    .map(|x| coords.dehomogenize(x, options.at_infinity_tol))
+                    .collect();
+                starts.map(|starts| {
+                    let (polys, n_vars, n_params) = distance_polys_with_params(eqs, kind);
+                    AffineTracking {
+                        system: PolySystem::from_polys(&polys, n_vars, n_params),
+                        starts,
+                    }
+                })
+            }
+        };
         Ok(Self {
             kind,
             n,
@@ -344,6 +410,7 @@ impl DistanceSolver {
             system,
             coords,
             generic,
+            affine,
             options: *options,
         })
     }
@@ -371,15 +438,49 @@ impl DistanceSolver {
     /// Critical points for real parameters: `c` (end point) or `c0 ++ u` (line).
     pub fn solve(&self, params: &[f64], par: Parallelism) -> CriticalPoints {
         let target: Vec<C64> = params.iter().map(|&v| C64::new(v, 0.0)).collect();
-        let result = track_parameter_paths(
-            &self.system,
-            &self.coords,
-            &self.generic.params,
-            &target,
-            &self.generic.solutions,
-            &self.options,
-            par,
-        );
+        let projective = |starts: &[Vec<C64>]| {
+            track_parameter_paths(
+                &self.system,
+                &self.coords,
+                &self.generic.params,
+                &target,
+                starts,
+                &self.options,
+                par,
+            )
+        };
+        let result = match &self.affine {
+            None => projective(&self.generic.solutions),
+            Some(affine) => {
+                let mut result = track_parameter_paths(
+                    &affine.system,
+                    &Coordinates::Affine,
+                    &self.generic.params,
+                    &target,
+                    &affine.starts,
+                    &self.options,
+                    par,
+                );
+                // A path that does not end at a finite nonsingular point is tracked again in
+                // the projective chart, where paths that grow large stay bounded (marked
+                // `retracked`, so the fallbacks are counted).
+                let redo: Vec<usize> = (0..result.paths.len())
+                    .filter(|&i| !result.paths[i].is_nonsingular())
+                    .collect();
+                if !redo.is_empty() {
+                    let starts: Vec<Vec<C64>> = redo
+                        .iter()
+                        .map(|&i| self.generic.solutions[i].clone())
+                        .collect();
+                    for (&i, mut p) in redo.iter().zip(projective(&starts).paths) {
+                        p.index = i;
+                        p.retracked = true;
+                        result.paths[i] = p;
+                    }
+                }
+                result
+            }
+        };
         let n = self.n;
         let mut real = Vec::new();
         let mut singular_real = 0;

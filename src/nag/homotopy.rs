@@ -2,7 +2,7 @@
 //! HomotopyContinuation.jl; t may be complex (the Cauchy endgame circles t = 0).
 
 use super::C64;
-use super::system::{EvalWorkspace, PolySystem};
+use super::system::{EvalWorkspace, MAX_SERIES_ORDER, PolySystem, SERIES_ZERO, Series, series_mul};
 
 /// A square homotopy H: ℂⁿ × ℂ → ℂⁿ.
 pub trait Homotopy: Sync {
@@ -20,6 +20,22 @@ pub trait Homotopy: Sync {
         jac: &mut [C64],
         dt: &mut [C64],
     );
+    /// H(x, t) only (the simplified Newton iterations of the corrector).
+    fn evaluate_values(&self, x: &[C64], t: C64, ws: &mut HomotopyWorkspace, h: &mut [C64]);
+    /// The s^order coefficient (1 ≤ order ≤ [`super::system::MAX_SERIES_ORDER`]) of
+    /// H(x(s), t0 + dt·s), one per equation, for the series `x` (one per variable;
+    /// coefficients from `order` up ignored). The tracker's predictor reads the path's Taylor
+    /// coefficients from it.
+    #[allow(clippy::too_many_arguments)] // the hot kernel: plain slices, no allocation
+    fn taylor_coefficient(
+        &self,
+        x: &[Series],
+        t0: C64,
+        dt: C64,
+        order: usize,
+        ws: &mut HomotopyWorkspace,
+        out: &mut [C64],
+    );
 }
 
 /// Scratch space for homotopy evaluation.
@@ -30,6 +46,10 @@ pub struct HomotopyWorkspace {
     buf_v: Vec<C64>,
     buf_j: Vec<C64>,
     buf_d: Vec<C64>,
+    series_params: Vec<Series>,
+    series_buf: Vec<Series>,
+    series_g: Vec<[C64; 2]>,
+    series_f: Vec<[C64; 2]>,
 }
 
 /// Products of affine linear forms: equation i is Π_k (a_ik · x + b_ik). The start systems of
@@ -68,6 +88,24 @@ impl LinearProducts {
                 prefix *= vals[k];
             }
             values[i] = prefix;
+        }
+    }
+
+    fn evaluate_series(&self, x: &[Series], order: usize, out: &mut [Series]) {
+        for (o, factors) in out.iter_mut().zip(&self.equations) {
+            let mut prod = SERIES_ZERO;
+            prod[0] = C64::new(1.0, 0.0);
+            for (a, b) in factors {
+                let mut l = SERIES_ZERO;
+                l[0] = *b;
+                for (ai, xi) in a.iter().zip(x) {
+                    for k in 0..=order {
+                        l[k] += ai * xi[k];
+                    }
+                }
+                prod = series_mul(&prod, &l, order);
+            }
+            *o = prod;
         }
     }
 }
@@ -111,6 +149,10 @@ impl Homotopy for StraightLineHomotopy {
             buf_v: vec![C64::default(); n],
             buf_j: vec![C64::default(); n * n],
             buf_d: vec![C64::default(); n],
+            series_params: Vec::new(),
+            series_buf: vec![SERIES_ZERO; n],
+            series_g: vec![[C64::default(); 2]; n],
+            series_f: vec![[C64::default(); 2]; n],
         }
     }
 
@@ -150,6 +192,72 @@ impl Homotopy for StraightLineHomotopy {
             jac[k] = a * ws.buf_j[k] + b * jac[k];
         }
     }
+
+    fn evaluate_values(&self, x: &[C64], t: C64, ws: &mut HomotopyWorkspace, h: &mut [C64]) {
+        let (ws_g, ws_f) = ws.eval.split_at_mut(1);
+        match &self.start {
+            StartSystem::Poly(p) => p.evaluate_values(x, &[], &mut ws_g[0], &mut ws.buf_v),
+            StartSystem::LinearProducts(l) => l.evaluate(x, &mut ws.buf_v, &mut ws.buf_j),
+        }
+        self.target.evaluate_values(x, &[], &mut ws_f[0], h);
+        let a = self.gamma * t;
+        let b = C64::new(1.0, 0.0) - t;
+        for (hi, g) in h.iter_mut().zip(&ws.buf_v) {
+            *hi = a * g + b * *hi;
+        }
+    }
+
+    fn taylor_coefficient(
+        &self,
+        x: &[Series],
+        t0: C64,
+        dt: C64,
+        order: usize,
+        ws: &mut HomotopyWorkspace,
+        out: &mut [C64],
+    ) {
+        assert!(
+            (1..=MAX_SERIES_ORDER).contains(&order),
+            "series order out of range"
+        );
+        let (ws_g, ws_f) = ws.eval.split_at_mut(1);
+        // Coefficients order − 1 and order of G(x(s)) and F(x(s)).
+        let (g, f) = (&mut ws.series_g, &mut ws.series_f);
+        match &self.start {
+            StartSystem::Poly(p) => top2(p, x, order, &mut ws_g[0], g),
+            StartSystem::LinearProducts(l) => {
+                l.evaluate_series(x, order, &mut ws.series_buf);
+                for (gi, s) in g.iter_mut().zip(&ws.series_buf) {
+                    *gi = [s[order - 1], s[order]];
+                }
+            }
+        }
+        top2(&self.target, x, order, &mut ws_f[0], f);
+        // H = γ t(s) G + (1 − t(s)) F with t(s) = t0 + dt·s.
+        let a = self.gamma * t0;
+        let b = C64::new(1.0, 0.0) - t0;
+        let ga = self.gamma * dt;
+        for ((o, g), f) in out.iter_mut().zip(g.iter()).zip(f.iter()) {
+            *o = a * g[1] + b * f[1] + ga * g[0] - dt * f[0];
+        }
+    }
+}
+
+/// Coefficients order − 1 and order of a system's series.
+fn top2(
+    sys: &PolySystem,
+    x: &[Series],
+    order: usize,
+    ws: &mut EvalWorkspace,
+    out: &mut [[C64; 2]],
+) {
+    match order {
+        1 => sys.evaluate_series_top::<2, 2>(x, &[], ws, out),
+        2 => sys.evaluate_series_top::<3, 2>(x, &[], ws, out),
+        3 => sys.evaluate_series_top::<4, 2>(x, &[], ws, out),
+        4 => sys.evaluate_series_top::<5, 2>(x, &[], ws, out),
+        _ => panic!("series order out of range"),
+    }
 }
 
 /// H(x, t) = F(x; t·p_start + (1 − t)·p_target): a straight segment in parameter space.
@@ -180,6 +288,10 @@ impl Homotopy for ParameterHomotopy<'_> {
                 .zip(&self.p_target)
                 .map(|(a, b)| a - b)
                 .collect(),
+            series_params: vec![SERIES_ZERO; self.system.n_params()],
+            series_buf: Vec::new(),
+            series_g: Vec::new(),
+            series_f: Vec::new(),
         }
     }
 
@@ -203,5 +315,50 @@ impl Homotopy for ParameterHomotopy<'_> {
         // dp/dt = p_start − p_target, precomputed in buf_d.
         self.system
             .evaluate(x, &ws.params, Some(&ws.buf_d), &mut ws.eval[0], h, jac, dt);
+    }
+
+    fn evaluate_values(&self, x: &[C64], t: C64, ws: &mut HomotopyWorkspace, h: &mut [C64]) {
+        let one_minus_t = C64::new(1.0, 0.0) - t;
+        for (p, (a, b)) in ws
+            .params
+            .iter_mut()
+            .zip(self.p_start.iter().zip(&self.p_target))
+        {
+            *p = t * a + one_minus_t * b;
+        }
+        self.system
+            .evaluate_values(x, &ws.params, &mut ws.eval[0], h);
+    }
+
+    fn taylor_coefficient(
+        &self,
+        x: &[Series],
+        t0: C64,
+        dt: C64,
+        order: usize,
+        ws: &mut HomotopyWorkspace,
+        out: &mut [C64],
+    ) {
+        // p(s) = t(s)·p_start + (1 − t(s))·p_target = p(t0) + dt·(p_start − p_target)·s.
+        let one_minus_t = C64::new(1.0, 0.0) - t0;
+        for (ps, (a, b)) in ws
+            .series_params
+            .iter_mut()
+            .zip(self.p_start.iter().zip(&self.p_target))
+        {
+            *ps = SERIES_ZERO;
+            ps[0] = t0 * a + one_minus_t * b;
+            ps[1] = dt * (a - b);
+        }
+        let sys = self.system;
+        let (p, e) = (&ws.series_params, &mut ws.eval[0]);
+        let out: &mut [[C64; 1]] = out.as_chunks_mut::<1>().0;
+        match order {
+            1 => sys.evaluate_series_top::<2, 1>(x, p, e, out),
+            2 => sys.evaluate_series_top::<3, 1>(x, p, e, out),
+            3 => sys.evaluate_series_top::<4, 1>(x, p, e, out),
+            4 => sys.evaluate_series_top::<5, 1>(x, p, e, out),
+            _ => panic!("series order out of range"),
+        }
     }
 }

@@ -1,5 +1,9 @@
 //! Small dense complex linear algebra: LU with partial pivoting into reusable buffers, and an
 //! ∞-norm condition number.
+//!
+//! Moduli in the hot loops are `sqrt(re² + im²)` ([`abs`]), not `hypot`: libm's `hypot`
+//! guards against overflow at |z| ~ 1e154 at several times the cost, and the tracker's
+//! divergence bound (1e10) keeps every value far from that range.
 
 use super::C64;
 
@@ -28,9 +32,9 @@ impl Lu {
     pub fn factor(&mut self, a: &[C64]) -> bool {
         let n = self.n;
         self.lu.copy_from_slice(&a[..n * n]);
-        self.norm_inf = (0..n)
-            .map(|r| a[r * n..(r + 1) * n].iter().map(|v| v.norm()).sum::<f64>())
-            .fold(0.0, f64::max);
+        // ‖A‖∞ is needed only by `condition_inf`: computed there from the stored rows'
+        // norms, set here lazily (NaN = not yet known).
+        self.norm_inf = f64::NAN;
         for k in 0..n {
             // pivot: largest |a_ik| (1-norm of the complex entry, cheaper than the modulus)
             let mut p = k;
@@ -88,9 +92,24 @@ impl Lu {
         }
     }
 
+    /// Factors `a` and records ‖a‖∞ for [`Self::condition_inf`].
+    pub fn factor_with_norm(&mut self, a: &[C64]) -> bool {
+        let n = self.n;
+        let norm = (0..n)
+            .map(|r| a[r * n..(r + 1) * n].iter().map(abs).sum::<f64>())
+            .fold(0.0, f64::max);
+        let ok = self.factor(a);
+        self.norm_inf = norm;
+        ok
+    }
+
     /// κ∞(A) = ‖A‖∞ ‖A⁻¹‖∞, computed from the explicit inverse (n solves; for end points,
-    /// not for the tracking loop).
+    /// not for the tracking loop). Needs a factorisation by [`Self::factor_with_norm`].
     pub fn condition_inf(&self) -> f64 {
+        assert!(
+            !self.norm_inf.is_nan(),
+            "condition_inf needs factor_with_norm"
+        );
         let n = self.n;
         let mut row_sums = vec![0.0; n];
         let mut col = vec![C64::new(0.0, 0.0); n];
@@ -99,24 +118,40 @@ impl Lu {
             col[j] = C64::new(1.0, 0.0);
             self.solve(&mut col);
             for (s, v) in row_sums.iter_mut().zip(&col) {
-                *s += v.norm();
+                *s += abs(v);
             }
         }
         self.norm_inf * row_sums.into_iter().fold(0.0, f64::max)
     }
 }
 
-/// ‖v‖∞.
-pub fn norm_inf(v: &[C64]) -> f64 {
-    v.iter().map(|z| z.norm()).fold(0.0, f64::max)
+/// |z| as sqrt(re² + im²) (see the module docs).
+#[inline]
+pub fn abs(z: &C64) -> f64 {
+    z.norm_sqr().sqrt()
 }
 
-/// ‖a − b‖∞.
+/// max of squared moduli, NaN if any entry is NaN.
+#[inline]
+fn max_sqr(it: impl Iterator<Item = f64>) -> f64 {
+    let mut m = 0.0f64;
+    for a in it {
+        if a.is_nan() {
+            return f64::NAN;
+        }
+        m = m.max(a);
+    }
+    m
+}
+
+/// ‖v‖∞ (NaN if an entry is NaN, so callers' finiteness checks see it).
+pub fn norm_inf(v: &[C64]) -> f64 {
+    max_sqr(v.iter().map(|z| z.norm_sqr())).sqrt()
+}
+
+/// ‖a − b‖∞ (NaN if an entry is NaN).
 pub fn dist_inf(a: &[C64], b: &[C64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).norm())
-        .fold(0.0, f64::max)
+    max_sqr(a.iter().zip(b).map(|(x, y)| (x - y).norm_sqr())).sqrt()
 }
 
 #[cfg(test)]
@@ -132,12 +167,14 @@ mod tests {
             C64::new(3.0, 0.0),
         ];
         let mut lu = Lu::new(2);
-        assert!(lu.factor(&a));
+        assert!(lu.factor_with_norm(&a));
         let x = [C64::new(1.0, -1.0), C64::new(0.5, 2.0)];
         let mut b = [a[0] * x[0] + a[1] * x[1], a[2] * x[0] + a[3] * x[1]];
         lu.solve(&mut b);
         assert!(dist_inf(&b, &x) < 1e-15);
         assert!(lu.condition_inf() >= 1.0);
+        assert!(norm_inf(&[C64::new(1.0, 0.0), C64::new(f64::NAN, 0.0)]).is_nan());
+        assert!((norm_inf(&[C64::new(3.0, 4.0), C64::new(-1.0, 0.0)]) - 5.0).abs() < 1e-15);
         let singular = [
             C64::new(1.0, 0.0),
             C64::new(2.0, 0.0),

@@ -4,7 +4,10 @@
 //!
 //! - [`system`]: compiled systems with parameters, allocation-free evaluation.
 //! - [`homotopy`]: straight-line (γ-trick) and parameter homotopies, t from 1 to 0.
-//! - [`tracker`]: RK4 predictor, Newton corrector, step control.
+//! - [`tracker`]: predictor (Padé (2,1) by default, RK4 as a reference), Newton corrector, step
+//!   control.
+//! - [`pade`]: the Taylor coefficients of a path from series evaluation, the Padé (2,1)
+//!   approximant and its trust region.
 //! - [`endgame`]: the Cauchy endgame for singular end points.
 //! - [`solve`]: batches (sequential or rayon, identical results), end-point classification,
 //!   total-degree start systems.
@@ -21,6 +24,7 @@ pub mod homotopy;
 pub mod linalg;
 pub mod monodromy;
 pub mod multihom;
+pub mod pade;
 pub mod rng;
 pub mod solve;
 pub mod system;
@@ -37,4 +41,4 @@ pub use solve::{
     solve_total_degree, track_paths,
 };
 pub use system::PolySystem;
-pub use tracker::{Tracker, TrackerOptions};
+pub use tracker::{PredictorKind, Tracker, TrackerOptions};

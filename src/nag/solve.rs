@@ -12,11 +12,13 @@
 //!   `singular_condition` = 1e10: beyond that double precision leaves fewer than ~6 correct
 //!   digits and the point is treated as singular;
 //! - **at infinity**: in a projective chart, |x_h| ≤ `at_infinity_tol` · ‖x_group‖∞ for the
-//!   homogenising coordinate x_h of some variable group (affine norm ≳ 1e8); in affine
+//!   homogenising coordinate x_h of some variable group (affine norm ≳ 1e8), or a valuation
+//!   x_h ~ t^v with v > 0 measured over decades of t (see `infinity_valuation`); in affine
 //!   coordinates, the path passed the tracker's divergence bound;
 //! - **real**: a finite solution x with ‖Im x‖∞ ≤ `real_tol` · (1 + ‖x‖∞) (1e-8 by default,
 //!   well above the ~1e-14·κ accuracy of a refined nonsingular point).
 //!
+//! Paths the Padé tracker fails on are tracked once more with RK4 (marked `retracked`).
 //! Paths are independent, so sequential and parallel runs give identical results.
 
 use rayon::prelude::*;
@@ -29,7 +31,7 @@ use super::homotopy::{Homotopy, StartSystem, StraightLineHomotopy};
 use super::linalg::{dist_inf, norm_inf};
 use super::rng::Rng;
 use super::system::PolySystem;
-use super::tracker::{NewtonReport, TrackFailure, Tracker, TrackerOptions};
+use super::tracker::{NewtonReport, PredictorKind, TrackFailure, Tracker, TrackerOptions};
 
 /// How many threads track paths.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -424,14 +426,23 @@ fn homogenizing_size(x: &[C64], coords: &Coordinates) -> f64 {
 }
 
 /// Walks the path radially from t_e towards 0 by decades and estimates the valuation v of the
-/// homogenising coordinate, x_h ~ t^v. Returns `Some(v)` when the last two estimates agree to
+/// homogenising coordinate, x_h ~ t^v. Returns `Some((v, ln x_h))` (x_h at the last point
+/// reached, relative) when the last two estimates agree to
 /// 0.05 and v > 0.02: the path goes to infinity. (A finite end point has v → 0 like t.)
+///
+/// When the tracker cannot follow the path further (a path to infinity becomes ever worse
+/// conditioned in the chart) after the homogenising coordinate has shrunk below
+/// [`NEAR_INFINITY`] relative (affine norm ≳ 1e4) with a positive valuation estimate, or when
+/// the estimate from the part of the decade it did follow agrees with the previous one, the
+/// path is at infinity too: a finite end point keeps x_h of order one in the random chart.
+/// Without these rules 16 (RK4) or 51 (Padé) of cyclic-7's 5040 paths ended as endgame
+/// failures.
 fn infinity_valuation<H: Homotopy>(
     tracker: &mut Tracker<'_, H>,
     x_endgame: &[C64],
     coords: &Coordinates,
     options: &SolveOptions,
-) -> Option<f64> {
+) -> Option<(f64, f64)> {
     if matches!(coords, Coordinates::Affine) {
         return None;
     }
@@ -441,10 +452,24 @@ fn infinity_valuation<H: Homotopy>(
     let mut vals: Vec<f64> = Vec::new();
     for _ in 0..8 {
         let t_next = t * 0.1;
-        if tracker
-            .track(&mut x, C64::new(t, 0.0), C64::new(t_next, 0.0))
-            .is_err()
-        {
+        if let Err(e) = tracker.track(&mut x, C64::new(t, 0.0), C64::new(t_next, 0.0)) {
+            // `x` is the last point reached, at `t_fail`: one more (partial) estimate.
+            let t_fail = e.t().norm();
+            if t_fail < 0.5 * t {
+                let log_h = homogenizing_size(&x, coords).ln();
+                vals.push((log_h - prev_log_h) / (t_fail / t).ln());
+                prev_log_h = log_h;
+            }
+            let v_max = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if let [.., a, b] = vals[..]
+                && (a - b).abs() < 0.05
+                && b > 0.02
+            {
+                return Some((b, prev_log_h));
+            }
+            if prev_log_h <= NEAR_INFINITY.ln() && v_max > 0.02 {
+                return Some((v_max, prev_log_h));
+            }
             break;
         }
         let log_h = homogenizing_size(&x, coords).ln();
@@ -455,11 +480,15 @@ fn infinity_valuation<H: Homotopy>(
             && (a - b).abs() < 0.05
             && b > 0.02
         {
-            return Some(b);
+            return Some((b, prev_log_h));
         }
     }
     None
 }
+
+/// Relative size of the homogenising coordinate below which a path the tracker cannot follow
+/// further is taken to be at infinity (see [`infinity_valuation`]).
+pub const NEAR_INFINITY: f64 = 1e-4;
 
 fn run_pool<T: Send>(par: Parallelism, f: impl FnOnce() -> T + Send) -> T {
     match par {
@@ -499,6 +528,30 @@ pub fn track_paths<H: Homotopy>(
     };
     let all: Vec<usize> = (0..starts.len()).collect();
     let mut paths = track_all(*options, &all);
+
+    // A path the Padé tracker could not follow (rare: near-singular starts, where its
+    // simplified corrector and series step control are at a disadvantage) is tracked once
+    // more with the RK4 predictor and full Newton; it is marked `retracked` either way.
+    if options.tracker.predictor == PredictorKind::Pade {
+        let failed: Vec<usize> = all
+            .iter()
+            .copied()
+            .filter(|&i| matches!(paths[i].status, PathStatus::Failed(_)))
+            .collect();
+        if !failed.is_empty() {
+            let mut rk4 = *options;
+            rk4.tracker = TrackerOptions {
+                predictor: PredictorKind::Rk4,
+                max_step: options.tracker.max_step.min(TrackerOptions::rk4().max_step),
+                ..options.tracker
+            };
+            for mut p in track_all(rk4, &failed) {
+                p.retracked = true;
+                let i = p.index;
+                paths[i] = p;
+            }
+        }
+    }
 
     let clashes = clashing_paths(&paths, options.same_point_tol);
     if !clashes.is_empty() {

@@ -7,10 +7,37 @@
 //! Evaluation ([`PolySystem::evaluate`]) fills the values, the Jacobian with respect to x and,
 //! for a direction dp in parameter space, the derivative Σ_j ∂f/∂p_j · dp_j, using a
 //! precomputed table of powers and per-term prefix/suffix products: no allocation in the loop.
+//!
+//! [`PolySystem::evaluate_series`] evaluates the system on truncated power series (Taylor
+//! mode): given x(s) and p(s) as series in s to order K ≤ [`MAX_SERIES_ORDER`], it returns
+//! the series of f(x(s); p(s)) to order K. The tracker's predictor reads the path's Taylor
+//! coefficients from it (one solve per order with the factorisation it already has).
 
 use crate::poly::Poly;
 
 use super::C64;
+
+/// Highest order of the truncated power series [`Series`].
+pub const MAX_SERIES_ORDER: usize = 4;
+
+/// A power series in s truncated after s^[`MAX_SERIES_ORDER`]: coefficient k at index k.
+pub type Series = [C64; MAX_SERIES_ORDER + 1];
+
+/// The series 0.
+pub const SERIES_ZERO: Series = [C64::new(0.0, 0.0); MAX_SERIES_ORDER + 1];
+
+/// a·b truncated after s^order (coefficients above `order` are left 0).
+#[inline]
+pub fn series_mul(a: &Series, b: &Series, order: usize) -> Series {
+    let mut c = SERIES_ZERO;
+    for i in 0..=order {
+        let ai = a[i];
+        for j in 0..=order - i {
+            c[i + j] += ai * b[j];
+        }
+    }
+    c
+}
 
 /// One factor `input^exp` of a term (input = variable index, or n_vars + parameter index).
 #[derive(Clone, Copy, Debug)]
@@ -50,6 +77,27 @@ pub struct PolySystem {
 pub struct EvalWorkspace {
     powers: Vec<C64>,
     prefix: Vec<C64>,
+    series_powers: Vec<Series>,
+    series_out: Vec<C64>,
+}
+
+/// A flat buffer of length a multiple of N as N-arrays.
+fn as_arrays_mut<const N: usize>(buf: &mut [C64]) -> &mut [[C64; N]] {
+    let (chunks, rest) = buf.as_chunks_mut::<N>();
+    debug_assert!(rest.is_empty());
+    chunks
+}
+
+/// a·b truncated to N coefficients (unrolled for each N).
+#[inline(always)]
+fn series_mul_n<const N: usize>(a: &[C64; N], b: &[C64; N]) -> [C64; N] {
+    let mut c = [C64::new(0.0, 0.0); N];
+    for i in 0..N {
+        for j in 0..N - i {
+            c[i + j] += a[i] * b[j];
+        }
+    }
+    c
 }
 
 impl PolySystem {
@@ -183,6 +231,8 @@ impl PolySystem {
         EvalWorkspace {
             powers: vec![C64::new(0.0, 0.0); self.power_len],
             prefix: vec![C64::new(0.0, 0.0); max_factors + 1],
+            series_powers: vec![SERIES_ZERO; self.power_len],
+            series_out: Vec::new(),
         }
     }
 
@@ -200,6 +250,123 @@ impl PolySystem {
                 acc *= v;
                 ws.powers[off + k] = acc;
             }
+        }
+    }
+
+    /// The series of f(x(s); p(s)) to order `order` (≤ [`MAX_SERIES_ORDER`]) into `out` (one
+    /// series per equation), for series `x` (one per variable) and `p` (one per parameter)
+    /// whose coefficients above `order` are ignored.
+    pub fn evaluate_series(
+        &self,
+        x: &[Series],
+        p: &[Series],
+        order: usize,
+        ws: &mut EvalWorkspace,
+        out: &mut [Series],
+    ) {
+        fn full<const N: usize>(
+            sys: &PolySystem,
+            x: &[Series],
+            p: &[Series],
+            ws: &mut EvalWorkspace,
+            out: &mut [Series],
+        ) {
+            // Reuse the top-coefficient kernel with TOP = N (every coefficient).
+            let mut buf = std::mem::take(&mut ws.series_out);
+            buf.resize(sys.n_equations() * N, C64::new(0.0, 0.0));
+            {
+                let chunks: &mut [[C64; N]] = as_arrays_mut(&mut buf);
+                sys.evaluate_series_top::<N, N>(x, p, ws, chunks);
+                for (o, c) in out.iter_mut().zip(chunks.iter()) {
+                    *o = SERIES_ZERO;
+                    o[..N].copy_from_slice(c);
+                }
+            }
+            ws.series_out = buf;
+        }
+        // One monomorphised kernel per order: the series loops unroll.
+        match order {
+            0 => full::<1>(self, x, p, ws, out),
+            1 => full::<2>(self, x, p, ws, out),
+            2 => full::<3>(self, x, p, ws, out),
+            3 => full::<4>(self, x, p, ws, out),
+            4 => full::<5>(self, x, p, ws, out),
+            _ => panic!("series order above the maximum"),
+        }
+    }
+
+    /// The top `TOP` coefficients (orders N − TOP … N − 1) of f(x(s); p(s)) into `out`
+    /// (`TOP` per equation, lowest first): each term's last factor is multiplied in for those
+    /// coefficients only, which is all a predictor needs (see [`super::pade`]).
+    pub fn evaluate_series_top<const N: usize, const TOP: usize>(
+        &self,
+        x: &[Series],
+        p: &[Series],
+        ws: &mut EvalWorkspace,
+        out: &mut [[C64; TOP]],
+    ) {
+        debug_assert!(N <= MAX_SERIES_ORDER + 1 && TOP <= N);
+        debug_assert_eq!(x.len(), self.n_vars);
+        debug_assert_eq!(p.len(), self.n_params);
+        let zero = C64::new(0.0, 0.0);
+        let head = |u: &Series| -> [C64; N] {
+            let mut h = [zero; N];
+            h.copy_from_slice(&u[..N]);
+            h
+        };
+        for input in 0..self.n_vars + self.n_params {
+            let u = head(if input < self.n_vars {
+                &x[input]
+            } else {
+                &p[input - self.n_vars]
+            });
+            let off = self.power_offset[input];
+            let mut acc = [zero; N];
+            acc[0] = C64::new(1.0, 0.0);
+            ws.series_powers[off][..N].copy_from_slice(&acc);
+            for k in 1..=self.max_exp[input] as usize {
+                acc = if k == 1 { u } else { series_mul_n(&acc, &u) };
+                ws.series_powers[off + k][..N].copy_from_slice(&acc);
+            }
+        }
+        for (eq, &(a, b)) in self.equations.iter().enumerate() {
+            let mut sum = [zero; TOP];
+            for term in &self.terms[a as usize..b as usize] {
+                let fs = &self.factors[term.start as usize..(term.start + term.len) as usize];
+                let power = |f: &Factor| -> &Series {
+                    &ws.series_powers[self.power_offset[f.input as usize] + f.exp as usize]
+                };
+                let Some((last, rest)) = fs.split_last() else {
+                    // A constant term: only coefficient 0.
+                    if N - TOP == 0 {
+                        sum[0] += term.coeff;
+                    }
+                    continue;
+                };
+                let last = power(last);
+                match rest {
+                    [] => {
+                        for c in 0..TOP {
+                            sum[c] += term.coeff * last[N - TOP + c];
+                        }
+                    }
+                    [first, more @ ..] => {
+                        let mut prod = head(power(first));
+                        for f in more {
+                            prod = series_mul_n(&prod, &head(power(f)));
+                        }
+                        for c in 0..TOP {
+                            let order = N - TOP + c;
+                            let mut v = zero;
+                            for i in 0..=order {
+                                v += prod[i] * last[order - i];
+                            }
+                            sum[c] += term.coeff * v;
+                        }
+                    }
+                }
+            }
+            out[eq] = sum;
         }
     }
 

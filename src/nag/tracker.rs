@@ -1,29 +1,57 @@
-//! The path tracker: a fourth-order Runge–Kutta predictor on the Davidenko equation
-//! ∂H/∂x · dx/dt = −∂H/∂t, a Newton corrector with a convergence test, and step-size
-//! control, along a straight segment t0 → t1 in the complex t plane.
+//! The path tracker along a straight segment t0 → t1 in the complex t plane: a predictor, a
+//! Newton corrector with a convergence test, and step-size control.
 //!
-//! Defaults and why (compare HomotopyContinuation.jl's `TrackerOptions` and Bertini 1.5's
-//! `MaxStepSize`, `StepSuccessFactor`, `MaxNewtonIts`):
-//! - step sizes are in units of |t|; `max_step = 0.1`, so at least 10 steps from t = 1 to 0,
-//!   which with RK4 keeps the predictor error far below the corrector's basin;
-//! - at most 3 Newton iterations per step (Bertini's default is 2, HC.jl's 3): more would let
-//!   the corrector wander onto a neighbouring path;
-//! - a step is accepted only if the first Newton correction is at most a quarter of the
-//!   predicted move (the predictor was accurate; plus the known error of the current point),
-//!   the corrections contract by at least half each iteration, and the last one is below
-//!   `corrector_tol · (1 + ‖x‖∞)` = 1e-8 (Bertini tracks at 1e-5 before its endgame; end
-//!   points are refined separately) — or, where Newton stalls at the rounding floor of an
-//!   ill-conditioned point, below `corrector_floor` = 1e-6;
-//! - after 3 successes in a row the step doubles; each rejection halves it; below `min_step`
-//!   the path is declared failed (never silently dropped).
+//! Two predictors ([`PredictorKind`]):
+//! - **Padé (2,1)** (default; [`super::pade`]): the path's Taylor coefficients to order 3 at
+//!   the current point from series evaluations and the factorisation the corrector made, so a
+//!   step costs **one LU factorisation**: at the predicted point, for the corrector's first
+//!   (full) Newton step; the further iterations are simplified Newton with the same factors,
+//!   and the next predictor solves with them too (they belong to a point ‖Δx₀‖ away: the
+//!   Taylor coefficients are off by a relative O(ω‖Δx₀‖), which the next corrector absorbs).
+//!   Step control after Timme (2020) / HomotopyContinuation.jl: the local error is O(Δs⁴), so
+//!   from the measured contraction θ = ‖Δx₁‖/‖Δx₀‖ of the corrector (∝ ‖Δx₀‖ ∝ Δs⁴) the next
+//!   step is Δs·(θ*/θ)^{1/4} with θ* = `target_contraction`, at most 4× larger (1.25× after
+//!   a rejection) and at most half the trust region τ (the estimated distance to the nearest
+//!   singularity of the path).
+//! - **RK4**: the classical Runge–Kutta predictor on the Davidenko equation
+//!   ∂H/∂x · dx/dt = −∂H/∂t, four factorisations per step plus a full Newton corrector; the
+//!   tracker of the first releases, kept as a reference for the benchmark.
+//!
+//! Acceptance (both predictors): the first Newton correction is at most a quarter of the
+//! predicted move (plus the known error of the current point: the predictor was accurate and
+//! the corrector did not jump to another path), the corrections contract (by half for full
+//! Newton; θ ≤ 1/2 for simplified), and the point is within `corrector_tol · (1 + ‖x‖∞)` =
+//! 1e-8 (Bertini tracks at 1e-5 before its endgame; end points are refined separately) — or,
+//! where Newton stalls at the rounding floor of an ill-conditioned point, within
+//! `corrector_floor` = 1e-6. Each rejection halves the step; below `min_step` the path is
+//! declared failed (never silently dropped).
+//!
+//! Defaults (compare HomotopyContinuation.jl's `TrackerOptions`, Bertini 1.5's `MaxStepSize`,
+//! `MaxNewtonIts`): steps in units of |t|, `max_step = 0.1` (at least 10 steps from t = 1 to 0
+//! for RK4; the Padé tracker is allowed 0.25 — its trust region does the limiting); at most 3
+//! Newton iterations per step after the first.
 
 use super::C64;
 use super::homotopy::{Homotopy, HomotopyWorkspace};
-use super::linalg::{Lu, norm_inf};
+use super::linalg::{Lu, abs, norm_inf};
+use super::pade::PadePredictor;
+
+/// Which predictor the tracker uses (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PredictorKind {
+    /// Padé (2,1) from Taylor coefficients: one factorisation per step.
+    Pade,
+    /// Fourth-order Runge–Kutta: four factorisations per step plus Newton.
+    Rk4,
+}
 
 /// Tracker settings; see the module docs for the defaults.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TrackerOptions {
+    /// The predictor.
+    pub predictor: PredictorKind,
+    /// Corrector contraction ‖Δx₁‖/‖Δx₀‖ the Padé step control aims for.
+    pub target_contraction: f64,
     /// First step, in units of |t|.
     pub initial_step: f64,
     /// Largest step, in units of |t|.
@@ -43,11 +71,24 @@ pub struct TrackerOptions {
     pub divergence_bound: f64,
 }
 
+impl TrackerOptions {
+    /// The RK4 tracker of the first releases (max step 0.1), for comparison.
+    pub fn rk4() -> Self {
+        Self {
+            predictor: PredictorKind::Rk4,
+            max_step: 0.1,
+            ..Self::default()
+        }
+    }
+}
+
 impl Default for TrackerOptions {
     fn default() -> Self {
         Self {
+            predictor: PredictorKind::Pade,
+            target_contraction: 1.0 / 8.0,
             initial_step: 0.05,
-            max_step: 0.1,
+            max_step: 0.25,
             min_step: 1e-14,
             max_steps: 20_000,
             corrector_iters: 3,
@@ -85,6 +126,18 @@ pub enum TrackFailure {
         /// Where.
         t: C64,
     },
+}
+
+impl TrackFailure {
+    /// Where the tracker stopped (the t of the last point reached).
+    pub fn t(&self) -> C64 {
+        match *self {
+            TrackFailure::StepSizeTooSmall { t }
+            | TrackFailure::MaxSteps { t }
+            | TrackFailure::Diverged { t }
+            | TrackFailure::SingularJacobian { t } => t,
+        }
+    }
 }
 
 /// Counts for one tracked segment.
@@ -129,6 +182,10 @@ impl Scratch {
         homotopy.evaluate(x, t, &mut self.ws, &mut self.h, &mut self.jac, &mut self.dt);
     }
 
+    fn ws_values<H: Homotopy>(&mut self, homotopy: &H, x: &[C64], t: C64) {
+        homotopy.evaluate_values(x, t, &mut self.ws, &mut self.h);
+    }
+
     /// dx/ds = −(∂H/∂x)⁻¹ ∂H/∂t · dt/ds at (x, t), into `out`; false if ∂H/∂x is singular.
     fn velocity<H: Homotopy>(
         &mut self,
@@ -166,7 +223,7 @@ pub fn scaled_condition(jac: &[C64], x: &[C64], lu: &mut Lu) -> f64 {
             }
         }
     }
-    if lu.factor(&m) {
+    if lu.factor_with_norm(&m) {
         lu.condition_inf()
     } else {
         f64::INFINITY
@@ -184,6 +241,7 @@ pub struct Tracker<'h, H: Homotopy> {
     x_tmp: Vec<C64>,
     x_new: Vec<C64>,
     delta: Vec<C64>,
+    pade: PadePredictor,
     /// Size of the last Newton update of the last accepted point.
     point_accuracy: f64,
 }
@@ -208,6 +266,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
             x_tmp: z(),
             x_new: z(),
             delta: z(),
+            pade: PadePredictor::new(n),
             point_accuracy: 0.0,
         }
     }
@@ -220,6 +279,226 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
     /// Tracks `x` (on the path at t0) to t1 along the straight segment. On success `x` holds
     /// the point at t1 (to the tracking tolerance; refine with [`Self::newton`]).
     pub fn track(&mut self, x: &mut [C64], t0: C64, t1: C64) -> Result<SegmentStats, TrackFailure> {
+        match self.options.predictor {
+            PredictorKind::Pade => self.track_pade(x, t0, t1),
+            PredictorKind::Rk4 => self.track_rk4(x, t0, t1),
+        }
+    }
+
+    /// The Padé tracker (module docs).
+    fn track_pade(
+        &mut self,
+        x: &mut [C64],
+        t0: C64,
+        t1: C64,
+    ) -> Result<SegmentStats, TrackFailure> {
+        let o = self.options;
+        let span = t1 - t0;
+        let len = span.norm();
+        if len == 0.0 {
+            return Ok(SegmentStats::default());
+        }
+        let max_ds = (o.max_step / len).min(1.0);
+        let min_ds = o.min_step / len;
+        let mut stats = SegmentStats::default();
+        self.point_accuracy = 0.0;
+        let hom = self.homotopy;
+        // Newton at the start point (up to 3 full steps): the start may be known less
+        // accurately than the tracking tolerance (a constructed seed, the last point of an
+        // earlier segment), and the corrector's first-step test needs its accuracy. The last
+        // factorisation serves the first predictor.
+        let scale = 1.0 + norm_inf(x);
+        for _ in 0..3 {
+            self.scratch.eval(hom, x, t0);
+            if !self.scratch.lu.factor(&self.scratch.jac) {
+                return Err(TrackFailure::SingularJacobian { t: t0 });
+            }
+            for i in 0..self.n {
+                self.delta[i] = -self.scratch.h[i];
+            }
+            self.scratch.lu.solve(&mut self.delta);
+            let size = norm_inf(&self.delta);
+            if !size.is_finite() {
+                return Err(TrackFailure::SingularJacobian { t: t0 });
+            }
+            for i in 0..self.n {
+                x[i] += self.delta[i];
+            }
+            self.point_accuracy = size;
+            if size <= o.corrector_tol * scale {
+                break;
+            }
+        }
+        if !self
+            .pade
+            .localize(hom, &mut self.scratch.ws, &self.scratch.lu, x, t0, span)
+        {
+            return Err(TrackFailure::SingularJacobian { t: t0 });
+        }
+        let mut s = 0.0f64;
+        let mut ds = (0.25 * self.pade.trust_region())
+            .min(o.initial_step / len)
+            .min(max_ds);
+        let mut last_failed = false;
+        while s < 1.0 {
+            if stats.accepted + stats.rejected >= o.max_steps {
+                return Err(TrackFailure::MaxSteps { t: t0 + span * s });
+            }
+            ds = ds.min(1.0 - s);
+            let t_new = t0 + span * (s + ds);
+            self.pade.predict(ds, &mut self.x_new);
+            let moved = self
+                .x_new
+                .iter()
+                .zip(x.iter())
+                .map(|(a, b)| abs(&(a - b)))
+                .fold(0.0, f64::max);
+            match self.correct_simplified(t_new, moved) {
+                Some((first, theta)) => {
+                    x.copy_from_slice(&self.x_new);
+                    s += ds;
+                    stats.accepted += 1;
+                    if norm_inf(x) > o.divergence_bound {
+                        return Err(TrackFailure::Diverged { t: t0 + span * s });
+                    }
+                    if s >= 1.0 {
+                        break;
+                    }
+                    // The corrector's factors (at the predicted point) serve the next
+                    // predictor.
+                    if !self.pade.localize(
+                        hom,
+                        &mut self.scratch.ws,
+                        &self.scratch.lu,
+                        x,
+                        t0 + span * s,
+                        span,
+                    ) {
+                        return Err(TrackFailure::SingularJacobian { t: t0 + span * s });
+                    }
+                    let growth: f64 = if last_failed { 1.25 } else { 4.0 };
+                    // Δx₀ ∝ Δs⁴ and θ ∝ Δx₀: a step r^{1/4} times longer gives r·Δx₀ and r·θ.
+                    // Take the largest r for which θ stays below the target and the corrector
+                    // still reaches the tolerance within its iterations.
+                    let factor = if theta > 0.0 {
+                        let tol = 0.25 * o.corrector_tol * (1.0 + norm_inf(x));
+                        let m = o.corrector_iters as i32;
+                        let r_budget = (tol / (first * theta.powi(m))).powf(1.0 / f64::from(m + 1));
+                        let r_theta = o.target_contraction / theta;
+                        r_budget.min(r_theta).powf(0.25).min(growth)
+                    } else {
+                        growth
+                    };
+                    ds = (ds * factor)
+                        .min(0.5 * self.pade.trust_region())
+                        .min(max_ds);
+                    last_failed = false;
+                }
+                None => {
+                    stats.rejected += 1;
+                    last_failed = true;
+                    ds *= 0.5;
+                    if ds < min_ds {
+                        return Err(TrackFailure::StepSizeTooSmall { t: t0 + span * s });
+                    }
+                }
+            }
+        }
+        Ok(stats)
+    }
+
+    /// Corrector of the Padé tracker on `x_new` at t: one full Newton step (the step's one
+    /// factorisation, kept in `scratch.lu`), then simplified Newton with the same factors.
+    /// Returns ‖Δx₀‖ and the contraction θ = ‖Δx₁‖/‖Δx₀‖ on acceptance (θ = 0 when Δx₀ is at
+    /// the rounding floor and says nothing), `None` on rejection.
+    fn correct_simplified(&mut self, t: C64, predicted_move: f64) -> Option<(f64, f64)> {
+        let o = self.options;
+        let n = self.n;
+        let hom = self.homotopy;
+        let sc = &mut self.scratch;
+        sc.eval(hom, &self.x_new, t);
+        if !sc.lu.factor(&sc.jac) {
+            return None;
+        }
+        for i in 0..n {
+            self.delta[i] = -sc.h[i];
+        }
+        sc.lu.solve(&mut self.delta);
+        let first = norm_inf(&self.delta);
+        let scale = 1.0 + norm_inf(&self.x_new);
+        let noise = 4.0 * self.point_accuracy;
+        if !first.is_finite() || first > 0.25 * predicted_move + o.corrector_tol * scale + noise {
+            return None;
+        }
+        for i in 0..n {
+            self.x_new[i] += self.delta[i];
+        }
+        let mut prev = first;
+        let mut theta0 = 0.0;
+        // Simplified Newton; an iteration that contracts by less than 1/4 (near a singular
+        // point the Jacobian changes fast) makes the next one a full Newton step.
+        let mut full = false;
+        for it in 0..o.corrector_iters {
+            if full {
+                sc.eval(hom, &self.x_new, t);
+                if !sc.lu.factor(&sc.jac) {
+                    return None;
+                }
+            } else {
+                sc.ws_values(hom, &self.x_new, t);
+            }
+            for i in 0..n {
+                self.delta[i] = -sc.h[i];
+            }
+            sc.lu.solve(&mut self.delta);
+            let size = norm_inf(&self.delta);
+            if !size.is_finite() {
+                return None;
+            }
+            let theta = size / prev;
+            if it == 0 {
+                // Below ~1e-12 relative the first correction is at the rounding floor and
+                // θ measures noise, not the predictor.
+                theta0 = if first > 1e-12 * scale { theta } else { 0.0 };
+            }
+            if theta > 0.5 {
+                if !full && theta < 1.0 {
+                    // Slow, not divergent: keep the update and refactor.
+                    for i in 0..n {
+                        self.x_new[i] += self.delta[i];
+                    }
+                    prev = size;
+                    full = true;
+                    continue;
+                }
+                // Full Newton stalled: accept only at the rounding floor of an
+                // ill-conditioned point (both updates there, the last one no larger).
+                if theta <= 1.0
+                    && size <= o.corrector_floor * scale
+                    && prev <= o.corrector_floor * scale
+                {
+                    self.point_accuracy = prev;
+                    return Some((first, theta0));
+                }
+                return None;
+            }
+            for i in 0..n {
+                self.x_new[i] += self.delta[i];
+            }
+            // Error left after this update ≈ θ/(1 − θ)·‖Δx‖ (linear convergence).
+            let left = size * theta / (1.0 - theta);
+            if size <= o.corrector_tol * scale || left <= o.corrector_tol * scale {
+                self.point_accuracy = left.max(size * f64::EPSILON);
+                return Some((first, theta0));
+            }
+            full = theta > 0.25;
+            prev = size;
+        }
+        None
+    }
+
+    /// The RK4 tracker (module docs).
+    fn track_rk4(&mut self, x: &mut [C64], t0: C64, t1: C64) -> Result<SegmentStats, TrackFailure> {
         let o = self.options;
         let n = self.n;
         let span = t1 - t0;
