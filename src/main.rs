@@ -1128,19 +1128,27 @@ fn bench(what: &str, quick: bool, compare: bool, json: bool) -> Result<()> {
         return print_json(&rows);
     }
     println!(
-        "{:<18} {:>7} {:>14} {:>14} {:>8} {:>10} {:>7}",
-        "system", "paths", "paths/s 1thr", "paths/s all", "threads", "mean steps", "failed"
+        "{:<22} {:>7} {:>14} {:>14} {:>8} {:>10} {:>7} {:>10}",
+        "system",
+        "paths",
+        "paths/s 1thr",
+        "paths/s all",
+        "threads",
+        "mean steps",
+        "failed",
+        "min finite"
     );
     for r in &rows {
         println!(
-            "{:<18} {:>7} {:>14.0} {:>14.0} {:>8} {:>10.1} {:>7}",
+            "{:<22} {:>7} {:>14.0} {:>14.0} {:>8} {:>10.1} {:>7} {:>10}",
             r.name,
             r.paths,
             r.paths_per_s_1thread,
             r.paths_per_s_all,
             r.threads,
             r.mean_steps,
-            r.failed
+            r.failed,
+            r.min_finite
         );
     }
     Ok(())

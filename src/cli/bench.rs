@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use fivebar::model::Design;
 use fivebar::nag::systems::{cyclic, katsura};
-use fivebar::nag::{Parallelism, SolveOptions, SolveResult, solve_total_degree};
+use fivebar::nag::{Parallelism, SolveOptions, SolveResult, TrackerOptions, solve_total_degree};
 use fivebar::roadmap::clearance::ClearanceSolver;
 
 /// One benchmark row (the JSON schema of `bench nag --json`).
@@ -29,8 +29,10 @@ pub struct BenchRow {
     pub mean_steps: f64,
     /// Failed paths (per run).
     pub failed: usize,
-    /// Nonsingular end points (per run).
+    /// Nonsingular end points (per run; for the five-bar rows the fewest in one solve).
     pub nonsingular: usize,
+    /// Finite end points, fewest in one solve (five-bar rows; per run for the others).
+    pub min_finite: usize,
 }
 
 fn time<T>(f: impl FnOnce() -> T) -> (T, f64) {
@@ -39,8 +41,8 @@ fn time<T>(f: impl FnOnce() -> T) -> (T, f64) {
     (v, t.elapsed().as_secs_f64())
 }
 
-fn total_degree_row(name: &str, polys: &[fivebar::poly::Poly]) -> BenchRow {
-    let o = SolveOptions::default();
+fn total_degree_row(name: &str, polys: &[fivebar::poly::Poly], o: &SolveOptions) -> BenchRow {
+    let o = *o;
     let (r1, t1) = time(|| solve_total_degree(polys, 1, &o, Parallelism::Threads(1)));
     let (_, ta) = time(|| solve_total_degree(polys, 1, &o, Parallelism::Rayon));
     let c = r1.counts();
@@ -53,51 +55,54 @@ fn total_degree_row(name: &str, polys: &[fivebar::poly::Poly]) -> BenchRow {
         mean_steps: r1.mean_steps(),
         failed: c.failed,
         nonsingular: c.nonsingular,
+        min_finite: c.finite,
     }
 }
 
-/// Configurations of Case 1 on a grid of inputs, base frame, with a neighbour for segments.
-fn case1_targets(
+/// `n` configurations of `design` at seeded random inputs (base frame), each with a
+/// neighbour for a short segment.
+fn targets(
+    design: &Design,
     n: usize,
-) -> (
-    Design,
-    Vec<(fivebar::model::Config, fivebar::model::Config)>,
-) {
-    let d = Design::builtin("case1").expect("built-in");
+    seed: u64,
+) -> Vec<(fivebar::model::Config, fivebar::model::Config)> {
+    let mut rng = fivebar::nag::Rng::new(seed);
     let mut out = Vec::new();
-    let mut k = 0u32;
     while out.len() < n {
-        let phi = -3.0 + 0.37 * f64::from(k % 17);
-        let psi = -3.0 + 0.41 * f64::from(k / 17 % 15);
-        k += 1;
+        let phi = std::f64::consts::PI * (2.0 * rng.uniform() - 1.0);
+        let psi = std::f64::consts::PI * (2.0 * rng.uniform() - 1.0);
         if let (Ok(a), Ok(b)) = (
-            d.forward_kinematics(phi, psi),
-            d.forward_kinematics(phi + 0.03, psi - 0.02),
+            design.forward_kinematics(phi, psi),
+            design.forward_kinematics(phi + 0.03, psi - 0.02),
         ) {
             out.push((a[0].config, b[0].config));
         }
     }
-    (d, out)
+    out
 }
 
-fn fivebar_rows(n_targets: usize) -> Result<Vec<BenchRow>> {
-    let (d, targets) = case1_targets(n_targets);
-    let solver = ClearanceSolver::new(&d, 1, &SolveOptions::default())?;
-    let ep = solver.endpoint_solver();
-    let ln = solver.line_solver();
-    let frame = *d.frame();
-    let endpoint = |c: &fivebar::model::Config| {
-        ep.solve(&frame.z_to_canonical(&c.z), Parallelism::Sequential)
-            .result
+/// End-point and segment rows over `n_targets` configurations of each built-in design, with
+/// the tracker `options` (`suffix` names the variant).
+fn fivebar_rows(n_targets: usize, options: &SolveOptions, suffix: &str) -> Result<Vec<BenchRow>> {
+    let mut jobs = Vec::new();
+    for (k, name) in ["case1", "case2"].into_iter().enumerate() {
+        let d = Design::builtin(name)?;
+        let solver = ClearanceSolver::new(&d, 1, options)?;
+        let frame = *d.frame();
+        let canon: Vec<([f64; 6], [f64; 6])> = targets(&d, n_targets, 11 + k as u64)
+            .iter()
+            .map(|(a, b)| (frame.z_to_canonical(&a.z), frame.z_to_canonical(&b.z)))
+            .collect();
+        jobs.push((solver, canon));
+    }
+    let endpoint = |s: &ClearanceSolver, c: &[f64; 6]| {
+        s.endpoint_solver().solve(c, Parallelism::Sequential).result
     };
-    let segment = |a: &fivebar::model::Config, b: &fivebar::model::Config| {
-        ln.solve_segment(
-            &frame.z_to_canonical(&a.z),
-            &frame.z_to_canonical(&b.z),
-            Parallelism::Sequential,
-        )
-        .0
-        .result
+    let segment = |s: &ClearanceSolver, a: &[f64; 6], b: &[f64; 6]| {
+        s.line_solver()
+            .solve_segment(a, b, Parallelism::Sequential)
+            .0
+            .result
     };
     let summarize = |name: &str, rs: &[SolveResult], t1: f64, ta: f64| {
         let paths: usize = rs.iter().map(|r| r.paths.len()).sum();
@@ -106,34 +111,44 @@ fn fivebar_rows(n_targets: usize) -> Result<Vec<BenchRow>> {
             .map(|r| r.mean_steps() * r.paths.len() as f64)
             .sum();
         BenchRow {
-            name: name.to_owned(),
+            name: format!("{name}{suffix}"),
             paths: paths / rs.len(),
             paths_per_s_1thread: paths as f64 / t1,
             paths_per_s_all: paths as f64 / ta,
             threads: rayon::current_num_threads(),
             mean_steps: steps / paths as f64,
             failed: rs.iter().map(|r| r.counts().failed).sum(),
-            nonsingular: rs.iter().map(|r| r.counts().nonsingular).sum::<usize>() / rs.len(),
+            nonsingular: rs.iter().map(|r| r.counts().nonsingular).min().unwrap_or(0),
+            min_finite: rs.iter().map(|r| r.counts().finite).min().unwrap_or(0),
         }
     };
-    let (r1, t1) = time(|| targets.iter().map(|(a, _)| endpoint(a)).collect::<Vec<_>>());
+    let all_ends = || {
+        jobs.iter()
+            .flat_map(|(s, c)| c.iter().map(move |(a, _)| (s, a)))
+    };
+    // Segments over the first fifth of the configurations (36 paths each, and slower).
+    let n_segs = n_targets.div_ceil(5);
+    let all_segs = || {
+        jobs.iter()
+            .flat_map(move |(s, c)| c.iter().take(n_segs).map(move |(a, b)| (s, a, b)))
+    };
+    let (r1, t1) = time(|| all_ends().map(|(s, a)| endpoint(s, a)).collect::<Vec<_>>());
+    let ends: Vec<_> = all_ends().collect();
     let (_, ta) = time(|| {
-        targets
-            .par_iter()
-            .map(|(a, _)| endpoint(a))
+        ends.par_iter()
+            .map(|(s, a)| endpoint(s, a))
             .collect::<Vec<_>>()
     });
     let row_e = summarize("fivebar_endpoint", &r1, t1, ta);
     let (r1, t1) = time(|| {
-        targets
-            .iter()
-            .map(|(a, b)| segment(a, b))
+        all_segs()
+            .map(|(s, a, b)| segment(s, a, b))
             .collect::<Vec<_>>()
     });
+    let segs: Vec<_> = all_segs().collect();
     let (_, ta) = time(|| {
-        targets
-            .par_iter()
-            .map(|(a, b)| segment(a, b))
+        segs.par_iter()
+            .map(|(s, a, b)| segment(s, a, b))
             .collect::<Vec<_>>()
     });
     let row_s = summarize("fivebar_segment", &r1, t1, ta);
@@ -147,9 +162,17 @@ pub fn run_compare() -> Result<Vec<BenchRow>> {
     use fivebar::nag::critical::{DistanceKind, distance_polys};
     let mut rows = Vec::new();
     for n in [6, 8, 10] {
-        rows.push(total_degree_row(&format!("katsura{n}"), &katsura(n)));
+        rows.push(total_degree_row(
+            &format!("katsura{n}"),
+            &katsura(n),
+            &SolveOptions::default(),
+        ));
     }
-    rows.push(total_degree_row("cyclic6", &cyclic(6)));
+    rows.push(total_degree_row(
+        "cyclic6",
+        &cyclic(6),
+        &SolveOptions::default(),
+    ));
     let d = Design::builtin("case1")?;
     let z = d.forward_kinematics(1.0, 2.0)?[0].config.z;
     let eqs: Vec<_> = fivebar::roadmap::clearance::input_singularity_equations(&d)
@@ -157,22 +180,39 @@ pub fn run_compare() -> Result<Vec<BenchRow>> {
         .map(|f| f.scale(1.0 / f.max_abs_coeff()))
         .collect();
     let polys = distance_polys(&eqs, DistanceKind::Endpoint, &d.frame().z_to_canonical(&z));
-    rows.push(total_degree_row("fivebar_endpoint_total_degree", &polys));
+    rows.push(total_degree_row(
+        "fivebar_endpoint_total_degree",
+        &polys,
+        &SolveOptions::default(),
+    ));
     Ok(rows)
 }
 
-/// Runs the benchmarks; `quick` swaps katsura-10 and cyclic-7 for katsura-8 and cyclic-6 and
-/// uses fewer five-bar targets.
+/// Runs the benchmarks with the default (Padé) tracker; `quick` swaps katsura-10 and cyclic-7
+/// for katsura-8 and cyclic-6 and uses 20 instead of 5000 configurations per design (segments
+/// from the first fifth of them). The full
+/// run adds the same rows with the RK4 predictor (`…_rk4`), side by side.
 pub fn run(quick: bool) -> Result<Vec<BenchRow>> {
+    let pade = SolveOptions::default();
+    let rk4 = SolveOptions {
+        tracker: TrackerOptions::rk4(),
+        ..SolveOptions::default()
+    };
     let mut rows = Vec::new();
     if quick {
-        rows.push(total_degree_row("katsura8", &katsura(8)));
-        rows.push(total_degree_row("cyclic6", &cyclic(6)));
-        rows.extend(fivebar_rows(20)?);
+        rows.push(total_degree_row("katsura8", &katsura(8), &pade));
+        rows.push(total_degree_row("cyclic6", &cyclic(6), &pade));
+        rows.extend(fivebar_rows(20, &pade, "")?);
     } else {
-        rows.push(total_degree_row("katsura10", &katsura(10)));
-        rows.push(total_degree_row("cyclic7", &cyclic(7)));
-        rows.extend(fivebar_rows(100)?);
+        for (o, suffix) in [(&pade, ""), (&rk4, "_rk4")] {
+            rows.push(total_degree_row(
+                &format!("katsura10{suffix}"),
+                &katsura(10),
+                o,
+            ));
+            rows.push(total_degree_row(&format!("cyclic7{suffix}"), &cyclic(7), o));
+            rows.extend(fivebar_rows(5000, o, suffix)?);
+        }
     }
     Ok(rows)
 }
