@@ -20,4 +20,10 @@ echo "== fivebar (one thread)"
 $bin bench nag --json --compare > "$out/fivebar.json"
 cat "$out/fivebar.json"
 echo "== Bertini 2 (Python module, one process)"
-BERTINI_RECORDS_DIR=none "$out/venv/bin/python" scripts/bertini_bench.py "$out/fivebar_endpoint.input" | tee "$out/bertini.json"
+# Bertini 2 replays results it finds under ./bertini_output (BERTINI_RECORDS_DIR=none does not
+# stop that): a rerun in the same directory timed replays, 30-100x "faster". Run it in a fresh
+# empty directory each time.
+work=$(mktemp -d)
+root=$PWD
+(cd "$work" && BERTINI_RECORDS_DIR=none "$root/$out/venv/bin/python" "$root/scripts/bertini_bench.py" "$root/$out/fivebar_endpoint.input") | tee "$out/bertini.json"
+rm -rf "$work"
