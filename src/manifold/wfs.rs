@@ -208,7 +208,16 @@ pub fn estimate_wfs_of(
     )?;
 
     let target = vec![C64::default(); np];
+    // The target paths mostly end on the diagonal, a positive-dimensional singular set: RK4
+    // with full Newton is faster there than the Padé tracker (as on cyclic-7's paths to
+    // infinity), and a Padé failure would be tracked twice (its RK4 fallback). Measured on
+    // Case 1: target stage 37.8 s with Padé, 28.4 s with RK4 (docs/benchmarks.md).
     let target_solve = SolveOptions {
+        tracker: crate::nag::TrackerOptions {
+            predictor: crate::nag::PredictorKind::Rk4,
+            max_step: crate::nag::TrackerOptions::rk4().max_step,
+            ..solve.tracker
+        },
         cauchy: crate::nag::endgame::CauchyOptions {
             max_winding: TARGET_MAX_WINDING,
             max_rounds: TARGET_ENDGAME_ROUNDS,
