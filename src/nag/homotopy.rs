@@ -271,6 +271,16 @@ pub struct ParameterHomotopy<'a> {
     pub p_target: Vec<C64>,
 }
 
+impl ParameterHomotopy<'_> {
+    /// p(t) = t·p_start + (1 − t)·p_target into `out`.
+    fn params_at(&self, t: C64, out: &mut [C64]) {
+        let one_minus_t = C64::new(1.0, 0.0) - t;
+        for (p, (a, b)) in out.iter_mut().zip(self.p_start.iter().zip(&self.p_target)) {
+            *p = t * a + one_minus_t * b;
+        }
+    }
+}
+
 impl Homotopy for ParameterHomotopy<'_> {
     fn n(&self) -> usize {
         self.system.n_vars()
@@ -304,28 +314,14 @@ impl Homotopy for ParameterHomotopy<'_> {
         jac: &mut [C64],
         dt: &mut [C64],
     ) {
-        let one_minus_t = C64::new(1.0, 0.0) - t;
-        for (p, (a, b)) in ws
-            .params
-            .iter_mut()
-            .zip(self.p_start.iter().zip(&self.p_target))
-        {
-            *p = t * a + one_minus_t * b;
-        }
+        self.params_at(t, &mut ws.params);
         // dp/dt = p_start − p_target, precomputed in buf_d.
         self.system
             .evaluate(x, &ws.params, Some(&ws.buf_d), &mut ws.eval[0], h, jac, dt);
     }
 
     fn evaluate_values(&self, x: &[C64], t: C64, ws: &mut HomotopyWorkspace, h: &mut [C64]) {
-        let one_minus_t = C64::new(1.0, 0.0) - t;
-        for (p, (a, b)) in ws
-            .params
-            .iter_mut()
-            .zip(self.p_start.iter().zip(&self.p_target))
-        {
-            *p = t * a + one_minus_t * b;
-        }
+        self.params_at(t, &mut ws.params);
         self.system
             .evaluate_values(x, &ws.params, &mut ws.eval[0], h);
     }

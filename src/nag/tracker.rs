@@ -285,6 +285,20 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
         }
     }
 
+    /// The segment's span t1 − t0 and the largest and smallest steps in s ∈ [0, 1] (the
+    /// options are in units of |t|); `None` for an empty segment.
+    fn segment(&self, t0: C64, t1: C64) -> Option<(C64, f64, f64)> {
+        let span = t1 - t0;
+        let len = span.norm();
+        (len > 0.0).then(|| {
+            (
+                span,
+                (self.options.max_step / len).min(1.0),
+                self.options.min_step / len,
+            )
+        })
+    }
+
     /// The Padé tracker (module docs).
     fn track_pade(
         &mut self,
@@ -293,13 +307,10 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
         t1: C64,
     ) -> Result<SegmentStats, TrackFailure> {
         let o = self.options;
-        let span = t1 - t0;
-        let len = span.norm();
-        if len == 0.0 {
+        let Some((span, max_ds, min_ds)) = self.segment(t0, t1) else {
             return Ok(SegmentStats::default());
-        }
-        let max_ds = (o.max_step / len).min(1.0);
-        let min_ds = o.min_step / len;
+        };
+        let len = span.norm();
         let mut stats = SegmentStats::default();
         self.point_accuracy = 0.0;
         let hom = self.homotopy;
@@ -501,14 +512,10 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
     fn track_rk4(&mut self, x: &mut [C64], t0: C64, t1: C64) -> Result<SegmentStats, TrackFailure> {
         let o = self.options;
         let n = self.n;
-        let span = t1 - t0;
-        // Step sizes are options in units of |t|; s runs over [0, 1] along the segment.
-        let len = span.norm();
-        if len == 0.0 {
+        let Some((span, max_ds, min_ds)) = self.segment(t0, t1) else {
             return Ok(SegmentStats::default());
-        }
-        let max_ds = (o.max_step / len).min(1.0);
-        let min_ds = o.min_step / len;
+        };
+        let len = span.norm();
         let mut s = 0.0f64;
         let mut ds = (o.initial_step / len).min(max_ds);
         let mut stats = SegmentStats::default();
