@@ -213,11 +213,7 @@ pub fn estimate_wfs_of(
     // infinity), and a Padé failure would be tracked twice (its RK4 fallback). Measured on
     // Case 1: target stage 37.8 s with Padé, 28.4 s with RK4 (docs/benchmarks.md).
     let target_solve = SolveOptions {
-        tracker: crate::nag::TrackerOptions {
-            predictor: crate::nag::PredictorKind::Rk4,
-            max_step: crate::nag::TrackerOptions::rk4().max_step,
-            ..solve.tracker
-        },
+        tracker: solve.tracker.as_rk4(),
         cauchy: crate::nag::endgame::CauchyOptions {
             max_winding: TARGET_MAX_WINDING,
             max_rounds: TARGET_ENDGAME_ROUNDS,

@@ -331,8 +331,10 @@ impl DistanceSolver {
     /// multipliers (or s) grow large on the way to a target; the affine one saves the two
     /// homogenising unknowns and chart equations (13 → 11 unknowns for the five-bar's end
     /// points), and is the default for end points because their paths stay bounded there
-    /// (measured: `tests/nag_fivebar.rs` tracks thousands of random configurations of both
-    /// designs with 24 finite solutions every time and no failure).
+    /// (measured: `fivebar bench nag` tracks 10 000 random configurations of both built-in
+    /// designs, and `tests/nag_fivebar.rs` 40 of each of three random designs, with 24 finite
+    /// solutions every time and no failure; a path that does not end nonsingular is re-tracked
+    /// in the projective chart anyway).
     #[allow(clippy::too_many_arguments)]
     pub fn with_chart(
         eqs: &[Poly],

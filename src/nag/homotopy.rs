@@ -2,7 +2,7 @@
 //! HomotopyContinuation.jl; t may be complex (the Cauchy endgame circles t = 0).
 
 use super::C64;
-use super::system::{EvalWorkspace, MAX_SERIES_ORDER, PolySystem, SERIES_ZERO, Series, series_mul};
+use super::system::{EvalWorkspace, PolySystem, SERIES_ZERO, Series, series_mul};
 
 /// A square homotopy H: ℂⁿ × ℂ → ℂⁿ.
 pub trait Homotopy: Sync {
@@ -216,15 +216,11 @@ impl Homotopy for StraightLineHomotopy {
         ws: &mut HomotopyWorkspace,
         out: &mut [C64],
     ) {
-        assert!(
-            (1..=MAX_SERIES_ORDER).contains(&order),
-            "series order out of range"
-        );
         let (ws_g, ws_f) = ws.eval.split_at_mut(1);
         // Coefficients order − 1 and order of G(x(s)) and F(x(s)).
         let (g, f) = (&mut ws.series_g, &mut ws.series_f);
         match &self.start {
-            StartSystem::Poly(p) => top2(p, x, order, &mut ws_g[0], g),
+            StartSystem::Poly(p) => p.evaluate_series_coeffs::<2>(order, x, &[], &mut ws_g[0], g),
             StartSystem::LinearProducts(l) => {
                 l.evaluate_series(x, order, &mut ws.series_buf);
                 for (gi, s) in g.iter_mut().zip(&ws.series_buf) {
@@ -232,7 +228,8 @@ impl Homotopy for StraightLineHomotopy {
                 }
             }
         }
-        top2(&self.target, x, order, &mut ws_f[0], f);
+        self.target
+            .evaluate_series_coeffs::<2>(order, x, &[], &mut ws_f[0], f);
         // H = γ t(s) G + (1 − t(s)) F with t(s) = t0 + dt·s.
         let a = self.gamma * t0;
         let b = C64::new(1.0, 0.0) - t0;
@@ -240,23 +237,6 @@ impl Homotopy for StraightLineHomotopy {
         for ((o, g), f) in out.iter_mut().zip(g.iter()).zip(f.iter()) {
             *o = a * g[1] + b * f[1] + ga * g[0] - dt * f[0];
         }
-    }
-}
-
-/// Coefficients order − 1 and order of a system's series.
-fn top2(
-    sys: &PolySystem,
-    x: &[Series],
-    order: usize,
-    ws: &mut EvalWorkspace,
-    out: &mut [[C64; 2]],
-) {
-    match order {
-        1 => sys.evaluate_series_top::<2, 2>(x, &[], ws, out),
-        2 => sys.evaluate_series_top::<3, 2>(x, &[], ws, out),
-        3 => sys.evaluate_series_top::<4, 2>(x, &[], ws, out),
-        4 => sys.evaluate_series_top::<5, 2>(x, &[], ws, out),
-        _ => panic!("series order out of range"),
     }
 }
 
@@ -346,15 +326,8 @@ impl Homotopy for ParameterHomotopy<'_> {
             ps[0] = t0 * a + one_minus_t * b;
             ps[1] = dt * (a - b);
         }
-        let sys = self.system;
-        let (p, e) = (&ws.series_params, &mut ws.eval[0]);
         let out: &mut [[C64; 1]] = out.as_chunks_mut::<1>().0;
-        match order {
-            1 => sys.evaluate_series_top::<2, 1>(x, p, e, out),
-            2 => sys.evaluate_series_top::<3, 1>(x, p, e, out),
-            3 => sys.evaluate_series_top::<4, 1>(x, p, e, out),
-            4 => sys.evaluate_series_top::<5, 1>(x, p, e, out),
-            _ => panic!("series order out of range"),
-        }
+        self.system
+            .evaluate_series_coeffs::<1>(order, x, &ws.series_params, &mut ws.eval[0], out);
     }
 }

@@ -146,7 +146,12 @@ fn max_sqr(it: impl Iterator<Item = f64>) -> f64 {
 
 /// ‖v‖∞ (NaN if an entry is NaN, so callers' finiteness checks see it).
 pub fn norm_inf(v: &[C64]) -> f64 {
-    max_sqr(v.iter().map(|z| z.norm_sqr())).sqrt()
+    norm_inf_of(v.iter().copied())
+}
+
+/// ‖·‖∞ of the entries an iterator yields (NaN if one is NaN).
+pub fn norm_inf_of(v: impl Iterator<Item = C64>) -> f64 {
+    max_sqr(v.map(|z| z.norm_sqr())).sqrt()
 }
 
 /// ‖a − b‖∞ (NaN if an entry is NaN).

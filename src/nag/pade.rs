@@ -19,11 +19,7 @@
 
 use super::C64;
 use super::homotopy::{Homotopy, HomotopyWorkspace};
-use super::linalg::{Lu, norm_inf};
-
-fn norm_of(it: impl Iterator<Item = C64>) -> f64 {
-    it.map(|z| z.norm_sqr()).fold(0.0, f64::max).sqrt()
-}
+use super::linalg::{Lu, norm_inf, norm_inf_of};
 use super::system::{SERIES_ZERO, Series};
 
 /// The highest Taylor coefficient computed.
@@ -84,7 +80,7 @@ impl PadePredictor {
     /// coefficients grow like ρ^{−k}); falls back to ‖x₁‖/‖x₂‖, and is ∞ for a path that
     /// does not bend.
     fn estimate_trust_region(&self) -> f64 {
-        let norm = |k: usize| norm_of(self.tx.iter().map(|s| s[k]));
+        let norm = |k: usize| norm_inf_of(self.tx.iter().map(|s| s[k]));
         let (n1, n2, n3) = (norm(1), norm(2), norm(3));
         if n3 > 0.0 && n2 > 0.0 {
             n2 / n3
@@ -111,13 +107,6 @@ impl PadePredictor {
             } else {
                 s[0] + (s[1] + (s[2] + s[3] * ds) * ds) * ds
             };
-        }
-    }
-
-    /// ẋ = x₁ at the last localised point (per unit s).
-    pub fn tangent(&self, out: &mut [C64]) {
-        for (o, s) in out.iter_mut().zip(&self.tx) {
-            *o = s[1];
         }
     }
 }

@@ -426,8 +426,7 @@ fn homogenizing_size(x: &[C64], coords: &Coordinates) -> f64 {
 }
 
 /// Walks the path radially from t_e towards 0 by decades and estimates the valuation v of the
-/// homogenising coordinate, x_h ~ t^v. Returns `Some((v, ln x_h))` (x_h at the last point
-/// reached, relative) when the last two estimates agree to
+/// homogenising coordinate, x_h ~ t^v. Returns `Some(v)` when the last two estimates agree to
 /// 0.05 and v > 0.02: the path goes to infinity. (A finite end point has v → 0 like t.)
 ///
 /// When the tracker cannot follow the path further (a path to infinity becomes ever worse
@@ -442,7 +441,7 @@ fn infinity_valuation<H: Homotopy>(
     x_endgame: &[C64],
     coords: &Coordinates,
     options: &SolveOptions,
-) -> Option<(f64, f64)> {
+) -> Option<f64> {
     if matches!(coords, Coordinates::Affine) {
         return None;
     }
@@ -452,36 +451,28 @@ fn infinity_valuation<H: Homotopy>(
     let mut vals: Vec<f64> = Vec::new();
     for _ in 0..8 {
         let t_next = t * 0.1;
-        if let Err(e) = tracker.track(&mut x, C64::new(t, 0.0), C64::new(t_next, 0.0)) {
-            // `x` is the last point reached, at `t_fail`: one more (partial) estimate.
-            let t_fail = e.t().norm();
-            if t_fail < 0.5 * t {
-                let log_h = homogenizing_size(&x, coords).ln();
-                vals.push((log_h - prev_log_h) / (t_fail / t).ln());
-                prev_log_h = log_h;
-            }
-            let v_max = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let tracked = tracker.track(&mut x, C64::new(t, 0.0), C64::new(t_next, 0.0));
+        // `x` is at t_next, or where the tracker stopped: then a partial decade.
+        let t_reached = match &tracked {
+            Ok(_) => t_next,
+            Err(e) => e.t().norm(),
+        };
+        if t_reached < 0.5 * t {
+            let log_h = homogenizing_size(&x, coords).ln();
+            vals.push((log_h - prev_log_h) / (t_reached / t).ln());
+            prev_log_h = log_h;
             if let [.., a, b] = vals[..]
                 && (a - b).abs() < 0.05
                 && b > 0.02
             {
-                return Some((b, prev_log_h));
+                return Some(b);
             }
-            if prev_log_h <= NEAR_INFINITY.ln() && v_max > 0.02 {
-                return Some((v_max, prev_log_h));
-            }
-            break;
         }
-        let log_h = homogenizing_size(&x, coords).ln();
-        vals.push((log_h - prev_log_h) / (0.1f64).ln());
-        prev_log_h = log_h;
+        if tracked.is_err() {
+            let v_max = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            return (prev_log_h <= NEAR_INFINITY.ln() && v_max > 0.02).then_some(v_max);
+        }
         t = t_next;
-        if let [.., a, b] = vals[..]
-            && (a - b).abs() < 0.05
-            && b > 0.02
-        {
-            return Some((b, prev_log_h));
-        }
     }
     None
 }
@@ -539,11 +530,9 @@ pub fn track_paths<H: Homotopy>(
             .filter(|&i| matches!(paths[i].status, PathStatus::Failed(_)))
             .collect();
         if !failed.is_empty() {
-            let mut rk4 = *options;
-            rk4.tracker = TrackerOptions {
-                predictor: PredictorKind::Rk4,
-                max_step: options.tracker.max_step.min(TrackerOptions::rk4().max_step),
-                ..options.tracker
+            let rk4 = SolveOptions {
+                tracker: options.tracker.as_rk4(),
+                ..*options
             };
             for mut p in track_all(rk4, &failed) {
                 p.retracked = true;

@@ -8,10 +8,10 @@
 //! for a direction dp in parameter space, the derivative Σ_j ∂f/∂p_j · dp_j, using a
 //! precomputed table of powers and per-term prefix/suffix products: no allocation in the loop.
 //!
-//! [`PolySystem::evaluate_series`] evaluates the system on truncated power series (Taylor
-//! mode): given x(s) and p(s) as series in s to order K ≤ [`MAX_SERIES_ORDER`], it returns
-//! the series of f(x(s); p(s)) to order K. The tracker's predictor reads the path's Taylor
-//! coefficients from it (one solve per order with the factorisation it already has).
+//! [`PolySystem::evaluate_series_coeffs`] evaluates the system on truncated power series
+//! (Taylor mode): given x(s) and p(s) as series in s, it returns the top coefficients (up to
+//! order K ≤ [`MAX_SERIES_ORDER`]) of f(x(s); p(s)). The tracker's predictor reads the path's
+//! Taylor coefficients from it (one solve per order with the factorisation it already has).
 
 use crate::poly::Poly;
 
@@ -78,14 +78,6 @@ pub struct EvalWorkspace {
     powers: Vec<C64>,
     prefix: Vec<C64>,
     series_powers: Vec<Series>,
-    series_out: Vec<C64>,
-}
-
-/// A flat buffer of length a multiple of N as N-arrays.
-fn as_arrays_mut<const N: usize>(buf: &mut [C64]) -> &mut [[C64; N]] {
-    let (chunks, rest) = buf.as_chunks_mut::<N>();
-    debug_assert!(rest.is_empty());
-    chunks
 }
 
 /// a·b truncated to N coefficients (unrolled for each N).
@@ -232,7 +224,6 @@ impl PolySystem {
             powers: vec![C64::new(0.0, 0.0); self.power_len],
             prefix: vec![C64::new(0.0, 0.0); max_factors + 1],
             series_powers: vec![SERIES_ZERO; self.power_len],
-            series_out: Vec::new(),
         }
     }
 
@@ -253,45 +244,24 @@ impl PolySystem {
         }
     }
 
-    /// The series of f(x(s); p(s)) to order `order` (≤ [`MAX_SERIES_ORDER`]) into `out` (one
-    /// series per equation), for series `x` (one per variable) and `p` (one per parameter)
-    /// whose coefficients above `order` are ignored.
-    pub fn evaluate_series(
+    /// Coefficients order + 1 − TOP … order of f(x(s); p(s)) into `out` (`TOP` per equation,
+    /// lowest first), 1 ≤ order ≤ [`MAX_SERIES_ORDER`]: [`Self::evaluate_series_top`] with its
+    /// series length N = order + 1 chosen at run time (one monomorphised kernel per order, so
+    /// the series loops unroll).
+    pub fn evaluate_series_coeffs<const TOP: usize>(
         &self,
+        order: usize,
         x: &[Series],
         p: &[Series],
-        order: usize,
         ws: &mut EvalWorkspace,
-        out: &mut [Series],
+        out: &mut [[C64; TOP]],
     ) {
-        fn full<const N: usize>(
-            sys: &PolySystem,
-            x: &[Series],
-            p: &[Series],
-            ws: &mut EvalWorkspace,
-            out: &mut [Series],
-        ) {
-            // Reuse the top-coefficient kernel with TOP = N (every coefficient).
-            let mut buf = std::mem::take(&mut ws.series_out);
-            buf.resize(sys.n_equations() * N, C64::new(0.0, 0.0));
-            {
-                let chunks: &mut [[C64; N]] = as_arrays_mut(&mut buf);
-                sys.evaluate_series_top::<N, N>(x, p, ws, chunks);
-                for (o, c) in out.iter_mut().zip(chunks.iter()) {
-                    *o = SERIES_ZERO;
-                    o[..N].copy_from_slice(c);
-                }
-            }
-            ws.series_out = buf;
-        }
-        // One monomorphised kernel per order: the series loops unroll.
         match order {
-            0 => full::<1>(self, x, p, ws, out),
-            1 => full::<2>(self, x, p, ws, out),
-            2 => full::<3>(self, x, p, ws, out),
-            3 => full::<4>(self, x, p, ws, out),
-            4 => full::<5>(self, x, p, ws, out),
-            _ => panic!("series order above the maximum"),
+            1 => self.evaluate_series_top::<2, TOP>(x, p, ws, out),
+            2 => self.evaluate_series_top::<3, TOP>(x, p, ws, out),
+            3 => self.evaluate_series_top::<4, TOP>(x, p, ws, out),
+            4 => self.evaluate_series_top::<5, TOP>(x, p, ws, out),
+            _ => panic!("series order {order} out of range 1..={MAX_SERIES_ORDER}"),
         }
     }
 

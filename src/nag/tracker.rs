@@ -33,8 +33,11 @@
 
 use super::C64;
 use super::homotopy::{Homotopy, HomotopyWorkspace};
-use super::linalg::{Lu, abs, norm_inf};
+use super::linalg::{Lu, dist_inf, norm_inf};
 use super::pade::PadePredictor;
+
+/// Largest step of the RK4 tracker, in units of |t| (module docs).
+pub const RK4_MAX_STEP: f64 = 0.1;
 
 /// Which predictor the tracker uses (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -74,10 +77,16 @@ pub struct TrackerOptions {
 impl TrackerOptions {
     /// The RK4 tracker of the first releases (max step 0.1), for comparison.
     pub fn rk4() -> Self {
+        Self::default().as_rk4()
+    }
+
+    /// These settings with the RK4 predictor, its max step [`RK4_MAX_STEP`] (or a smaller one
+    /// already set).
+    pub fn as_rk4(self) -> Self {
         Self {
             predictor: PredictorKind::Rk4,
-            max_step: 0.1,
-            ..Self::default()
+            max_step: self.max_step.min(RK4_MAX_STEP),
+            ..self
         }
     }
 }
@@ -184,6 +193,16 @@ impl Scratch {
 
     fn ws_values<H: Homotopy>(&mut self, homotopy: &H, x: &[C64], t: C64) {
         homotopy.evaluate_values(x, t, &mut self.ws, &mut self.h);
+    }
+
+    /// The Newton update −J⁻¹h with the current factors into `delta`; returns ‖delta‖∞ (NaN
+    /// or ∞ when not finite).
+    fn newton_update(&self, delta: &mut [C64]) -> f64 {
+        for (d, h) in delta.iter_mut().zip(&self.h) {
+            *d = -h;
+        }
+        self.lu.solve(delta);
+        norm_inf(delta)
     }
 
     /// dx/ds = −(∂H/∂x)⁻¹ ∂H/∂t · dt/ds at (x, t), into `out`; false if ∂H/∂x is singular.
@@ -324,11 +343,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
             if !self.scratch.lu.factor(&self.scratch.jac) {
                 return Err(TrackFailure::SingularJacobian { t: t0 });
             }
-            for i in 0..self.n {
-                self.delta[i] = -self.scratch.h[i];
-            }
-            self.scratch.lu.solve(&mut self.delta);
-            let size = norm_inf(&self.delta);
+            let size = self.scratch.newton_update(&mut self.delta);
             if !size.is_finite() {
                 return Err(TrackFailure::SingularJacobian { t: t0 });
             }
@@ -358,12 +373,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
             ds = ds.min(1.0 - s);
             let t_new = t0 + span * (s + ds);
             self.pade.predict(ds, &mut self.x_new);
-            let moved = self
-                .x_new
-                .iter()
-                .zip(x.iter())
-                .map(|(a, b)| abs(&(a - b)))
-                .fold(0.0, f64::max);
+            let moved = dist_inf(&self.x_new, x);
             match self.correct_simplified(t_new, moved) {
                 Some((first, theta)) => {
                     x.copy_from_slice(&self.x_new);
@@ -431,11 +441,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
         if !sc.lu.factor(&sc.jac) {
             return None;
         }
-        for i in 0..n {
-            self.delta[i] = -sc.h[i];
-        }
-        sc.lu.solve(&mut self.delta);
-        let first = norm_inf(&self.delta);
+        let first = sc.newton_update(&mut self.delta);
         let scale = 1.0 + norm_inf(&self.x_new);
         let noise = 4.0 * self.point_accuracy;
         if !first.is_finite() || first > 0.25 * predicted_move + o.corrector_tol * scale + noise {
@@ -458,11 +464,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
             } else {
                 sc.ws_values(hom, &self.x_new, t);
             }
-            for i in 0..n {
-                self.delta[i] = -sc.h[i];
-            }
-            sc.lu.solve(&mut self.delta);
-            let size = norm_inf(&self.delta);
+            let size = sc.newton_update(&mut self.delta);
             if !size.is_finite() {
                 return None;
             }
@@ -562,12 +564,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                                 + 2.0 * self.k[2][i]
                                 + self.k[3][i]);
                 }
-                let moved = self
-                    .x_new
-                    .iter()
-                    .zip(x.iter())
-                    .map(|(a, b)| (a - b).norm())
-                    .fold(0.0, f64::max);
+                let moved = dist_inf(&self.x_new, x);
                 self.correct(t + span * ds, moved)
             };
             if accepted {
@@ -610,11 +607,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
             if !self.scratch.lu.factor(&self.scratch.jac) {
                 return false;
             }
-            for i in 0..self.n {
-                self.delta[i] = -self.scratch.h[i];
-            }
-            self.scratch.lu.solve(&mut self.delta);
-            let size = norm_inf(&self.delta);
+            let size = self.scratch.newton_update(&mut self.delta);
             if !size.is_finite() {
                 return false;
             }
@@ -661,11 +654,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                 report.residual = norm_inf(&self.scratch.h);
                 return report;
             }
-            for i in 0..self.n {
-                self.delta[i] = -self.scratch.h[i];
-            }
-            self.scratch.lu.solve(&mut self.delta);
-            let size = norm_inf(&self.delta);
+            let size = self.scratch.newton_update(&mut self.delta);
             report.iters = it + 1;
             if !size.is_finite() || size > prev {
                 break;
