@@ -143,31 +143,7 @@ enum Command {
         json: bool,
     },
     /// Plan a motion between two configurations on the (cached) roadmap.
-    Plan {
-        /// Design file (TOML) or built-in name (case1, case2).
-        design: String,
-        /// Start configuration: six comma-separated numbers, base frame.
-        #[arg(long, allow_hyphen_values = true)]
-        start: String,
-        /// Goal configuration: six comma-separated numbers, base frame.
-        #[arg(long, allow_hyphen_values = true)]
-        goal: String,
-        /// Plan on the whole radius graph, without input-singularity avoidance.
-        #[arg(long)]
-        no_avoid: bool,
-        /// ε (default: factor · W / 2).
-        #[arg(long, allow_hyphen_values = true)]
-        eps: Option<f64>,
-        /// Pruning threshold T (default: r(ε)).
-        #[arg(long, allow_hyphen_values = true)]
-        threshold: Option<f64>,
-        /// Cache directory for built roadmaps.
-        #[arg(long, default_value = ".fivebar-cache")]
-        cache: std::path::PathBuf,
-        /// Print JSON instead of text.
-        #[arg(long)]
-        json: bool,
-    },
+    Plan(cli::plan::PlanArgs),
     /// Render a view (or all four) offscreen to a PNG.
     #[cfg(feature = "gui")]
     Render {
@@ -995,91 +971,6 @@ fn build(
     Ok(())
 }
 
-#[allow(clippy::too_many_arguments)]
-fn plan(
-    design: &Design,
-    start: &str,
-    goal: &str,
-    avoid: bool,
-    eps: Option<f64>,
-    threshold: Option<f64>,
-    cache_dir: &Path,
-    json: bool,
-) -> Result<()> {
-    use fivebar::roadmap::build::BuildOptions;
-    use fivebar::roadmap::cache::Provenance;
-    use fivebar::roadmap::plan::Planner;
-    let s = Config::parse(start).context("--start")?;
-    let g = Config::parse(goal).context("--goal")?;
-    let opts = BuildOptions {
-        epsilon: eps,
-        threshold,
-        ..BuildOptions::default()
-    };
-    let (roadmap, provenance) = cli::progress::load_or_build_with_bar(design, &opts, cache_dir)?;
-    if let Provenance::Loaded(path) = &provenance {
-        eprintln!("plan: loaded the roadmap from {}", path.display());
-    }
-    let planner = Planner::new(
-        design,
-        &roadmap.graph,
-        &roadmap.node_clearance,
-        &roadmap.keep,
-    );
-    let result = planner.plan(&s, &g, avoid)?;
-    let (clearance, failures) = fivebar::roadmap::plan::clearance_along(
-        design,
-        &result.path,
-        24,
-        BuildOptions::default().seed,
-    )?;
-    #[derive(Serialize)]
-    struct PlanOut<'a> {
-        #[serde(flatten)]
-        plan: &'a fivebar::roadmap::plan::PlanResult,
-        /// Distance to I at 24 evenly spaced points of the path.
-        clearance_along_path: &'a [f64],
-        clearance_along_path_min: f64,
-        clearance_path_failures: usize,
-        /// Set when the path comes closer to I than T, with the reason.
-        kerf_warning: Option<String>,
-    }
-    let min_clearance = clearance.iter().copied().fold(f64::INFINITY, f64::min);
-    let warning = if avoid {
-        fivebar::roadmap::plan::kerf_warning(&clearance, roadmap.threshold)
-    } else {
-        None
-    };
-    if let Some(w) = &warning {
-        eprintln!("plan: warning: {w}");
-    }
-    if json {
-        return print_json(&PlanOut {
-            plan: &result,
-            clearance_along_path: &clearance,
-            clearance_along_path_min: min_clearance,
-            clearance_path_failures: failures,
-            kerf_warning: warning,
-        });
-    }
-    println!(
-        "{} path: ambient distance {:.6}, path length {:.6} (graph {:.6}), {} nodes, {} output-mode changes \
-         ({}), smallest node clearance {:.4}, smallest clearance along the path {:.4} ({} failed paths), A* {:.2} ms",
-        if avoid { "avoiding" } else { "not avoiding" },
-        result.ambient_distance,
-        result.path_length,
-        result.graph_path_length,
-        result.nodes.len(),
-        result.output_modes_crossed,
-        result.output_modes_visited.join(" → "),
-        result.min_node_clearance,
-        min_clearance,
-        failures,
-        result.query_ms
-    );
-    Ok(())
-}
-
 fn export_distance_system(design: &Design, point: &str) -> Result<()> {
     use fivebar::nag::critical::{DistanceKind, distance_polys};
     let p = Config::parse(point).context("--point")?;
@@ -1227,25 +1118,7 @@ fn run(cli: Cli) -> Result<()> {
             &cache,
             json,
         ),
-        Command::Plan {
-            design,
-            start,
-            goal,
-            no_avoid,
-            eps,
-            threshold,
-            cache,
-            json,
-        } => plan(
-            &load_design(&design)?,
-            &start,
-            &goal,
-            !no_avoid,
-            eps,
-            threshold,
-            &cache,
-            json,
-        ),
+        Command::Plan(args) => cli::plan::run(&args),
         #[cfg(feature = "gui")]
         Command::Render {
             design,

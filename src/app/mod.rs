@@ -26,6 +26,7 @@ use crate::roadmap::build::{BuildError, BuildOptions, NodeModes, node_modes};
 use crate::roadmap::cache::{CachedRoadmap, Provenance, load_or_build};
 use crate::roadmap::graph::Control;
 use crate::roadmap::plan::{PlanResult, Planner};
+use crate::roadmap::shorten::{ShortenOptions, Shortener};
 use worker::{Job, RenderJob, RenderRequest, RenderWorker};
 
 type BuildOutcome = Result<(CachedRoadmap, Provenance), BuildError>;
@@ -78,7 +79,7 @@ pub struct FivebarApp {
     roadmap: Option<Arc<CachedRoadmap>>,
     modes: Option<NodeModes>,
     build: Option<(Job<BuildOutcome>, Arc<Control>)>,
-    plan_job: Option<Job<PlanOutcome>>,
+    plan_job: Option<(Job<PlanOutcome>, Arc<Control>)>,
     threshold_job: Option<(Job<ThresholdOutcome>, Arc<Control>)>,
     /// The T slider's value.
     pub threshold_value: f64,
@@ -254,13 +255,21 @@ impl FivebarApp {
             return self.say("plan: pick a start, a goal and build the roadmap first");
         };
         let design = self.design.clone();
-        self.plan_job = Some(Job::spawn("plan", "planning", move || {
+        let control = Arc::new(Control::default());
+        let c = control.clone();
+        let job = Job::spawn("plan", "planning and shortening", move || {
             let planner = Planner::new(&design, &r.graph, &r.node_clearance, &r.keep);
-            (
-                planner.plan(&s, &g, true).map_err(|e| e.to_string()),
-                planner.plan(&s, &g, false).map_err(|e| e.to_string()),
-            )
-        }));
+            let run = |avoid: bool| -> Result<PlanResult, String> {
+                let t = if avoid { r.threshold } else { 0.0 };
+                let shortener =
+                    Shortener::new(&design, ShortenOptions::new(t)).map_err(|e| e.to_string())?;
+                planner
+                    .plan_shortened(&s, &g, avoid, r.threshold, &shortener, &c)
+                    .map_err(|e| e.to_string())
+            };
+            (run(true), run(false))
+        });
+        self.plan_job = Some((job, control));
     }
 
     /// Block until the running build or plan is done (for tests and scripted use).
@@ -270,7 +279,7 @@ impl FivebarApp {
         {
             self.finish_build(r);
         }
-        if let Some(job) = &self.plan_job
+        if let Some((job, _)) = &self.plan_job
             && let Some(r) = job.wait(timeout)
         {
             self.finish_plan(r);
@@ -355,8 +364,17 @@ impl FivebarApp {
         for (res, name) in [(&r.0, "with avoidance"), (&r.1, "without avoidance")] {
             let line = match res {
                 Ok(p) => format!(
-                    "plan {name}: length {:.4} (ambient {:.4}), {} output-mode changes, A* {:.2} ms",
-                    p.path_length, p.ambient_distance, p.output_modes_crossed, p.query_ms
+                    "plan {name}: length {:.4} shortened from {:.4} (ambient {:.4}), {} output \
+                     singularities crossed, A* {:.2} ms{}",
+                    p.path_length,
+                    p.path_length_graph,
+                    p.ambient_distance,
+                    p.output_crossings.total,
+                    p.query_ms,
+                    match p.shortening.as_ref().and_then(|s| s.min_clearance) {
+                        Some(c) => format!(", clearance ≥ {c:.4} (exact, every segment)"),
+                        None => String::new(),
+                    }
                 ),
                 Err(e) => format!("plan {name}: {e}"),
             };
@@ -425,7 +443,7 @@ impl FivebarApp {
         if let Some(r) = self.build.as_ref().and_then(|(j, _)| j.try_take()) {
             self.finish_build(r);
         }
-        if let Some(r) = self.plan_job.as_ref().and_then(|j| j.try_take()) {
+        if let Some(r) = self.plan_job.as_ref().and_then(|(j, _)| j.try_take()) {
             self.finish_plan(r);
         }
         if let Some(r) = self.threshold_job.as_ref().and_then(|(j, _)| j.try_take()) {
@@ -721,8 +739,18 @@ impl FivebarApp {
             });
         }
         let ready = self.start.is_some() && self.goal.is_some() && self.roadmap.is_some();
-        if self.plan_job.is_some() {
-            ui.add(egui::Spinner::new());
+        if let Some((job, control)) = &self.plan_job {
+            let done = control.done.load(std::sync::atomic::Ordering::Relaxed);
+            let total = control
+                .total
+                .load(std::sync::atomic::Ordering::Relaxed)
+                .max(1);
+            ui.add(egui::ProgressBar::new(done as f32 / total as f32).text(job.label.clone()));
+            if ui.button("Cancel plan").clicked() {
+                control
+                    .cancel
+                    .store(true, std::sync::atomic::Ordering::Relaxed);
+            }
         } else if ui.add_enabled(ready, egui::Button::new("Plan")).clicked() {
             self.start_plan();
         }

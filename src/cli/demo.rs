@@ -12,6 +12,7 @@ use fivebar::roadmap::build::{BuildOptions, node_modes};
 use fivebar::roadmap::cache::{CachedRoadmap, Provenance};
 use fivebar::roadmap::cases::{ceiling_and_floor, perpendicular_ellipses};
 use fivebar::roadmap::plan::{PlanResult, Planner, clearance_along, kerf_warning};
+use fivebar::roadmap::shorten::{ShortenOptions, Shortener};
 
 /// The demo report (`DIR/report.json`).
 #[derive(Serialize)]
@@ -23,14 +24,23 @@ pub struct DemoReport {
     pub start: [f64; 6],
     pub goal: [f64; 6],
     pub ambient_distance: f64,
+    /// Lengths of the shortened paths on C.
     pub path_length_avoiding: Option<f64>,
     pub path_length_not_avoiding: Option<f64>,
+    /// Lengths of the graph paths they were shortened from.
+    pub path_length_graph_avoiding: Option<f64>,
+    pub path_length_graph_not_avoiding: Option<f64>,
+    /// How the paths were shortened (exact clearance of every segment of the avoiding one).
+    pub shortening_avoiding: Option<fivebar::roadmap::shorten::ShortenReport>,
+    pub shortening_not_avoiding: Option<fivebar::roadmap::shorten::ShortenReport>,
     /// Why a plan failed, when one did.
     pub plan_errors: Vec<String>,
     /// Set when the avoiding path comes closer to I than T, with the reason
     /// (`roadmap::plan::kerf_warning`).
     pub kerf_warning: Option<String>,
-    pub output_modes_crossed_avoiding: Option<usize>,
+    /// Output singularities crossed along the (shortened) paths.
+    pub output_crossings_avoiding: Option<fivebar::roadmap::crossings::OutputCrossings>,
+    pub output_crossings_not_avoiding: Option<fivebar::roadmap::crossings::OutputCrossings>,
     /// Distance to I at evenly spaced points of the avoiding path (homotopy, 24 paths each).
     pub clearance_along_path: Vec<f64>,
     pub clearance_along_path_min: Option<f64>,
@@ -106,8 +116,24 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
     };
     let planner = Planner::new(&design, &r.graph, &r.node_clearance, &r.keep);
     let mut plan_errors = Vec::new();
-    let mut run = |avoid: bool| -> Option<PlanResult> {
-        match planner.plan(&start, &goal, avoid) {
+    let mut run = |avoid: bool| -> Result<Option<PlanResult>> {
+        let t = if avoid { r.threshold } else { 0.0 };
+        let shortener = Shortener::new(
+            &design,
+            ShortenOptions {
+                seed: opts.seed,
+                ..ShortenOptions::new(t)
+            },
+        )?;
+        let label = if avoid {
+            "demo: shortening the avoiding path"
+        } else {
+            "demo: shortening the other path"
+        };
+        let planned = super::progress::with_progress(label, |c| {
+            planner.plan_shortened(&start, &goal, avoid, r.threshold, &shortener, c)
+        });
+        Ok(match planned {
             Ok(p) => Some(p),
             Err(e) => {
                 plan_errors.push(format!(
@@ -116,10 +142,10 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
                 ));
                 None
             }
-        }
+        })
     };
-    let avoiding = run(true);
-    let not_avoiding = run(false);
+    let avoiding = run(true)?;
+    let not_avoiding = run(false)?;
     // Clearance along the avoiding path.
     let (clearance, failures) = match &avoiding {
         Some(p) => clearance_along(&design, &p.path, 24, opts.seed)?,
@@ -137,8 +163,13 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
         ambient_distance: start.distance(&goal),
         path_length_avoiding: avoiding.as_ref().map(|p| p.path_length),
         path_length_not_avoiding: not_avoiding.as_ref().map(|p| p.path_length),
+        path_length_graph_avoiding: avoiding.as_ref().map(|p| p.path_length_graph),
+        path_length_graph_not_avoiding: not_avoiding.as_ref().map(|p| p.path_length_graph),
+        shortening_avoiding: avoiding.as_ref().and_then(|p| p.shortening.clone()),
+        shortening_not_avoiding: not_avoiding.as_ref().and_then(|p| p.shortening.clone()),
         plan_errors,
-        output_modes_crossed_avoiding: avoiding.as_ref().map(|p| p.output_modes_crossed),
+        output_crossings_avoiding: avoiding.as_ref().map(|p| p.output_crossings.clone()),
+        output_crossings_not_avoiding: not_avoiding.as_ref().map(|p| p.output_crossings.clone()),
         clearance_along_path_min: clearance.iter().copied().reduce(f64::min),
         kerf_warning: kerf_warning(&clearance, r.threshold),
         clearance_along_path: clearance,

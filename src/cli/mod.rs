@@ -1,5 +1,6 @@
 pub mod bench;
 pub mod demo;
+pub mod plan;
 pub mod progress;
 #[cfg(feature = "gui")]
 pub mod render;

@@ -153,6 +153,53 @@ impl Design {
     }
 }
 
+impl Design {
+    /// An orthonormal basis (base frame) of the tangent plane of C at `z_in_base`: the null
+    /// space of the 4 × 6 Jacobian of the projection equations, from the orthogonal projector
+    /// I − Jᵀ(JJᵀ)⁻¹J applied to the coordinate axes and Gram–Schmidt on the two largest
+    /// images. `None` where J is rank-deficient (not on the smooth part of C) or `z_in_base` is
+    /// not finite. The point should be on C (for a point off C this is the tangent plane of the
+    /// level set through it).
+    pub fn tangent_basis(&self, z_in_base: &[f64; 6]) -> Option<[[f64; 6]; 2]> {
+        if z_in_base.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let frame = self.frame();
+        let zc = frame.z_to_canonical(z_in_base);
+        let (_, j) = self.projection_equations(&zc);
+        let jm = nalgebra::Matrix4x6::from_fn(|r, c| j[r][c]);
+        let chol = (jm * jm.transpose()).cholesky()?;
+        let project = |v: &nalgebra::Vector6<f64>| v - jm.transpose() * chol.solve(&(jm * v));
+        let mut images: Vec<nalgebra::Vector6<f64>> = (0..6)
+            .map(|i| {
+                project(&nalgebra::Vector6::from_fn(|r, _| {
+                    f64::from(u8::from(r == i))
+                }))
+            })
+            .collect();
+        images.sort_by(|a, b| b.norm_squared().total_cmp(&a.norm_squared()));
+        let e0 = images[0].normalize();
+        // The image with the largest component orthogonal to e0.
+        let e1 = images[1..]
+            .iter()
+            .map(|v| v - e0 * e0.dot(v))
+            .max_by(|a, b| a.norm_squared().total_cmp(&b.norm_squared()))?;
+        if !(e0.norm() > 0.5 && e1.norm() > 1e-6) {
+            return None;
+        }
+        let e1 = e1.normalize();
+        // Canonical → base is affine with an orthogonal linear part: map vectors as
+        // differences of mapped points.
+        let origin = frame.z_to_base(&zc);
+        let to_base = |v: &nalgebra::Vector6<f64>| -> [f64; 6] {
+            let moved: [f64; 6] = std::array::from_fn(|i| zc[i] + v[i]);
+            let b = frame.z_to_base(&moved);
+            std::array::from_fn(|i| b[i] - origin[i])
+        };
+        Some([to_base(&e0), to_base(&e1)])
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -185,6 +232,32 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn tangent_bases_are_orthonormal_and_tangent_to_c() {
+        let d = Design::builtin("case1").unwrap();
+        for (phi, psi) in [(1.0, 2.0), (0.3, -0.4), (2.5, 0.1)] {
+            let Ok(fk) = d.forward_kinematics(phi, psi) else {
+                continue;
+            };
+            for s in fk {
+                let z = s.config.z;
+                let [a, b] = d.tangent_basis(&z).unwrap();
+                let dot = |u: &[f64; 6], v: &[f64; 6]| (0..6).map(|i| u[i] * v[i]).sum::<f64>();
+                assert!((dot(&a, &a) - 1.0).abs() < 1e-12 && (dot(&b, &b) - 1.0).abs() < 1e-12);
+                assert!(dot(&a, &b).abs() < 1e-12);
+                // A step of length t along a tangent leaves C by O(t²) (curvature), not O(t).
+                for t in [1e-3, 1e-4] {
+                    for e in [a, b] {
+                        let moved: [f64; 6] = std::array::from_fn(|i| z[i] + t * e[i]);
+                        let back = d.project_onto_c(&moved).unwrap().distance;
+                        assert!(back < 50.0 * t * t, "t {t}: off C by {back}");
+                    }
+                }
+            }
+        }
+        assert!(d.tangent_basis(&[f64::NAN; 6]).is_none());
     }
 
     #[test]

@@ -159,6 +159,15 @@ impl AccelClearance {
         dist: &dyn Fn(&[f64; 6]) -> f64,
         lower: &dyn Fn(&Sphere) -> f64,
     ) -> Option<f64> {
+        self.argmin_over_points(dist, lower).map(|(d, _)| d)
+    }
+
+    /// [`Self::min_over_points`] with the index of a sample point attaining it.
+    fn argmin_over_points(
+        &self,
+        dist: &dyn Fn(&[f64; 6]) -> f64,
+        lower: &dyn Fn(&Sphere) -> f64,
+    ) -> Option<(f64, usize)> {
         if self.points.is_empty() {
             return None;
         }
@@ -169,22 +178,35 @@ impl AccelClearance {
             .map(|(k, g)| (lower(g), k))
             .collect();
         order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-        let mut best = f64::INFINITY;
+        let mut best = (f64::INFINITY, 0);
         for (lb, g) in order {
-            if lb >= best {
+            if lb >= best.0 {
                 break;
             }
             let group = &self.groups[g];
             for chunk in &self.chunks[group.start..group.end] {
-                if lower(chunk) >= best {
+                if lower(chunk) >= best.0 {
                     continue;
                 }
-                for p in &self.points[chunk.start..chunk.end] {
-                    best = best.min(dist(p));
+                for (k, p) in self.points[chunk.start..chunk.end].iter().enumerate() {
+                    let d = dist(p);
+                    if d < best.0 {
+                        best = (d, chunk.start + k);
+                    }
                 }
             }
         }
         Some(best)
+    }
+
+    /// The sample point of I nearest to `z` and its distance (`None` when I has no real
+    /// points). The true nearest point of I is within [`Self::delta`] of the bracket this
+    /// gives; the direction z − nearest approximates the gradient of the distance to I.
+    pub fn nearest_sample(&self, z: &[f64; 6]) -> Option<(f64, [f64; 6])> {
+        self.argmin_over_points(&|p| norm(&sub(p, z)), &|s| {
+            norm(&sub(&s.centre, z)) - s.radius
+        })
+        .map(|(d, k)| (d, self.points[k]))
     }
 
     /// Number of sample points of I.

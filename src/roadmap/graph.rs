@@ -130,6 +130,11 @@ impl Control {
             .store(total, std::sync::atomic::Ordering::Relaxed);
     }
 
+    /// Set the items done in the current stage.
+    pub fn set_done(&self, done: usize) {
+        self.done.store(done, std::sync::atomic::Ordering::Relaxed);
+    }
+
     pub(crate) fn tick(&self) {
         self.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     }

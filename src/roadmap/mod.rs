@@ -2,17 +2,19 @@
 //! C ([`shortcut`]), clearance to the input singularities I (exact by homotopy continuation in
 //! [`clearance`], certified brackets from a sample of I in [`accel`], both combined and pruned
 //! at T in [`prune`]), the whole pipeline ([`build`]), cache files ([`cache`]), modes checked
-//! against the exact topology ([`topology`], [`mode_check`]), planning ([`plan`]) and the case
-//! studies ([`cases`]).
+//! against the exact topology ([`topology`], [`mode_check`]), planning ([`plan`]), output singularities
+//! crossed along a path ([`crossings`]), path shortening on C ([`shorten`]) and the case studies ([`cases`]).
 
 pub mod accel;
 pub mod build;
 pub mod cache;
 pub mod cases;
 pub mod clearance;
+pub mod crossings;
 pub mod graph;
 pub mod mode_check;
 pub mod plan;
 pub mod prune;
 pub mod shortcut;
+pub mod shorten;
 pub mod topology;

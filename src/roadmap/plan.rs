@@ -1,6 +1,8 @@
 //! Planning on a built roadmap: snap start and goal to nodes of the same input mode, A* with
 //! the Euclidean heuristic (over the pruned graph when avoiding input singularities, over the
-//! whole radius graph otherwise), densify the node path and project it back onto C.
+//! whole radius graph otherwise), densify the node path and project it back onto C, count the
+//! output singularities it crosses ([`super::crossings`]). Shortening the result on C is
+//! [`super::shorten`]'s.
 
 use std::time::Instant;
 
@@ -8,7 +10,14 @@ use serde::Serialize;
 
 use crate::model::{Config, Design, FiveBarSystem};
 
+use super::crossings::{OutputCrossings, output_crossings};
+use super::graph::Control;
 use super::graph::{Components, RadiusGraph, astar, components, directed_mask};
+use super::shorten::{ShortenReport, Shortener};
+
+/// Spacing at which output-singularity crossings are counted along a path
+/// ([`super::crossings`]): the shortened path's spacing.
+pub const CROSSING_SPACING: f64 = super::shorten::DEFAULT_SPACING;
 
 /// Why a plan failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -49,6 +58,20 @@ pub enum PlanError {
     /// No path (only without avoidance, in a disconnected radius graph).
     #[error("no path between the start and goal nodes in the radius graph")]
     NoPath,
+    /// Shortening the path failed (or was cancelled).
+    #[error("shortening the path: {0}")]
+    Shorten(String),
+    /// The shortener was made for another threshold than the plan needs.
+    #[error(
+        "the shortener keeps T = {shortener}, but this plan needs T = {needed} \
+         (avoiding input singularities: the roadmap's T; not avoiding: 0)"
+    )]
+    ShortenerThreshold {
+        /// The shortener's T.
+        shortener: f64,
+        /// The plan's T.
+        needed: f64,
+    },
 }
 
 /// A planned path.
@@ -58,18 +81,25 @@ pub struct PlanResult {
     pub avoid: bool,
     /// |start − goal| in ℝ⁶.
     pub ambient_distance: f64,
-    /// Length of the densified path on C.
+    /// Length of `path`: the shortened path when shortening ran, else the graph path.
     pub path_length: f64,
-    /// Length of the node path (start and goal snapping segments included).
-    pub graph_path_length: f64,
+    /// Length of the graph path on C (`path_graph`).
+    pub path_length_graph: f64,
+    /// Length of the node path as chords (start and goal snapping segments included).
+    pub node_path_length: f64,
     /// Roadmap nodes visited.
     pub nodes: Vec<usize>,
-    /// The densified path, base-frame configurations.
+    /// The path: shortened on C when shortening ran, else `path_graph` (base frame).
     pub path: Vec<[f64; 6]>,
-    /// Changes of output mode (sign pair of ACP, BDF) along the path.
-    pub output_modes_crossed: usize,
-    /// The working modes passed through, in order ("ACP+ BDF−", …; consecutive repeats merged).
-    pub output_modes_visited: Vec<String>,
+    /// The graph path: the node path densified and projected onto C (base frame).
+    pub path_graph: Vec<[f64; 6]>,
+    /// Output singularities crossed along `path` (sign changes of ACP and BDF at
+    /// [`CROSSING_SPACING`]) and the working modes passed through.
+    pub output_crossings: OutputCrossings,
+    /// The same along `path_graph`.
+    pub output_crossings_graph: OutputCrossings,
+    /// How `path` was shortened (`None`: not shortened).
+    pub shortening: Option<ShortenReport>,
     /// Smallest node clearance along the node path.
     pub min_node_clearance: f64,
     /// Densified points whose projection onto C failed (kept as chord points, off C).
@@ -149,12 +179,45 @@ impl<'a> Planner<'a> {
         Ok(best)
     }
 
-    /// Plans from `start` to `goal`.
+    /// Plans from `start` to `goal` on the graph (no shortening).
     pub fn plan(
         &self,
         start: &Config,
         goal: &Config,
         avoid: bool,
+    ) -> Result<PlanResult, PlanError> {
+        self.plan_with(start, goal, avoid, None, &Control::default())
+    }
+
+    /// Plans from `start` to `goal` and shortens the graph path on C with `shortener`, which
+    /// must keep the plan's threshold: `threshold` when avoiding, 0 when not.
+    pub fn plan_shortened(
+        &self,
+        start: &Config,
+        goal: &Config,
+        avoid: bool,
+        threshold: f64,
+        shortener: &Shortener,
+        control: &Control,
+    ) -> Result<PlanResult, PlanError> {
+        let needed = if avoid { threshold } else { 0.0 };
+        let has = shortener.options().threshold;
+        if has != needed {
+            return Err(PlanError::ShortenerThreshold {
+                shortener: has,
+                needed,
+            });
+        }
+        self.plan_with(start, goal, avoid, Some(shortener), control)
+    }
+
+    fn plan_with(
+        &self,
+        start: &Config,
+        goal: &Config,
+        avoid: bool,
+        shortener: Option<&Shortener>,
+        control: &Control,
     ) -> Result<PlanResult, PlanError> {
         let comps = if avoid {
             &self.input_modes
@@ -180,49 +243,45 @@ impl<'a> Planner<'a> {
         let mut coarse = vec![start.z];
         coarse.extend(nodes.iter().map(|&i| self.graph.nodes[i]));
         coarse.push(goal.z);
-        let graph_path_length =
+        let node_path_length =
             len + start.distance(&Config {
                 z: self.graph.nodes[s],
             }) + goal.distance(&Config {
                 z: self.graph.nodes[g],
             });
-        let (path, projection_failures) = self.densify(&coarse, self.graph.radius / 16.0);
-        let path_length = path
-            .windows(2)
-            .map(|w| Config { z: w[0] }.distance(&Config { z: w[1] }))
-            .sum();
-        let signs: Vec<(bool, bool)> = path
-            .iter()
-            .map(|z| {
-                let s = self.design.singularities(&Config { z: *z });
-                (s.output_acp > 0.0, s.output_bdf > 0.0)
-            })
-            .collect();
-        let output_modes_crossed = signs.windows(2).filter(|w| w[0] != w[1]).count();
-        let mut output_modes_visited: Vec<String> = Vec::new();
-        for &(a, b) in &signs {
-            let name = format!(
-                "ACP{} BDF{}",
-                if a { '+' } else { '−' },
-                if b { '+' } else { '−' }
-            );
-            if output_modes_visited.last() != Some(&name) {
-                output_modes_visited.push(name);
+        let (path_graph, projection_failures) = self.densify(&coarse, self.graph.radius / 16.0);
+        let path_length_graph = super::shorten::polyline_length(&path_graph);
+        let output_crossings_graph = output_crossings(self.design, &path_graph, CROSSING_SPACING);
+        let (path, shortening) = match shortener {
+            Some(sh) => {
+                let r = sh
+                    .shorten(&path_graph, control)
+                    .map_err(|e| PlanError::Shorten(e.to_string()))?;
+                (r.path, Some(r.report))
             }
-        }
+            None => (path_graph.clone(), None),
+        };
+        let output_crossings = if shortening.is_some() {
+            output_crossings(self.design, &path, CROSSING_SPACING)
+        } else {
+            output_crossings_graph.clone()
+        };
         Ok(PlanResult {
             avoid,
             ambient_distance: start.distance(goal),
-            path_length,
-            graph_path_length,
+            path_length: super::shorten::polyline_length(&path),
+            path_length_graph,
+            node_path_length,
             min_node_clearance: nodes
                 .iter()
                 .map(|&i| self.node_clearance[i])
                 .fold(f64::INFINITY, f64::min),
             nodes,
             path,
-            output_modes_crossed,
-            output_modes_visited,
+            path_graph,
+            output_crossings,
+            output_crossings_graph,
+            shortening,
             projection_failures,
             query_ms,
         })
@@ -384,7 +443,7 @@ mod tests {
         let (s, t) = (Config { z: g.nodes[big] }, Config { z: g.nodes[other] });
         let r = p.plan(&s, &t, true).unwrap();
         assert!(r.path_length >= r.ambient_distance - 1e-12);
-        assert!(r.graph_path_length >= r.ambient_distance - 1e-9);
+        assert!(r.node_path_length >= r.ambient_distance - 1e-9);
         let sys = d.system();
         for z in &r.path {
             assert!(d.relative_residual(&sys, &Config { z: *z }) < 1e-10);

@@ -1,0 +1,163 @@
+//! `fivebar plan DESIGN --start Z --goal Z`: plan on the (cached) roadmap, shorten the path on
+//! C keeping T, measure its clearance, and print the lengths, the output singularities crossed
+//! and the clearance.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use serde::Serialize;
+
+use fivebar::model::Config;
+use fivebar::roadmap::build::BuildOptions;
+use fivebar::roadmap::cache::Provenance;
+use fivebar::roadmap::plan::{PlanResult, Planner, clearance_along, kerf_warning};
+use fivebar::roadmap::shorten::{ShortenOptions, Shortener};
+
+/// Arguments of `fivebar plan`.
+#[derive(Args)]
+pub struct PlanArgs {
+    /// Design file (TOML) or built-in name (case1, case2).
+    pub design: String,
+    /// Start configuration: six comma-separated numbers, base frame.
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: String,
+    /// Goal configuration: six comma-separated numbers, base frame.
+    #[arg(long, allow_hyphen_values = true)]
+    pub goal: String,
+    /// Plan on the whole radius graph, without input-singularity avoidance.
+    #[arg(long)]
+    pub no_avoid: bool,
+    /// Keep the graph path: do not shorten it on C.
+    #[arg(long)]
+    pub no_shorten: bool,
+    /// ε (default: factor · W / 2).
+    #[arg(long, allow_hyphen_values = true)]
+    pub eps: Option<f64>,
+    /// Pruning threshold T (default: r(ε)).
+    #[arg(long, allow_hyphen_values = true)]
+    pub threshold: Option<f64>,
+    /// Cache directory for built roadmaps.
+    #[arg(long, default_value = ".fivebar-cache")]
+    pub cache: PathBuf,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `plan --json`: the plan and the clearance along its path.
+#[derive(Serialize)]
+struct PlanOut<'a> {
+    #[serde(flatten)]
+    plan: &'a PlanResult,
+    /// Distance to I at 24 evenly spaced points of the path.
+    clearance_along_path: &'a [f64],
+    clearance_along_path_min: f64,
+    clearance_path_failures: usize,
+    /// Set when the path comes closer to I than T, with the reason.
+    kerf_warning: Option<String>,
+}
+
+/// Runs `fivebar plan`.
+pub fn run(a: &PlanArgs) -> Result<()> {
+    let design = crate::load_design(&a.design)?;
+    let s = Config::parse(&a.start).context("--start")?;
+    let g = Config::parse(&a.goal).context("--goal")?;
+    let avoid = !a.no_avoid;
+    let opts = BuildOptions {
+        epsilon: a.eps,
+        threshold: a.threshold,
+        ..BuildOptions::default()
+    };
+    let (roadmap, provenance) = super::progress::load_or_build_with_bar(&design, &opts, &a.cache)?;
+    if let Provenance::Loaded(path) = &provenance {
+        eprintln!("plan: loaded the roadmap from {}", path.display());
+    }
+    let planner = Planner::new(
+        &design,
+        &roadmap.graph,
+        &roadmap.node_clearance,
+        &roadmap.keep,
+    );
+    let result = if a.no_shorten {
+        planner.plan(&s, &g, avoid)?
+    } else {
+        let t = if avoid { roadmap.threshold } else { 0.0 };
+        let shortener = Shortener::new(
+            &design,
+            ShortenOptions {
+                seed: opts.seed,
+                ..ShortenOptions::new(t)
+            },
+        )?;
+        super::progress::with_progress("plan: shortening", |c| {
+            planner.plan_shortened(&s, &g, avoid, roadmap.threshold, &shortener, c)
+        })?
+    };
+    let (clearance, failures) = clearance_along(&design, &result.path, 24, opts.seed)?;
+    let min_clearance = clearance.iter().copied().fold(f64::INFINITY, f64::min);
+    let warning = if avoid {
+        kerf_warning(&clearance, roadmap.threshold)
+    } else {
+        None
+    };
+    if let Some(w) = &warning {
+        eprintln!("plan: warning: {w}");
+    }
+    if a.json {
+        return crate::print_json(&PlanOut {
+            plan: &result,
+            clearance_along_path: &clearance,
+            clearance_along_path_min: min_clearance,
+            clearance_path_failures: failures,
+            kerf_warning: warning,
+        });
+    }
+    println!(
+        "{} path: ambient distance {:.6}, path length {:.6} (graph path {:.6}, node chords {:.6}), \
+         {} nodes, A* {:.2} ms",
+        if avoid { "avoiding" } else { "not avoiding" },
+        result.ambient_distance,
+        result.path_length,
+        result.path_length_graph,
+        result.node_path_length,
+        result.nodes.len(),
+        result.query_ms
+    );
+    let c = &result.output_crossings;
+    println!(
+        "output singularities crossed: {} (ACP {}, BDF {}; graph path {}), modes {}",
+        c.total,
+        c.acp,
+        c.bdf,
+        result.output_crossings_graph.total,
+        c.modes_visited.join(" → ")
+    );
+    if let Some(sh) = &result.shortening {
+        println!(
+            "shortened in {:.0} ms: {} shortcuts, {} relaxation iterations, {} pinned points, \
+             {} repair rounds{}; exact clearance of all {} segments ≥ {} ({} failed paths)",
+            sh.elapsed_ms,
+            sh.shortcuts,
+            sh.relax_iterations,
+            sh.pinned_points,
+            sh.repair_rounds,
+            if sh.fell_back_to_graph {
+                " (fell back to the graph path)"
+            } else {
+                ""
+            },
+            sh.segments_checked,
+            sh.min_clearance
+                .map_or("— (not checked: no threshold)".to_string(), |m| format!(
+                    "{m:.4}"
+                )),
+            sh.failed_paths
+        );
+    }
+    println!(
+        "smallest node clearance {:.4}, smallest clearance at 24 points of the path {:.4} ({} failed paths)",
+        result.min_node_clearance, min_clearance, failures
+    );
+    Ok(())
+}

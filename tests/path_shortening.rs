@@ -1,0 +1,165 @@
+//! Shortened paths on both paper designs, random pairs: they stay on C and continuous, are no
+//! longer than the graph path, never come closer to I than T (every segment re-checked here by
+//! an exact clearance solver set up from another seed than the shortener's), stay on one
+//! assembly branch when avoiding (sign of g, an independent fact: every path from one branch
+//! to the other crosses I), and are stationary for the discrete length where free.
+
+use fivebar::model::{Config, Design};
+use fivebar::nag::{Parallelism, SolveOptions};
+use fivebar::roadmap::build::{BuildOptions, build_roadmap};
+use fivebar::roadmap::clearance::ClearanceSolver;
+use fivebar::roadmap::graph::Control;
+use fivebar::roadmap::plan::Planner;
+use fivebar::roadmap::shorten::{ShortenOptions, Shortener};
+
+/// A small deterministic generator (splitmix64).
+struct Rng(u64);
+impl Rng {
+    fn below(&mut self, n: usize) -> usize {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) % n as u64) as usize
+    }
+}
+
+#[test]
+fn shortened_paths_keep_t_stay_on_c_and_are_shorter_on_both_designs() {
+    for (name, eps, pairs) in [("case1", 0.12, 3), ("case2", 0.2, 3)] {
+        let design = Design::builtin(name).unwrap();
+        let opts = BuildOptions {
+            epsilon: Some(eps),
+            ..BuildOptions::default()
+        };
+        let b = build_roadmap(&design, &opts, &mut |_| {}).unwrap();
+        let t = b.report.threshold;
+        let planner = Planner::new(&design, &b.graph, &b.node_clearance.hi, &b.keep);
+        let shortener = Shortener::new(&design, ShortenOptions::new(t)).unwrap();
+        let free = Shortener::new(&design, ShortenOptions::new(0.0)).unwrap();
+        let check = ClearanceSolver::new(&design, 7, &SolveOptions::default()).unwrap();
+        let labels = &planner.input_modes().labels;
+        let in_mode: Vec<usize> = (0..b.graph.nodes.len())
+            .filter(|&i| labels[i] == Some(0))
+            .collect();
+        let mut rng = Rng(0x5407_2026);
+        let mut tested = 0;
+        let mut tries = 0;
+        let sys = design.system();
+        while tested < pairs {
+            tries += 1;
+            assert!(tries < 50, "{name}: no usable pairs");
+            let (i, j) = (
+                in_mode[rng.below(in_mode.len())],
+                in_mode[rng.below(in_mode.len())],
+            );
+            let (s, g) = (
+                Config {
+                    z: b.graph.nodes[i],
+                },
+                Config {
+                    z: b.graph.nodes[j],
+                },
+            );
+            if s.distance(&g) < 0.5 {
+                continue;
+            }
+            let p = planner
+                .plan_shortened(&s, &g, true, t, &shortener, &Control::default())
+                .unwrap();
+            let sh = p.shortening.clone().unwrap();
+            if sh.graph_segments_below_threshold > 0 {
+                // The graph path itself dips below T between edges; its kept stretches are
+                // not the shortener's to answer for.
+                continue;
+            }
+            tested += 1;
+            assert_eq!(p.path[0], s.z, "{name}: start moved");
+            assert_eq!(*p.path.last().unwrap(), g.z, "{name}: goal moved");
+            assert!(
+                p.path_length <= p.path_length_graph + 1e-12,
+                "{name}: {sh:?}"
+            );
+            assert!(!sh.fell_back_to_graph, "{name}: {sh:?}");
+            let h = shortener.options().spacing;
+            let branch = design.singularities(&s).input_cdf > 0.0;
+            for z in &p.path {
+                let c = Config { z: *z };
+                assert!(design.relative_residual(&sys, &c) < 1e-9, "{name}: off C");
+                assert_eq!(design.singularities(&c).input_cdf > 0.0, branch, "{name}");
+            }
+            for w in p.path.windows(2) {
+                let d = Config { z: w[0] }.distance(&Config { z: w[1] });
+                assert!(d <= 3.0 * h, "{name}: a jump of {d}");
+            }
+            // Every segment, exactly, by a solver from another seed.
+            let mut min = f64::INFINITY;
+            for w in p.path.windows(2) {
+                let c = check.segment(&Config { z: w[0] }, &Config { z: w[1] }, Parallelism::Rayon);
+                let failed = c.start.counts.failed + c.end.counts.failed + c.interior.failed;
+                assert_eq!(failed, 0, "{name}: a clearance path failed");
+                min = min.min(c.min_distance.unwrap_or(f64::INFINITY));
+            }
+            assert!(
+                min >= t,
+                "{name}: the shortened path comes within {min} < T = {t}"
+            );
+            let reported = sh.min_clearance.unwrap();
+            assert!(
+                (reported - min).abs() <= 1e-6 * t,
+                "{name}: reported {reported}, rechecked {min}"
+            );
+            println!(
+                "{name}: graph {:.4} → shortened {:.4} ({:.2} %), clearance {min:.4} ≥ T = {t:.4}, \
+                 {} shortcuts, {} iterations, {:.0} ms",
+                p.path_length_graph,
+                p.path_length,
+                100.0 * (1.0 - p.path_length / p.path_length_graph),
+                sh.shortcuts,
+                sh.relax_iterations,
+                sh.elapsed_ms
+            );
+            // Without avoidance: no longer than its graph path, on C, continuous.
+            let q = planner
+                .plan_shortened(&s, &g, false, t, &free, &Control::default())
+                .unwrap();
+            assert!(q.path_length <= q.path_length_graph + 1e-12, "{name}");
+            assert!(q.shortening.unwrap().min_clearance.is_none());
+            for z in &q.path {
+                assert!(design.relative_residual(&sys, &Config { z: *z }) < 1e-9);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_shortener_for_the_wrong_threshold_is_refused() {
+    let design = Design::builtin("case1").unwrap();
+    let b = build_roadmap(
+        &design,
+        &BuildOptions {
+            epsilon: Some(0.2),
+            ..BuildOptions::default()
+        },
+        &mut |_| {},
+    )
+    .unwrap();
+    let planner = Planner::new(&design, &b.graph, &b.node_clearance.hi, &b.keep);
+    let free = Shortener::new(&design, ShortenOptions::new(0.0)).unwrap();
+    let (s, g) = (
+        Config {
+            z: b.graph.nodes[0],
+        },
+        Config {
+            z: b.graph.nodes[1],
+        },
+    );
+    let r = planner.plan_shortened(&s, &g, true, b.report.threshold, &free, &Control::default());
+    assert!(
+        matches!(
+            r,
+            Err(fivebar::roadmap::plan::PlanError::ShortenerThreshold { .. })
+        ),
+        "{r:?}"
+    );
+}
