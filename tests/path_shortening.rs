@@ -163,3 +163,39 @@ fn a_shortener_for_the_wrong_threshold_is_refused() {
         "{r:?}"
     );
 }
+
+#[test]
+fn the_case1_pair_differs_in_both_working_modes_and_its_paths_cross_both_singularities() {
+    use fivebar::roadmap::ellipse_candidates::ellipse_candidates;
+    let design = Design::builtin("case1").unwrap();
+    let r = ellipse_candidates(&design, 4.0, 60).unwrap();
+    let c = &r.candidates[r.chosen];
+    assert!(c.modes[0][0] != c.modes[1][0] && c.modes[0][1] != c.modes[1][1]);
+    let b = build_roadmap(
+        &design,
+        &BuildOptions {
+            epsilon: Some(0.12),
+            ..BuildOptions::default()
+        },
+        &mut |_| {},
+    )
+    .unwrap();
+    let planner = Planner::new(&design, &b.graph, &b.node_clearance.hi, &b.keep);
+    let free = Shortener::new(&design, ShortenOptions::new(0.0)).unwrap();
+    let p = planner
+        .plan_shortened(
+            &c.configs[0],
+            &c.configs[1],
+            false,
+            b.report.threshold,
+            &free,
+            &Control::default(),
+        )
+        .unwrap();
+    // Both signs differ at the ends, so both singularities are crossed an odd number of times,
+    // on the shortened path and on the graph path alike.
+    for x in [&p.output_crossings, &p.output_crossings_graph] {
+        assert!(x.acp % 2 == 1 && x.bdf % 2 == 1, "{x:?}");
+        assert!(x.total >= 2);
+    }
+}

@@ -10,7 +10,8 @@ use serde::Serialize;
 use fivebar::model::{Config, Design};
 use fivebar::roadmap::build::{BuildOptions, node_modes};
 use fivebar::roadmap::cache::{CachedRoadmap, Provenance};
-use fivebar::roadmap::cases::{ceiling_and_floor, perpendicular_ellipses};
+use fivebar::roadmap::cases::ceiling_and_floor;
+use fivebar::roadmap::ellipse_candidates::ellipse_candidates;
 use fivebar::roadmap::plan::{PlanResult, Planner, clearance_along, kerf_warning};
 use fivebar::roadmap::shorten::{ShortenOptions, Shortener};
 
@@ -77,16 +78,29 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
     let design = Design::builtin(a.case).with_context(|| format!("`{}`", a.case))?;
     let (search, start, goal) = match a.case {
         "case1" => {
-            let c = perpendicular_ellipses(&design, 4.0, 120)?;
-            eprintln!(
-                "demo: case 1 point ({:.4}, {:.4}): aspects {:.3} and {:.3}, axes {:.2}° apart",
-                c.point[0],
-                c.point[1],
-                c.ellipses[0].aspect_ratio.unwrap_or(f64::NAN),
-                c.ellipses[1].aspect_ratio.unwrap_or(f64::NAN),
-                c.angle_between_deg
-            );
-            (serde_json::to_value(&c)?, c.start, c.goal)
+            let r = ellipse_candidates(&design, 4.0, 120)?;
+            eprintln!("demo: case 1 candidates (both working-mode signs differ):");
+            for (k, c) in r.candidates.iter().enumerate() {
+                eprintln!(
+                    "  {} ({:.4}, {:.4}) modes {:?}: aspects {:.3} and {:.3} (tol {:.3}, {:.3}), \
+                     {:.2}° (tol {:.2}°), deviation/tolerance {:.2}{}",
+                    if k == r.chosen { "*" } else { " " },
+                    c.point[0],
+                    c.point[1],
+                    c.modes,
+                    c.aspect_ratios[0],
+                    c.aspect_ratios[1],
+                    c.tolerance[0],
+                    c.tolerance[1],
+                    c.angle_deg,
+                    c.tolerance[2],
+                    c.normalised_deviation,
+                    if c.within_tolerance { " (within)" } else { "" }
+                );
+            }
+            let c = &r.candidates[r.chosen];
+            let (start, goal) = (c.configs[0], c.configs[1]);
+            (serde_json::to_value(&r)?, start, goal)
         }
         "case2" => {
             let c = ceiling_and_floor(&design)?;
