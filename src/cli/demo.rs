@@ -8,6 +8,7 @@ use anyhow::{Context, Result, bail};
 use serde::Serialize;
 
 use fivebar::model::{Config, Design};
+use fivebar::roadmap::bound_arcs::ceiling_over_floor;
 use fivebar::roadmap::build::{BuildOptions, node_modes};
 use fivebar::roadmap::cache::{CachedRoadmap, Provenance};
 use fivebar::roadmap::cases::ceiling_and_floor;
@@ -103,18 +104,29 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
             (serde_json::to_value(&r)?, start, goal)
         }
         "case2" => {
-            let c = ceiling_and_floor(&design)?;
+            let c = ceiling_over_floor(&design)?;
+            let best = &c.pairs[0];
+            let (ce, fl) = (&c.arcs[best.ceiling], &c.arcs[best.floor]);
             eprintln!(
-                "demo: case 2 ceiling at ({:.4}, {:.4}) [{}], floor at ({:.4}, {:.4}) [{}], gap {:.4}",
-                c.ceiling.config.z[0],
-                c.ceiling.config.z[1],
-                c.ceiling.family,
-                c.floor.config.z[0],
-                c.floor.config.z[1],
-                c.floor.family,
-                c.workspace_gap
+                "demo: case 2 ceiling arc ({}, x {:.3}..{:.3}) over floor arc ({}, x {:.3}..{:.3}): \
+                 overlap {:.4}, gap floor − ceiling {:.4}..{:.4} (mean |gap| {:.4}), {} qualifying pairs",
+                ce.family,
+                ce.configs[0].z[0],
+                ce.configs[ce.configs.len() - 1].z[0],
+                fl.family,
+                fl.configs[0].z[0],
+                fl.configs[fl.configs.len() - 1].z[0],
+                best.overlap,
+                best.gap_min,
+                best.gap_max,
+                best.gap_mean_abs,
+                c.qualifying_pairs
             );
-            (serde_json::to_value(&c)?, c.start, c.goal)
+            // The tangent-point search, for comparison.
+            let tangent_points = ceiling_and_floor(&design).ok().map(|t| t.workspace_gap);
+            let mut v = serde_json::to_value(&c)?;
+            v["tangent_point_variant_gap"] = serde_json::json!(tangent_points);
+            (v, c.start, c.goal)
         }
         other => bail!("unknown case `{other}` (cases: case1, case2)"),
     };

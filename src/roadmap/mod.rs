@@ -4,9 +4,10 @@
 //! at T in [`prune`]), the whole pipeline ([`build`]), cache files ([`cache`]), modes checked
 //! against the exact topology ([`topology`], [`mode_check`]), planning ([`plan`]), output singularities
 //! crossed along a path ([`crossings`]), path shortening on C ([`shorten`]) and the case studies ([`cases`],
-//! [`ellipse_candidates`]).
+//! [`ellipse_candidates`], [`bound_arcs`]).
 
 pub mod accel;
+pub mod bound_arcs;
 pub mod build;
 pub mod cache;
 pub mod cases;
