@@ -144,6 +144,9 @@ enum Command {
     },
     /// Plan a motion between two configurations on the (cached) roadmap.
     Plan(cli::plan::PlanArgs),
+    /// Path length against ε at a fixed T: case-study and random pairs, avoiding or not,
+    /// graph path and shortened path (a Markdown table).
+    Converge(cli::converge::ConvergeArgs),
     /// Render a view (or all four) offscreen to a PNG.
     #[cfg(feature = "gui")]
     Render {
@@ -855,12 +858,6 @@ fn build(
     json: bool,
 ) -> Result<()> {
     use fivebar::roadmap::build::BuildOptions;
-    if let Some(t) = threshold {
-        anyhow::ensure!(
-            t.is_finite() && t >= 0.0,
-            "--threshold must be a non-negative number, got {t}"
-        );
-    }
     let opts = BuildOptions {
         epsilon: eps,
         factor,
@@ -1119,6 +1116,7 @@ fn run(cli: Cli) -> Result<()> {
             json,
         ),
         Command::Plan(args) => cli::plan::run(&args),
+        Command::Converge(args) => cli::converge::run(&args),
         #[cfg(feature = "gui")]
         Command::Render {
             design,

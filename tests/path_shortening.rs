@@ -199,3 +199,52 @@ fn the_case1_pair_differs_in_both_working_modes_and_its_paths_cross_both_singula
         assert!(x.total >= 2);
     }
 }
+
+#[test]
+fn from_inside_the_kerf_the_path_climbs_out_then_keeps_t() {
+    use fivebar::roadmap::ellipse_candidates::ellipse_candidates;
+    // The Case 1 pair lies inside a kerf of T = 0.3 (its ends are 0.26 and 0.17 from I).
+    let design = Design::builtin("case1").unwrap();
+    let r = ellipse_candidates(&design, 4.0, 60).unwrap();
+    let c = &r.candidates[r.chosen];
+    let t = 0.3;
+    let b = build_roadmap(
+        &design,
+        &BuildOptions {
+            epsilon: Some(0.12),
+            threshold: Some(t),
+            ..BuildOptions::default()
+        },
+        &mut |_| {},
+    )
+    .unwrap();
+    let planner = Planner::new(&design, &b.graph, &b.node_clearance.hi, &b.keep);
+    let shortener = Shortener::new(&design, ShortenOptions::new(t)).unwrap();
+    let p = planner
+        .plan_shortened(&c.configs[0], &c.configs[1], true, t, &shortener, &Control::default())
+        .unwrap();
+    let sh = p.shortening.clone().unwrap();
+    assert!(sh.kerf_exit_points > 0, "{sh:?}");
+    let check = ClearanceSolver::new(&design, 7, &SolveOptions::default()).unwrap();
+    let point = |z: &[f64; 6]| {
+        let c = check.point(&Config { z: *z }, Parallelism::Rayon);
+        assert_eq!(c.counts.failed, 0);
+        c.min_distance.unwrap()
+    };
+    let cl: Vec<f64> = p.path.iter().map(point).collect();
+    assert!(cl[0] < t && cl[cl.len() - 1] < t, "the ends are inside the kerf");
+    let i0 = cl.iter().position(|&x| x >= t).unwrap();
+    let i1 = cl.iter().rposition(|&x| x >= t).unwrap();
+    // Climbs out and comes back down monotonically (steepest ascent of the clearance).
+    for k in 0..i0 {
+        assert!(cl[k + 1] > cl[k], "not climbing at {k}: {:?}", &cl[..=i0]);
+    }
+    for k in i1..cl.len() - 1 {
+        assert!(cl[k + 1] < cl[k], "not descending at {k}");
+    }
+    // In between, every segment keeps T (exact).
+    for w in p.path[i0..=i1].windows(2) {
+        let s = check.segment(&Config { z: w[0] }, &Config { z: w[1] }, Parallelism::Rayon);
+        assert!(s.min_distance.unwrap() >= t, "{:?}", s.min_distance);
+    }
+}

@@ -1,4 +1,5 @@
 pub mod bench;
+pub mod converge;
 pub mod demo;
 pub mod plan;
 pub mod progress;

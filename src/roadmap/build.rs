@@ -124,6 +124,43 @@ impl Default for BuildOptions {
     }
 }
 
+impl BuildOptions {
+    /// Rejects options no build can use: ε or T that are not finite (ε must be > 0, T ≥ 0), a
+    /// factor ≤ 0, a mode fraction outside [0, 1), a negative accelerator spacing.
+    pub fn validate(&self) -> Result<(), BuildError> {
+        let bad = |what: String| Err(BuildError::InvalidOption(what));
+        if let Some(e) = self.epsilon
+            && !(e.is_finite() && e > 0.0)
+        {
+            return bad(format!("ε must be a positive number, got {e}"));
+        }
+        if !(self.factor.is_finite() && self.factor > 0.0) {
+            return bad(format!(
+                "the ε factor must be positive, got {}",
+                self.factor
+            ));
+        }
+        if let Some(t) = self.threshold
+            && !(t.is_finite() && t >= 0.0)
+        {
+            return bad(format!("the threshold T must be a number ≥ 0, got {t}"));
+        }
+        if !(self.min_mode_fraction.is_finite() && (0.0..1.0).contains(&self.min_mode_fraction)) {
+            return bad(format!(
+                "the least mode fraction must be in [0, 1), got {}",
+                self.min_mode_fraction
+            ));
+        }
+        if !(self.accel_spacing.is_finite() && self.accel_spacing >= 0.0) {
+            return bad(format!(
+                "the accelerator spacing must be ≥ 0, got {}",
+                self.accel_spacing
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// Time per stage, milliseconds.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct StageTimes {
@@ -238,6 +275,9 @@ pub enum BuildError {
     /// The user cancelled.
     #[error("the roadmap build was cancelled")]
     Cancelled,
+    /// An option out of range ([`BuildOptions::validate`]).
+    #[error("invalid roadmap option: {0}")]
+    InvalidOption(String),
 }
 
 fn ms(t: Instant) -> f64 {
@@ -295,6 +335,7 @@ pub fn build_roadmap_from(
     progress: &mut dyn FnMut(&str),
     control: &Control,
 ) -> Result<Built, BuildError> {
+    options.validate()?;
     let check = || {
         if control.cancelled() {
             Err(BuildError::Cancelled)

@@ -387,6 +387,7 @@ pub fn load_or_build(
     progress: &mut dyn FnMut(&str),
     control: &super::graph::Control,
 ) -> Result<(CachedRoadmap, Provenance), super::build::BuildError> {
+    options.validate()?;
     let key = cache_key(
         design,
         &[

@@ -3,7 +3,8 @@
 //! [`clearance`], certified brackets from a sample of I in [`accel`], both combined and pruned
 //! at T in [`prune`]), the whole pipeline ([`build`]), cache files ([`cache`]), modes checked
 //! against the exact topology ([`topology`], [`mode_check`]), planning ([`plan`]), output singularities
-//! crossed along a path ([`crossings`]), path shortening on C ([`shorten`]) and the case studies ([`cases`],
+//! crossed along a path ([`crossings`]), path shortening on C ([`shorten`]), path length against resolution
+//! ([`convergence`]) and the case studies ([`cases`],
 //! [`ellipse_candidates`], [`bound_arcs`]).
 
 pub mod accel;
@@ -12,6 +13,7 @@ pub mod build;
 pub mod cache;
 pub mod cases;
 pub mod clearance;
+pub mod convergence;
 pub mod crossings;
 pub mod ellipse_candidates;
 pub mod graph;

@@ -163,7 +163,9 @@ pub struct ShortenReport {
     pub failed_paths: usize,
     /// Segments of the graph path that already come closer to I than T (kept as they are).
     pub graph_segments_below_threshold: usize,
-    /// Points held at the graph path (start, goal, the kerf, repairs).
+    /// Points of the steepest-ascent exits from a start or goal inside the kerf (held).
+    pub kerf_exit_points: usize,
+    /// Points held fixed (start, goal, kerf exits, graph stretches below T, repairs).
     pub pinned_points: usize,
     /// Shortcuts taken in the last round.
     pub shortcuts: usize,
@@ -305,7 +307,15 @@ impl<'a> Shortener<'a> {
         let t = self.options.threshold;
         let mut base = self.resample_graph_path(path);
         let path_length_graph = polyline_length(path);
-        // The graph path's own segments below T pin their ends.
+        let mut kerf_exit_points = 0;
+        if self.constrained()
+            && let Some((with_exits, exits)) = self.with_kerf_exits(&base)
+        {
+            base = with_exits;
+            kerf_exit_points = exits;
+        }
+        // The graph path's own segments below T pin their ends (the kerf exits are pinned
+        // already).
         let mut graph_below = 0;
         if self.constrained() {
             let below: Vec<bool> = base
@@ -313,7 +323,7 @@ impl<'a> Shortener<'a> {
                 .map(|w| self.below_threshold(&w[0].z, &w[1].z))
                 .collect();
             for (k, b) in below.iter().enumerate() {
-                if *b {
+                if *b && !(base[k].pinned && base[k + 1].pinned) {
                     graph_below += 1;
                     base[k].pinned = true;
                     base[k + 1].pinned = true;
@@ -342,6 +352,7 @@ impl<'a> Shortener<'a> {
                     segments_checked,
                     failed_paths,
                     graph_segments_below_threshold: graph_below,
+                    kerf_exit_points,
                     pinned_points: nodes.iter().filter(|n| n.pinned).count(),
                     shortcuts,
                     relax_iterations,
@@ -392,6 +403,100 @@ impl<'a> Shortener<'a> {
                 }
             }
         }
+    }
+
+    /// The way out of the kerf from `z` (a point of C whose certified clearance is below the
+    /// kerf goal): steps of h along the tangent part of the distance gradient, each projected
+    /// onto C, until the certified clearance reaches the goal (steepest ascent of the
+    /// clearance on C: a curve fixed by the geometry, not by the graph). `None` if it stalls
+    /// (the gradient nearly normal to C) or takes more than 8T/h steps.
+    fn kerf_exit(&self, z: &[f64; 6]) -> Option<Vec<[f64; 6]>> {
+        let (h, goal) = (self.options.spacing, self.kerf_goal());
+        let mut out = vec![*z];
+        let mut q = *z;
+        let max_steps = (8.0 * self.options.threshold / h).ceil() as usize + 8;
+        for _ in 0..max_steps {
+            let (d, s) = self.accel.nearest_sample(&q)?;
+            if d - self.accel.delta >= goal {
+                return Some(out);
+            }
+            if d <= 0.0 {
+                return None;
+            }
+            let b = self.design.tangent_basis(&q)?;
+            let n = sub(&q, &s).map(|x| x / d);
+            let (a0, a1) = (dot(&n, &b[0]), dot(&n, &b[1]));
+            let len = (a0 * a0 + a1 * a1).sqrt();
+            if len < 0.3 {
+                return None;
+            }
+            let step: [f64; 6] = std::array::from_fn(|i| h * (a0 * b[0][i] + a1 * b[1][i]) / len);
+            q = self
+                .design
+                .project_onto_c(&add(&q, &step, 1.0))
+                .ok()?
+                .z_in_base;
+            out.push(q);
+        }
+        None
+    }
+
+    /// `base` with a start or goal inside the kerf joined to the rest by its steepest-ascent
+    /// exit and a walk on C from the exit to the first graph point outside the kerf (module
+    /// docs); the exits are pinned. `None` (keep the graph path there) when neither end is
+    /// inside, an exit or a bridge fails, or no graph point is outside the kerf.
+    fn with_kerf_exits(&self, base: &[Node]) -> Option<(Vec<Node>, usize)> {
+        let goal = self.kerf_goal();
+        let outside = |z: &[f64; 6]| {
+            self.accel
+                .nearest_sample(z)
+                .is_none_or(|(d, _)| d - self.accel.delta >= goal)
+        };
+        let n = base.len();
+        let (start_in, goal_in) = (!outside(&base[0].z), !outside(&base[n - 1].z));
+        if !start_in && !goal_in {
+            return None;
+        }
+        let first_out = (0..n).find(|&k| outside(&base[k].z))?;
+        let last_out = (0..n).rev().find(|&k| outside(&base[k].z))?;
+        if first_out >= last_out {
+            return None;
+        }
+        let pin = |z: &[f64; 6]| Node {
+            z: *z,
+            pinned: true,
+        };
+        let free = |z: &[f64; 6]| Node {
+            z: *z,
+            pinned: false,
+        };
+        let mut budget = 40 * n + 1000;
+        let mut bridge = |exit: &[f64; 6], to: &[f64; 6]| -> Option<Vec<[f64; 6]>> {
+            let reach = 4.0 * distance(exit, to) + 10.0 * self.options.spacing;
+            self.walk(exit, to, reach, &mut budget)
+        };
+        let mut out: Vec<Node> = Vec::new();
+        let mut exits = 0;
+        let (from, to) = (
+            if start_in { first_out } else { 0 },
+            if goal_in { last_out } else { n - 1 },
+        );
+        if start_in {
+            let exit = self.kerf_exit(&base[0].z)?;
+            let walk = bridge(exit.last()?, &base[first_out].z)?;
+            exits += exit.len();
+            out.extend(exit.iter().map(pin));
+            out.extend(walk[1..walk.len() - 1].iter().map(free));
+        }
+        out.extend_from_slice(&base[from..=to]);
+        if goal_in {
+            let exit = self.kerf_exit(&base[n - 1].z)?;
+            let walk = bridge(&base[last_out].z, exit.last()?)?;
+            exits += exit.len();
+            out.extend(walk[1..walk.len() - 1].iter().map(free));
+            out.extend(exit.iter().rev().map(pin));
+        }
+        Some((out, exits))
     }
 
     /// Whether the graph segment a → b comes closer to I than T: by the bracket where it
