@@ -221,7 +221,14 @@ fn from_inside_the_kerf_the_path_climbs_out_then_keeps_t() {
     let planner = Planner::new(&design, &b.graph, &b.node_clearance.hi, &b.keep);
     let shortener = Shortener::new(&design, ShortenOptions::new(t)).unwrap();
     let p = planner
-        .plan_shortened(&c.configs[0], &c.configs[1], true, t, &shortener, &Control::default())
+        .plan_shortened(
+            &c.configs[0],
+            &c.configs[1],
+            true,
+            t,
+            &shortener,
+            &Control::default(),
+        )
         .unwrap();
     let sh = p.shortening.clone().unwrap();
     assert!(sh.kerf_exit_points > 0, "{sh:?}");
@@ -232,7 +239,10 @@ fn from_inside_the_kerf_the_path_climbs_out_then_keeps_t() {
         c.min_distance.unwrap()
     };
     let cl: Vec<f64> = p.path.iter().map(point).collect();
-    assert!(cl[0] < t && cl[cl.len() - 1] < t, "the ends are inside the kerf");
+    assert!(
+        cl[0] < t && cl[cl.len() - 1] < t,
+        "the ends are inside the kerf"
+    );
     let i0 = cl.iter().position(|&x| x >= t).unwrap();
     let i1 = cl.iter().rposition(|&x| x >= t).unwrap();
     // Climbs out and comes back down monotonically (steepest ascent of the clearance).

@@ -2,10 +2,10 @@
 //! C ([`shortcut`]), clearance to the input singularities I (exact by homotopy continuation in
 //! [`clearance`], certified brackets from a sample of I in [`accel`], both combined and pruned
 //! at T in [`prune`]), the whole pipeline ([`build`]), cache files ([`cache`]), modes checked
-//! against the exact topology ([`topology`], [`mode_check`]), planning ([`plan`]), output singularities
-//! crossed along a path ([`crossings`]), path shortening on C ([`shorten`]), path length against resolution
-//! ([`convergence`]) and the case studies ([`cases`],
-//! [`ellipse_candidates`], [`bound_arcs`]).
+//! against the exact topology ([`topology`], [`mode_check`]), planning ([`plan`]), output
+//! singularities crossed along a path ([`crossings`]), path shortening on C ([`shorten`]), path
+//! length against resolution ([`convergence`]) and the case studies ([`ellipse_candidates`],
+//! [`bound_arcs`]; the earlier searches in [`cases`], kept for comparison).
 
 pub mod accel;
 pub mod bound_arcs;
