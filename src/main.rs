@@ -147,6 +147,8 @@ enum Command {
     /// Path length against ε at a fixed T: case-study and random pairs, avoiding or not,
     /// graph path and shortened path (a Markdown table).
     Converge(cli::converge::ConvergeArgs),
+    /// The input and output singularity curves as polylines of exact configurations (JSON).
+    Curves(cli::curves::CurvesArgs),
     /// Render a view (or all four) offscreen to a PNG.
     #[cfg(feature = "gui")]
     Render {
@@ -1117,6 +1119,7 @@ fn run(cli: Cli) -> Result<()> {
         ),
         Command::Plan(args) => cli::plan::run(&args),
         Command::Converge(args) => cli::converge::run(&args),
+        Command::Curves(args) => cli::curves::run(&args),
         #[cfg(feature = "gui")]
         Command::Render {
             design,

@@ -1,5 +1,6 @@
 pub mod bench;
 pub mod converge;
+pub mod curves;
 pub mod demo;
 pub mod plan;
 pub mod progress;

@@ -45,6 +45,12 @@ pub struct ConvergenceCell {
     pub min_clearance: Option<f64>,
     /// Output singularities crossed by the shortened path.
     pub output_crossings: Option<usize>,
+    /// The A* query, milliseconds.
+    pub query_ms: Option<f64>,
+    /// Shortening with its exact check, milliseconds.
+    pub shorten_ms: Option<f64>,
+    /// Of which the exact check, milliseconds.
+    pub exact_check_ms: Option<f64>,
     /// Why planning failed.
     pub error: Option<String>,
 }
@@ -208,6 +214,9 @@ pub fn convergence_study(
                         path_length: Some(plan.path_length),
                         min_clearance: plan.shortening.as_ref().and_then(|s| s.min_clearance),
                         output_crossings: Some(plan.output_crossings.total),
+                        query_ms: Some(plan.query_ms),
+                        shorten_ms: plan.shortening.as_ref().map(|s| s.elapsed_ms),
+                        exact_check_ms: plan.shortening.as_ref().map(|s| s.exact_check_ms),
                         error: None,
                     },
                     Err(err) => ConvergenceCell {
@@ -217,6 +226,9 @@ pub fn convergence_study(
                         path_length: None,
                         min_clearance: None,
                         output_crossings: None,
+                        query_ms: None,
+                        shorten_ms: None,
+                        exact_check_ms: None,
                         error: Some(err.to_string()),
                     },
                 };

@@ -175,8 +175,10 @@ pub struct ShortenReport {
     pub repair_rounds: usize,
     /// Whether every round failed and the graph path is returned.
     pub fell_back_to_graph: bool,
-    /// Wall time, milliseconds.
+    /// Wall time, milliseconds (the exact check included).
     pub elapsed_ms: f64,
+    /// Of which the exact check of every segment, milliseconds.
+    pub exact_check_ms: f64,
 }
 
 /// A shortener for one design and threshold (holds the sample of I and the exact solvers).
@@ -331,6 +333,7 @@ impl<'a> Shortener<'a> {
             }
         }
         let mut repair_rounds = 0;
+        let mut exact_check_ms = 0.0;
         loop {
             if control.cancelled() {
                 return Err(ShortenError::Cancelled);
@@ -344,7 +347,8 @@ impl<'a> Shortener<'a> {
                           segments_checked: usize,
                           failed_paths: usize,
                           fell_back: bool,
-                          nodes: &[Node]| ShortenedPath {
+                          nodes: &[Node],
+                          exact_check_ms: f64| ShortenedPath {
                 report: ShortenReport {
                     path_length: polyline_length(&zs),
                     path_length_graph,
@@ -359,11 +363,15 @@ impl<'a> Shortener<'a> {
                     repair_rounds,
                     fell_back_to_graph: fell_back,
                     elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
+                    exact_check_ms,
                 },
                 path: zs,
             };
-            let Some((clearance, failed)) = self.exact_segment_clearances(&zs) else {
-                return Ok(report(zs, None, 0, 0, false, &relaxed));
+            let checking = Instant::now();
+            let checked = self.exact_segment_clearances(&zs);
+            exact_check_ms += checking.elapsed().as_secs_f64() * 1e3;
+            let Some((clearance, failed)) = checked else {
+                return Ok(report(zs, None, 0, 0, false, &relaxed, exact_check_ms));
             };
             // A segment between two consecutive pinned points is the graph path's own.
             let failing: Vec<usize> = (0..clearance.len())
@@ -378,15 +386,26 @@ impl<'a> Shortener<'a> {
                     failed,
                     false,
                     &relaxed,
+                    exact_check_ms,
                 ));
             }
             if repair_rounds == self.options.repair_rounds {
                 let zs: Vec<[f64; 6]> = base.iter().map(|n| n.z).collect();
+                let checking = Instant::now();
                 let (clearance, failed) = self
                     .exact_segment_clearances(&zs)
                     .expect("the exact solver is set up");
+                exact_check_ms += checking.elapsed().as_secs_f64() * 1e3;
                 let min = clearance.iter().copied().fold(f64::INFINITY, f64::min);
-                return Ok(report(zs, Some(min), clearance.len(), failed, true, &base));
+                return Ok(report(
+                    zs,
+                    Some(min),
+                    clearance.len(),
+                    failed,
+                    true,
+                    &base,
+                    exact_check_ms,
+                ));
             }
             repair_rounds += 1;
             for k in failing {
