@@ -56,8 +56,12 @@ pub const DEFAULT_SPACING: f64 = 0.02;
 pub const DEFAULT_MAX_RELAX_ITERATIONS: usize = 400;
 /// Default number of repair rounds after a failed exact check.
 pub const DEFAULT_REPAIR_ROUNDS: usize = 3;
-/// The relaxation stops when ten iterations have not shortened the path by this fraction.
+/// The relaxation stops when four iterations have not shortened the path by this fraction.
 const RELAX_TOLERANCE: f64 = 1e-7;
+/// Iterations in a row without that much progress before the relaxation stops (with the
+/// kerf active the length then jitters by ~10⁻⁴ relative around its floor: the constrained
+/// step pulls in, the push moves out; the best iterate is returned).
+const RELAX_PATIENCE: usize = 4;
 
 /// What the shortener needs to know; [`ShortenOptions::new`] gives the defaults.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -179,6 +183,12 @@ pub struct ShortenReport {
     pub elapsed_ms: f64,
     /// Of which the exact check of every segment, milliseconds.
     pub exact_check_ms: f64,
+    /// Of which resampling, kerf exits and the graph's own segments below T, milliseconds.
+    pub prepare_ms: f64,
+    /// Of which shortcuts and resampling, milliseconds (all rounds).
+    pub shortcut_ms: f64,
+    /// Of which relaxation, milliseconds (all rounds).
+    pub relax_ms: f64,
 }
 
 /// A shortener for one design and threshold (holds the sample of I and the exact solvers).
@@ -310,6 +320,7 @@ impl<'a> Shortener<'a> {
         let mut base = self.resample_graph_path(path);
         let path_length_graph = polyline_length(path);
         let mut kerf_exit_points = 0;
+        let (mut shortcut_ms, mut relax_ms) = (0.0, 0.0);
         if self.constrained()
             && let Some((with_exits, exits)) = self.with_kerf_exits(&base)
         {
@@ -332,15 +343,20 @@ impl<'a> Shortener<'a> {
                 }
             }
         }
+        let prepare_ms = started.elapsed().as_secs_f64() * 1e3;
         let mut repair_rounds = 0;
         let mut exact_check_ms = 0.0;
         loop {
             if control.cancelled() {
                 return Err(ShortenError::Cancelled);
             }
+            let stage = Instant::now();
             let (cut, shortcuts) = self.shortcut(&base, control)?;
             let uniform = self.resample_free_runs(&cut);
+            shortcut_ms += stage.elapsed().as_secs_f64() * 1e3;
+            let stage = Instant::now();
             let (relaxed, relax_iterations) = self.relax(uniform, control)?;
+            relax_ms += stage.elapsed().as_secs_f64() * 1e3;
             let zs: Vec<[f64; 6]> = relaxed.iter().map(|n| n.z).collect();
             let report = |zs: Vec<[f64; 6]>,
                           min_clearance: Option<f64>,
@@ -364,6 +380,9 @@ impl<'a> Shortener<'a> {
                     fell_back_to_graph: fell_back,
                     elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
                     exact_check_ms,
+                    prepare_ms,
+                    shortcut_ms,
+                    relax_ms,
                 },
                 path: zs,
             };
@@ -720,6 +739,8 @@ impl<'a> Shortener<'a> {
         let mut stale = 0;
         let max = self.options.max_relax_iterations;
         control.begin(max);
+        // Nearest-sample distances, reused while points stay within their margin.
+        let mut known: Vec<Known> = nodes.par_iter().map(|p| self.known_at(&p.z)).collect();
         for it in 0..max {
             if control.cancelled() {
                 return Err(ShortenError::Cancelled);
@@ -735,13 +756,13 @@ impl<'a> Shortener<'a> {
                     }
                 })
                 .collect();
-            let moves = self.constrained_geodesic_step(&nodes, &bases);
+            let moves = self.constrained_geodesic_step(&nodes, &bases, &mut known);
             // Clamp, project, push out of the kerf.
-            let candidate: Vec<[f64; 6]> = (0..n)
+            let candidate: Vec<([f64; 6], Known)> = (0..n)
                 .into_par_iter()
                 .map(|k| {
                     let Some(v) = moves[k] else {
-                        return nodes[k].z;
+                        return (nodes[k].z, known[k]);
                     };
                     let norm = dot(&v, &v).sqrt();
                     let v = if norm > 0.5 * h {
@@ -752,13 +773,21 @@ impl<'a> Shortener<'a> {
                     let target = add(&nodes[k].z, &v, 1.0);
                     match self.design.project_onto_c(&target) {
                         Ok(p) if p.distance <= 0.5 * h => self
-                            .push_out(&p.z_in_base, bases[k].as_ref().expect("free point"))
-                            .unwrap_or(nodes[k].z),
-                        _ => nodes[k].z,
+                            .push_out(
+                                &p.z_in_base,
+                                bases[k].as_ref().expect("free point"),
+                                known[k],
+                            )
+                            .unwrap_or((nodes[k].z, known[k])),
+                        _ => (nodes[k].z, known[k]),
                     }
                 })
                 .collect();
-            let mut next = candidate;
+            let old_known = known.clone();
+            let mut next: Vec<[f64; 6]> = candidate.iter().map(|c| c.0).collect();
+            for (k, c) in candidate.iter().enumerate() {
+                known[k] = c.1;
+            }
             // Revert the ends of segments that break T or stretch, until none does.
             loop {
                 let bad: Vec<usize> = (0..n - 1)
@@ -767,15 +796,20 @@ impl<'a> Shortener<'a> {
                         let moved = next[k] != nodes[k].z || next[k + 1] != nodes[k + 1].z;
                         moved
                             && (distance(&next[k], &next[k + 1]) > 3.0 * h
-                                || !self.chord_keeps_threshold(&next[k], &next[k + 1]))
+                                || !self.chord_keeps_threshold_known(
+                                    (&next[k], &known[k]),
+                                    (&next[k + 1], &known[k + 1]),
+                                ))
                     })
                     .collect();
                 if bad.is_empty() {
                     break;
                 }
                 for k in bad {
-                    next[k] = nodes[k].z;
-                    next[k + 1] = nodes[k + 1].z;
+                    for j in [k, k + 1] {
+                        next[j] = nodes[j].z;
+                        known[j] = old_known[j];
+                    }
                 }
             }
             let new_length = polyline_length(&next);
@@ -783,7 +817,7 @@ impl<'a> Shortener<'a> {
                 node.z = *z;
             }
             length = new_length;
-            // Stop when ten iterations in a row have not bettered the best length by the
+            // Stop when four iterations in a row have not bettered the best length by the
             // tolerance (with the kerf active the length settles with a small jitter: the
             // step pulls in, the push moves out).
             if length < best {
@@ -797,7 +831,7 @@ impl<'a> Shortener<'a> {
             } else {
                 stale += 1;
             }
-            if stale >= 10 {
+            if stale >= RELAX_PATIENCE {
                 return Ok((best_nodes, it + 1));
             }
         }
@@ -810,19 +844,27 @@ impl<'a> Shortener<'a> {
     /// points at distance T from I dips towards it (the level set {D = T} is a tube of radius
     /// T around the curve I), plus the bracket width, so that chords between pushed points
     /// keep T; the segment test after the push decides.
-    fn push_out(&self, z: &[f64; 6], basis: &[[f64; 6]; 2]) -> Option<[f64; 6]> {
+    fn push_out(
+        &self,
+        z: &[f64; 6],
+        basis: &[[f64; 6]; 2],
+        known: Known,
+    ) -> Option<([f64; 6], Known)> {
         if !self.constrained() {
-            return Some(*z);
+            return Some((*z, known));
         }
         let goal = self.kerf_goal();
+        if known.lower(z) - self.accel.delta >= goal {
+            return Some((*z, known));
+        }
         let mut z = *z;
         for _ in 0..4 {
             let Some((d, nearest)) = self.accel.nearest_sample(&z) else {
-                return Some(z);
+                return Some((z, Known::far(&z)));
             };
             let lower = d - self.accel.delta;
             if lower >= goal {
-                return Some(z);
+                return Some((z, Known { d, at: z }));
             }
             if d <= 0.0 {
                 return None;
@@ -841,6 +883,48 @@ impl<'a> Shortener<'a> {
             z = self.design.project_onto_c(&moved).ok()?.z_in_base;
         }
         None
+    }
+
+    /// The nearest-sample distance at `z` (+∞ when I has no real points).
+    fn known_at(&self, z: &[f64; 6]) -> Known {
+        match self.accel.nearest_sample(z) {
+            Some((d, _)) => Known { d, at: *z },
+            None => Known::far(z),
+        }
+    }
+
+    /// [`Self::chord_keeps_threshold`], first from the ends' known distances: every point of
+    /// the chord is within half its length of an end, and the distance is 1-Lipschitz.
+    fn chord_keeps_threshold_known(&self, a: (&[f64; 6], &Known), b: (&[f64; 6], &Known)) -> bool {
+        if !self.constrained() {
+            return true;
+        }
+        let lower =
+            a.1.lower(a.0).min(b.1.lower(b.0)) - self.accel.delta - 0.5 * distance(a.0, b.0);
+        lower >= self.options.threshold || self.chord_keeps_threshold(a.0, b.0)
+    }
+}
+
+/// The distance d from a point `at` to the nearest sample of I: since the distance to the
+/// sample is 1-Lipschitz, it is at least d − |q − at| at any q (and the clearance at least that
+/// minus δ).
+#[derive(Clone, Copy, Debug)]
+struct Known {
+    d: f64,
+    at: [f64; 6],
+}
+
+impl Known {
+    fn far(z: &[f64; 6]) -> Self {
+        Self {
+            d: f64::INFINITY,
+            at: *z,
+        }
+    }
+
+    /// A lower bound of the distance to the sample at `q`.
+    fn lower(&self, q: &[f64; 6]) -> f64 {
+        self.d - distance(q, &self.at)
     }
 }
 
@@ -867,6 +951,7 @@ impl Shortener<'_> {
         &self,
         nodes: &[Node],
         bases: &[Option<[[f64; 6]; 2]>],
+        known: &mut [Known],
     ) -> Vec<Option<[f64; 6]>> {
         let n = nodes.len();
         let none = vec![None; n];
@@ -875,24 +960,41 @@ impl Shortener<'_> {
         }
         let h = self.options.spacing;
         let goal = self.kerf_goal();
-        // The linearised constraint of every free point within h of the kerf boundary.
-        let near: Vec<Option<Hold>> = (0..n)
+        // The linearised constraint of every free point within h of the kerf boundary (the
+        // known distance decides for the points clearly outside).
+        let near: Vec<(Option<Hold>, Option<Known>)> = (0..n)
             .into_par_iter()
             .map(|k| {
-                let b = bases[k].as_ref()?;
-                let (d, s) = self.accel.nearest_sample(&nodes[k].z)?;
+                let Some(b) = bases[k].as_ref() else {
+                    return (None, None);
+                };
+                let z = &nodes[k].z;
+                if known[k].lower(z) - self.accel.delta > goal + h {
+                    return (None, None);
+                }
+                let Some((d, s)) = self.accel.nearest_sample(z) else {
+                    return (None, Some(Known::far(z)));
+                };
+                let fresh = Known { d, at: *z };
                 let lower = d - self.accel.delta;
                 if lower > goal + h || d <= 0.0 {
-                    return None;
+                    return (None, Some(fresh));
                 }
-                let g = sub(&nodes[k].z, &s).map(|x| x / d);
-                Some(Hold {
+                let g = sub(z, &s).map(|x| x / d);
+                let hold = Hold {
                     a: [dot(&g, &b[0]), dot(&g, &b[1])],
                     tau: goal - lower,
                     n: g,
-                })
+                };
+                (Some(hold), Some(fresh))
             })
             .collect();
+        for (k, (_, fresh)) in near.iter().enumerate() {
+            if let Some(f) = fresh {
+                known[k] = *f;
+            }
+        }
+        let near: Vec<Option<Hold>> = near.into_iter().map(|x| x.0).collect();
         let mut holds = none.clone();
         let mut moves = geodesic_step(nodes, bases, &holds);
         for _ in 0..8 {
