@@ -90,7 +90,48 @@ pub fn cache_key(design: &Design, settings: &[f64]) -> u64 {
         bytes.extend_from_slice(&v.to_le_bytes());
     }
     bytes.extend_from_slice(&VERSION.to_le_bytes());
+    // A new release may build differently with the same settings: never reuse its files.
+    bytes.extend_from_slice(env!("CARGO_PKG_VERSION").as_bytes());
     fnv1a(&bytes)
+}
+
+/// Bytes of a file with `n` nodes and `m` directed edges (`None` on overflow).
+fn expected_len(n: usize, m: usize) -> Option<usize> {
+    let header = MAGIC.len() + 4 + 8 + 3 * 8 + 2 * 8;
+    let per_node = 6 * 8 + 2 * 8 + 4;
+    let per_directed = 4 + 4;
+    let per_undirected = 1 + 2 * 8 + 1;
+    header
+        .checked_add(n.checked_mul(per_node)?)?
+        .checked_add(4)?
+        .checked_add(m.checked_mul(per_directed)?)?
+        .checked_add((m / 2).checked_mul(per_undirected)?)?
+        .checked_add(8)
+}
+
+/// Whether the CSR arrays describe a symmetric graph without loops: offsets start at 0, never
+/// decrease and end at m; each row's neighbours are in range and strictly increasing; every
+/// edge i → j has its j → i; lengths are finite and ≥ 0.
+fn csr_is_consistent(offsets: &[u32], neighbors: &[u32], lengths: &[f32]) -> bool {
+    let n = offsets.len() - 1;
+    if offsets[0] != 0 || offsets[n] as usize != neighbors.len() {
+        return false;
+    }
+    if offsets.windows(2).any(|w| w[1] < w[0]) {
+        return false;
+    }
+    if lengths.iter().any(|l| !(l.is_finite() && *l >= 0.0)) {
+        return false;
+    }
+    let row = |i: usize| &neighbors[offsets[i] as usize..offsets[i + 1] as usize];
+    (0..n).all(|i| {
+        let r = row(i);
+        r.windows(2).all(|w| w[0] < w[1])
+            && r.iter().all(|&j| {
+                let j = j as usize;
+                j < n && j != i && row(j).binary_search(&(i as u32)).is_ok()
+            })
+    })
 }
 
 /// Writes a roadmap.
@@ -132,10 +173,28 @@ pub fn save(path: &Path, key: u64, r: &CachedRoadmap) -> std::io::Result<()> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)?;
     }
-    // Write to a temporary name and rename, so a crash never leaves a half file in place.
-    let tmp = path.with_extension("tmp");
-    std::fs::File::create(&tmp)?.write_all(&b)?;
-    std::fs::rename(tmp, path)
+    write_atomically(path, &b)
+}
+
+/// Writes `bytes` to a temporary file beside `path` named for this process and call, then
+/// renames it over `path`: a crash never leaves a half file in place, and two writers (the
+/// app and the CLI, two builds) never share a temporary file.
+pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    static CALLS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let name = path
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.{}.{call}.tmp", std::process::id()));
+    let written = std::fs::File::create(&tmp).and_then(|mut f| f.write_all(bytes));
+    if let Err(e) = written {
+        std::fs::remove_file(&tmp).ok();
+        return Err(e);
+    }
+    std::fs::rename(&tmp, path).inspect_err(|_| {
+        std::fs::remove_file(&tmp).ok();
+    })
 }
 
 struct Reader<'a> {
@@ -210,8 +269,15 @@ pub fn load(path: &Path, key: u64) -> Result<CachedRoadmap, CacheError> {
     let epsilon = r.f64().ok_or_else(short)?;
     let radius = r.f64().ok_or_else(short)?;
     let threshold = r.f64().ok_or_else(short)?;
-    let n = r.u64().ok_or_else(short)? as usize;
-    let m = r.u64().ok_or_else(short)? as usize;
+    let n = usize::try_from(r.u64().ok_or_else(short)?).map_err(|_| short())?;
+    let m = usize::try_from(r.u64().ok_or_else(short)?).map_err(|_| short())?;
+    // The counts must account for the file's length exactly before anything is allocated
+    // for them (a damaged header must not ask for terabytes).
+    if m % 2 != 0 || expected_len(n, m) != Some(bytes.len()) {
+        return Err(stale(
+            "the node and edge counts do not match the file's length",
+        ));
+    }
     let mut nodes = Vec::with_capacity(n);
     for _ in 0..n {
         let mut z = [0.0; 6];
@@ -242,8 +308,11 @@ pub fn load(path: &Path, key: u64) -> Result<CachedRoadmap, CacheError> {
     if r.at != body.len() {
         return Err(stale("trailing bytes"));
     }
-    if offsets.last().copied() != Some(m as u32) || neighbors.iter().any(|&j| j as usize >= n) {
+    if !csr_is_consistent(&offsets, &neighbors, &lengths) {
         return Err(stale("inconsistent graph"));
+    }
+    if nodes.iter().flatten().any(|v| !v.is_finite()) || !(epsilon > 0.0 && radius > 0.0) {
+        return Err(stale("non-finite nodes or a non-positive ε or radius"));
     }
     Ok(CachedRoadmap {
         epsilon,
@@ -307,6 +376,37 @@ mod tests {
         bytes[mid] ^= 1;
         std::fs::write(&path, &bytes).unwrap();
         assert!(matches!(load(&path, 42), Err(CacheError::Stale { .. })));
+        // Damage with a valid checksum: decreasing offsets, a huge node count.
+        let valid = {
+            save(&path, 42, &r).unwrap();
+            std::fs::read(&path).unwrap()
+        };
+        let resum = |mut b: Vec<u8>| {
+            let end = b.len() - 8;
+            let sum = fnv1a(&b[..end]);
+            b[end..].copy_from_slice(&sum.to_le_bytes());
+            b
+        };
+        let header = MAGIC.len() + 4 + 8 + 24;
+        let n = r.graph.nodes.len();
+        let offsets_at = header + 16 + n * 64;
+        let mut bad = valid.clone();
+        bad[offsets_at + 4..offsets_at + 8].copy_from_slice(&1000u32.to_le_bytes());
+        std::fs::write(&path, resum(bad)).unwrap();
+        let e = load(&path, 42).unwrap_err();
+        assert!(e.to_string().contains("inconsistent graph"), "{e}");
+        let mut huge = valid.clone();
+        huge[header..header + 8].copy_from_slice(&(u64::MAX / 2).to_le_bytes());
+        std::fs::write(&path, resum(huge)).unwrap();
+        let e = load(&path, 42).unwrap_err();
+        assert!(e.to_string().contains("do not match"), "{e}");
+        // No temporary file is left beside the cache.
+        let leftovers: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+            .collect();
+        assert!(leftovers.is_empty());
         std::fs::write(&path, b"garbage").unwrap();
         assert!(matches!(load(&path, 42), Err(CacheError::Stale { .. })));
         assert!(matches!(
