@@ -32,6 +32,10 @@ pub struct DemoReport {
     /// Lengths of the graph paths they were shortened from.
     pub path_length_graph_avoiding: Option<f64>,
     pub path_length_graph_not_avoiding: Option<f64>,
+    /// The shortened paths themselves (base-frame configurations; empty when that plan
+    /// failed).
+    pub path_avoiding: Vec<[f64; 6]>,
+    pub path_not_avoiding: Vec<[f64; 6]>,
     /// How the paths were shortened (exact clearance of every segment of the avoiding one).
     pub shortening_avoiding: Option<fivebar::roadmap::shorten::ShortenReport>,
     pub shortening_not_avoiding: Option<fivebar::roadmap::shorten::ShortenReport>,
@@ -191,6 +195,14 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
         path_length_not_avoiding: not_avoiding.as_ref().map(|p| p.path_length),
         path_length_graph_avoiding: avoiding.as_ref().map(|p| p.path_length_graph),
         path_length_graph_not_avoiding: not_avoiding.as_ref().map(|p| p.path_length_graph),
+        path_avoiding: avoiding
+            .as_ref()
+            .map(|p| p.path.clone())
+            .unwrap_or_default(),
+        path_not_avoiding: not_avoiding
+            .as_ref()
+            .map(|p| p.path.clone())
+            .unwrap_or_default(),
         shortening_avoiding: avoiding.as_ref().and_then(|p| p.shortening.clone()),
         shortening_not_avoiding: not_avoiding.as_ref().and_then(|p| p.shortening.clone()),
         plan_errors,
