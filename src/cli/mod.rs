@@ -1,8 +1,16 @@
 pub mod bench;
+pub mod build;
 pub mod converge;
 pub mod curves;
 pub mod demo;
+pub mod export_distance_system;
+pub mod fk;
+pub mod ik;
+pub mod info;
 pub mod plan;
 pub mod progress;
 #[cfg(feature = "gui")]
 pub mod render;
+pub mod sample;
+pub mod solve_distance;
+pub mod topology;

@@ -1,0 +1,185 @@
+//! `fivebar build DESIGN`: the roadmap pipeline, cached, with its report.
+
+use anyhow::Result;
+use clap::Args;
+use std::path::Path;
+
+use fivebar::model::Design;
+
+use crate::{load_design, print_json};
+
+/// Arguments of `fivebar build`.
+#[derive(Args, Clone)]
+pub struct BuildArgs {
+    /// Design file (TOML) or built-in name (case1, case2).
+    pub design: String,
+    /// ε (default: factor · W / 2 from the wfs estimate).
+    #[arg(long, allow_hyphen_values = true)]
+    pub eps: Option<f64>,
+    /// Factor on ε = factor · W / 2 (1 is the paper's 2ε = W; the default 0.5 keeps r(ε) below
+    /// the shortest bottleneck 2W, see docs/roadmap.md).
+    #[arg(long, default_value_t = fivebar::roadmap::build::DEFAULT_EPSILON_FACTOR)]
+    pub factor: f64,
+    /// Pruning threshold T (default: r(ε)).
+    #[arg(long, allow_hyphen_values = true)]
+    pub threshold: Option<f64>,
+    /// Sample with the general coordinate-slice sampler instead of the closed-form charts.
+    #[arg(long)]
+    pub general_sampler: bool,
+    /// The paper's plain radius graph: keep the chords that leave C (shortcuts through
+    /// ambient space between sheets of C), for comparison (docs/roadmap.md).
+    #[arg(long)]
+    pub paper_edges: bool,
+    /// Where the wfs estimate W is cached (when ε is derived from it).
+    #[arg(long, default_value = ".fivebar-cache")]
+    pub cache: std::path::PathBuf,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs the command.
+pub fn run(args: &BuildArgs) -> Result<()> {
+    let BuildArgs {
+        design,
+        eps,
+        factor,
+        threshold,
+        general_sampler,
+        paper_edges,
+        cache,
+        json,
+    } = args.clone();
+    build(
+        &load_design(&design)?,
+        eps,
+        factor,
+        threshold,
+        general_sampler,
+        paper_edges,
+        &cache,
+        json,
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn build(
+    design: &Design,
+    eps: Option<f64>,
+    factor: f64,
+    threshold: Option<f64>,
+    general_sampler: bool,
+    paper_edges: bool,
+    cache_dir: &Path,
+    json: bool,
+) -> Result<()> {
+    use fivebar::roadmap::build::BuildOptions;
+    let opts = BuildOptions {
+        epsilon: eps,
+        factor,
+        threshold,
+        general_sampler,
+        follow_c: !paper_edges,
+        ..BuildOptions::default()
+    };
+    let wfs = match eps {
+        Some(_) => None,
+        None => Some(fivebar::roadmap::cache::load_or_estimate_wfs(
+            design,
+            &opts,
+            cache_dir,
+            &mut |line| eprintln!("build: {line}"),
+        )?),
+    };
+    let report = super::progress::with_progress("build", |control| {
+        fivebar::roadmap::build::build_roadmap_from(
+            design,
+            &opts,
+            wfs,
+            &mut |line| eprintln!("build: {line}"),
+            control,
+        )
+    })?
+    .report;
+    if json {
+        return print_json(&report);
+    }
+    println!(
+        "{}: ε = {:.6}, r = {:.6}, T = {:.6}; {} nodes (spacing > {:.4}), {} edges that follow C \
+         (of {} in the radius graph; mean degree {:.1}), {} pruned",
+        report.design,
+        report.epsilon,
+        report.radius,
+        report.threshold,
+        report.nodes,
+        report.sample_spacing,
+        report.edges,
+        report.radius_graph_edges,
+        report.mean_degree,
+        report.edges_pruned
+    );
+    if let Some(s) = &report.shortcut_edges_removed {
+        println!(
+            "chords removed: {} outside the tube (δ = {:.4}), {} failed projections; {} cross I \
+             ({} with ends on opposite branches); kept edges joining branches: {}",
+            s.removed_outside_tube,
+            s.tube,
+            s.removed_projection_failed,
+            s.crossing_i_opposite_ends + s.crossing_i_along_projection,
+            s.crossing_i_opposite_ends,
+            report.kept_edges_joining_branches
+        );
+    }
+    println!(
+        "input modes {}, output modes {}, input/output modes {} (components of ≥ {} nodes)",
+        report.input_modes, report.output_modes, report.io_modes, report.min_mode_size
+    );
+    println!(
+        "component sizes: input {:?}",
+        &report.component_sizes.input[..report.component_sizes.input.len().min(12)]
+    );
+    println!(
+        "                 output {:?}",
+        &report.component_sizes.output[..report.component_sizes.output.len().min(12)]
+    );
+    println!(
+        "                 io {:?}",
+        &report.component_sizes.io[..report.component_sizes.io.len().min(12)]
+    );
+    let t = &report.topology;
+    for (kind, m) in [("input", &t.input), ("output", &t.output), ("io", &t.io)] {
+        println!(
+            "exact topology ({}² grid), {kind}: {} exact, {} on the roadmap — {}",
+            t.grid,
+            m.exact,
+            m.roadmap,
+            if m.matches {
+                "every mode matched one to one".to_owned()
+            } else {
+                format!(
+                    "missing {:?} (label, area fraction, fraction farther than T from I), extra {:?} \
+                     (nodes, label)",
+                    m.missing, m.extra
+                )
+            }
+        );
+    }
+    if let Some(k) = &t.outside_kerf {
+        println!(
+            "exact topology outside the kerf D < T = {:.4}: input {} (areas {:.3?}), io {} (areas \
+             {:.3?}); the roadmap's counts {}",
+            k.threshold,
+            k.input,
+            k.input_area_fractions,
+            k.io,
+            k.io_area_fractions,
+            if k.matches_roadmap {
+                "equal these"
+            } else {
+                "differ"
+            }
+        );
+    }
+    println!("times: {:?}", report.times);
+    Ok(())
+}
