@@ -12,6 +12,7 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
+use petgraph::unionfind::UnionFind;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -140,34 +141,6 @@ impl Control {
     }
 }
 
-/// Union–find.
-struct Dsu(Vec<u32>);
-
-impl Dsu {
-    fn new(n: usize) -> Self {
-        Self((0..n as u32).collect())
-    }
-    fn find(&mut self, x: u32) -> u32 {
-        let mut r = x;
-        while self.0[r as usize] != r {
-            r = self.0[r as usize];
-        }
-        let mut y = x;
-        while self.0[y as usize] != r {
-            let next = self.0[y as usize];
-            self.0[y as usize] = r;
-            y = next;
-        }
-        r
-    }
-    fn union(&mut self, a: u32, b: u32) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra != rb {
-            self.0[ra.max(rb) as usize] = ra.min(rb);
-        }
-    }
-}
-
 /// Connected components: a label per node (`None` for nodes with no edge when
 /// `drop_isolated`), and the component sizes, largest first.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -189,24 +162,29 @@ impl Components {
 /// [`RadiusGraph::undirected_edges`]).
 pub fn components(graph: &RadiusGraph, keep: &[bool], drop_isolated: bool) -> Components {
     let n = graph.nodes.len();
-    let mut dsu = Dsu::new(n);
+    let mut uf = UnionFind::<u32>::new(n);
     let mut degree = vec![0u32; n];
     for (&(i, j, _), &k) in graph.undirected_edges().iter().zip(keep) {
         if k {
-            dsu.union(i, j);
+            uf.union(i, j);
             degree[i as usize] += 1;
             degree[j as usize] += 1;
         }
     }
-    let mut size_of_root = std::collections::HashMap::new();
+    let roots_of: Vec<u32> = (0..n as u32).map(|i| uf.find_mut(i)).collect();
+    // Per root: (size, smallest member). Labels by decreasing size, ties by smallest member
+    // (independent of how the union–find picks its roots).
+    let mut by_root = std::collections::HashMap::new();
     for i in 0..n {
         if drop_isolated && degree[i] == 0 {
             continue;
         }
-        *size_of_root.entry(dsu.find(i as u32)).or_insert(0usize) += 1;
+        let e = by_root.entry(roots_of[i]).or_insert((0usize, i as u32));
+        e.0 += 1;
     }
-    let mut roots: Vec<(u32, usize)> = size_of_root.into_iter().collect();
-    roots.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+    let mut roots: Vec<(u32, usize, u32)> =
+        by_root.into_iter().map(|(r, (s, m))| (r, s, m)).collect();
+    roots.sort_by(|a, b| b.1.cmp(&a.1).then(a.2.cmp(&b.2)));
     let label_of: std::collections::HashMap<u32, u32> = roots
         .iter()
         .enumerate()
@@ -217,7 +195,7 @@ pub fn components(graph: &RadiusGraph, keep: &[bool], drop_isolated: bool) -> Co
             if drop_isolated && degree[i] == 0 {
                 None
             } else {
-                Some(label_of[&dsu.find(i as u32)])
+                Some(label_of[&roots_of[i]])
             }
         })
         .collect();

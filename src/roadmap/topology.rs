@@ -23,6 +23,7 @@
 //! ([`GridTopology::labels_of`]), and a roadmap's components compared with the exact ones one
 //! by one ([`compare_components`]).
 
+use petgraph::unionfind::UnionFind;
 use serde::Serialize;
 
 use crate::model::Design;
@@ -63,26 +64,8 @@ pub struct GridTopology {
     cell_sign: Vec<(bool, bool)>,
 }
 
-struct Dsu(Vec<u32>);
-
-impl Dsu {
-    fn new(n: usize) -> Self {
-        Self((0..n as u32).collect())
-    }
-    fn find(&mut self, mut a: u32) -> u32 {
-        while self.0[a as usize] != a {
-            self.0[a as usize] = self.0[self.0[a as usize] as usize];
-            a = self.0[a as usize];
-        }
-        a
-    }
-    fn union(&mut self, a: u32, b: u32) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra != rb {
-            self.0[ra.max(rb) as usize] = ra.min(rb);
-        }
-    }
-}
+/// The one union–find of the crate (petgraph's), as the grids use it.
+type Dsu = UnionFind<u32>;
 
 /// Components of the alive cells, weighted by `weight` (`None`: by cell count).
 fn components(
@@ -91,21 +74,26 @@ fn components(
     weight: Option<&[f64]>,
     min_fraction: f64,
 ) -> GridComponents {
-    let mut by_root: std::collections::HashMap<u32, (usize, f64)> =
+    let mut by_root: std::collections::HashMap<u32, (usize, f64, u32)> =
         std::collections::HashMap::new();
     let mut total = 0.0;
     for (k, &a) in alive.iter().enumerate() {
         if a {
             let w = weight.map_or(1.0, |w| w[k]);
-            let e = by_root.entry(dsu.find(k as u32)).or_insert((0, 0.0));
+            let e = by_root
+                .entry(dsu.find_mut(k as u32))
+                .or_insert((0, 0.0, k as u32));
             e.0 += 1;
             e.1 += w;
             total += w;
         }
     }
-    let mut roots: Vec<(u32, usize, f64)> =
-        by_root.into_iter().map(|(r, (n, a))| (r, n, a)).collect();
-    roots.sort_by(|a, b| b.2.total_cmp(&a.2).then(b.1.cmp(&a.1)).then(a.0.cmp(&b.0)));
+    // Ties by smallest member, independent of how the union–find picks its roots.
+    let mut roots: Vec<(u32, usize, f64, u32)> = by_root
+        .into_iter()
+        .map(|(r, (n, a, m))| (r, n, a, m))
+        .collect();
+    roots.sort_by(|a, b| b.2.total_cmp(&a.2).then(b.1.cmp(&a.1)).then(a.3.cmp(&b.3)));
     let label_of: std::collections::HashMap<u32, u32> = roots
         .iter()
         .enumerate()
@@ -114,7 +102,7 @@ fn components(
     let labels = (0..alive.len())
         .map(|k| {
             if alive[k] {
-                label_of[&dsu.find(k as u32)]
+                label_of[&dsu.find_mut(k as u32)]
             } else {
                 u32::MAX
             }
