@@ -29,9 +29,14 @@ fn bench_astar(c: &mut Criterion) {
     let mask = directed_mask(g, &b.keep);
     let mut edges: Vec<(u32, u32, f64)> = Vec::new();
     for u in 0..g.nodes.len() {
-        for k in g.offsets[u] as usize..g.offsets[u + 1] as usize {
-            if mask[k] {
-                edges.push((u as u32, g.neighbors[k], f64::from(g.lengths[k])));
+        let row = g.offsets[u] as usize..g.offsets[u + 1] as usize;
+        for ((&keep, &v), &len) in mask[row.clone()]
+            .iter()
+            .zip(&g.neighbors[row.clone()])
+            .zip(&g.lengths[row])
+        {
+            if keep {
+                edges.push((u as u32, v, f64::from(len)));
             }
         }
     }
