@@ -6,14 +6,13 @@
 
 mod cli;
 
-use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use serde::Serialize;
 
-use fivebar::model::{BUILTIN_DESIGNS, ConfigReport, Design};
+use fivebar::model::{ConfigReport, Design};
 
 /// Configuration spaces and mode-switching motion planning for parallel five-bar manipulators.
 #[derive(Parser)]
@@ -90,7 +89,8 @@ enum Command {
     /// A case study end to end: search its configurations, build, plan both ways, write
     /// DIR/report.json and pictures (overviews, manifold views, path.gif).
     Demo {
-        /// case1 or case2.
+        /// Which case study.
+        #[arg(value_parser = ["case1", "case2"])]
         case: String,
         /// Output folder.
         #[arg(long)]
@@ -114,7 +114,7 @@ enum Command {
     /// Open the desktop app on a built-in design (the default with no command).
     #[cfg(feature = "gui")]
     App {
-        /// Built-in design (case1, case2).
+        /// Design file (TOML) or built-in name (case1, case2).
         #[arg(default_value = "case1")]
         design: String,
     },
@@ -126,7 +126,8 @@ enum Command {
     ExportDistanceSystem(cli::export_distance_system::ExportDistanceSystemArgs),
     /// Benchmarks.
     Bench {
-        /// What to benchmark (`nag`, `render`).
+        /// What to benchmark.
+        #[arg(value_parser = ["nag", "render"])]
         what: String,
         /// Smaller systems, fewer targets.
         #[arg(long)]
@@ -144,8 +145,8 @@ enum Command {
 #[cfg(feature = "gui")]
 #[derive(clap::Args)]
 struct SceneOpts {
-    /// manifold, workspace, input, mechanism or all.
-    #[arg(long, default_value = "all")]
+    /// Which view.
+    #[arg(long, default_value = "all", value_parser = ["manifold", "workspace", "input", "mechanism", "all"])]
     view: String,
     /// Frame width, pixels.
     #[arg(long, default_value_t = 1600)]
@@ -153,9 +154,9 @@ struct SceneOpts {
     /// Frame height, pixels.
     #[arg(long, default_value_t = 1000)]
     height: u32,
-    /// Point colouring: working-mode, branch (no roadmap needed), input, output, io,
-    /// clearance (build or load the roadmap).
-    #[arg(long, default_value = "working-mode")]
+    /// Point colouring: working-mode and branch need no roadmap; input, output, io and
+    /// clearance build or load it.
+    #[arg(long, default_value = "working-mode", value_parser = ["working-mode", "branch", "input", "output", "io", "clearance"])]
     color: String,
     /// 3D camera azimuth, degrees.
     #[arg(long, default_value_t = -50.0, allow_hyphen_values = true)]
@@ -201,21 +202,7 @@ impl SceneOpts {
 
 /// Loads a design by path, or by built-in name when no such file exists.
 fn load_design(arg: &str) -> Result<Design> {
-    let path = Path::new(arg);
-    if path.exists() || arg.ends_with(".toml") {
-        return Design::load(path).map_err(Into::into);
-    }
-    if BUILTIN_DESIGNS.iter().any(|(n, _)| *n == arg) {
-        return Design::builtin(arg).map_err(Into::into);
-    }
-    anyhow::bail!(
-        "`{arg}` is neither a design file nor a built-in design (built-ins: {})",
-        BUILTIN_DESIGNS
-            .iter()
-            .map(|(n, _)| *n)
-            .collect::<Vec<_>>()
-            .join(", ")
-    )
+    Design::from_file_or_builtin(arg).map_err(Into::into)
 }
 
 fn print_json(value: &impl Serialize) -> Result<()> {

@@ -114,7 +114,7 @@ fn c32(c: crate::render::Rgba) -> Color32 {
 impl FivebarApp {
     /// The app on a built-in design.
     pub fn new(design_name: &str) -> Result<Self, crate::model::DesignError> {
-        let design = Design::builtin(design_name)?;
+        let design = Design::from_file_or_builtin(design_name)?;
         let mut app = Self {
             params_edit: *design.params(),
             design: design.clone(),

@@ -30,7 +30,7 @@ pub struct SampleArgs {
     pub check: bool,
     /// `charts`: closed-form FK/IK charts (fast); `slices`: the general sampler, coordinate
     /// slices in rotated coordinates solved by parameter homotopies.
-    #[arg(long, default_value = "charts")]
+    #[arg(long, default_value = "charts", value_parser = ["charts", "slices"])]
     pub method: String,
     /// Print JSON instead of text.
     #[arg(long)]

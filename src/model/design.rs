@@ -162,8 +162,8 @@ pub enum DesignError {
         /// l2 + l4.
         dyad_max: f64,
     },
-    /// No built-in design of that name.
-    #[error("no built-in design named `{name}` (available: {available})")]
+    /// No built-in design of that name (and no design file at that path).
+    #[error("`{name}` is neither a design file nor a built-in design (built-ins: {available})")]
     UnknownBuiltin {
         /// The name asked for.
         name: String,
@@ -319,6 +319,17 @@ impl Design {
             reason,
         })?;
         Self::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// A design file when `arg` names an existing file or ends in `.toml`, else the built-in
+    /// design of that name (what every command and the app accept as DESIGN).
+    pub fn from_file_or_builtin(arg: &str) -> Result<Self, DesignError> {
+        let path = Path::new(arg);
+        if path.exists() || arg.ends_with(".toml") {
+            Self::load(path)
+        } else {
+            Self::builtin(arg)
+        }
     }
 
     /// One of the designs shipped with the program (`case1`, `case2`).
