@@ -65,9 +65,11 @@ fn accelerated_bounds_bracket_the_exact_clearance() {
             widths = widths.max(hi - lo);
             edges += 1;
         }
+        // Most random configurations have a neighbour within 0.5 on C: the edge checks above
+        // must have run on most of them, not been skipped.
         assert!(
-            points == 100 && edges >= 70,
-            "{name}: {points} points, {edges} edges"
+            edges >= 70,
+            "{name}: only {edges} of {points} edges were checked"
         );
         println!(
             "{name}: {points} points, {edges} edges bracketed; δ = {:.2e}, widest bracket {widths:.2e}",

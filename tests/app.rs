@@ -107,14 +107,18 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
     let (avoid, free) = h.state().plans.clone().expect("planned");
     let free = free.expect("the unpruned radius graph connects them");
     assert!(free.path_length >= free.ambient_distance - 1e-9);
-    // With avoidance: a path no shorter than without, or the different-modes error.
+    // At T = 0 avoidance removes no edge (clearances are ≥ 0) and keeps no clearance, so the
+    // two plans are the same problem: the same path.
     match &avoid {
-        Ok(p) => assert!(
-            p.path_length >= free.path_length - 1e-6 * free.path_length.max(1.0)
-                || p.nodes.len() > 1
-        ),
-        Err(e) => assert!(e.contains("input modes"), "{e}"),
+        Ok(p) => {
+            assert_eq!(p.path.len(), free.path.len());
+            assert!((p.path_length - free.path_length).abs() <= 1e-12 * free.path_length);
+            assert_eq!(p.nodes, free.nodes);
+        }
+        Err(e) => panic!("at T = 0 avoidance cannot fail where free planning succeeds: {e}"),
     }
+    // The shortened path is no longer than the graph path it came from.
+    assert!(free.path_length <= free.path_length_graph + 1e-12);
     show_picture(&mut h);
     let img = h.render().expect("render the window");
     if let Err(e) = common::snapshot::check_snapshot("app_planned", "kittest-wgpu", &img) {

@@ -189,6 +189,19 @@ fn solve_distance_json_reports_counts_and_the_nearest_point() {
         .sum::<f64>()
         .sqrt();
     assert!((dd - d).abs() < 1e-9, "{dd} vs {d}");
+    // And that point is on I: on C (F = 0) with C, D, F collinear (g = 0), checked with the
+    // closed-form model, not the homotopy's equations.
+    let design = fivebar::model::Design::builtin("case1").unwrap();
+    let on = fivebar::model::Config {
+        z: w.clone().try_into().unwrap(),
+    };
+    let residual = design.relative_residual(&design.system(), &on);
+    assert!(residual < 1e-9, "argmin off C: {residual:e}");
+    let cdf = design.singularities(&on).input_cdf;
+    assert!(
+        cdf.abs() < 1e-9,
+        "argmin not input-singular: C, D, F area {cdf:e}"
+    );
 
     let z2 = config_arg("case1", 1.05, 1.95);
     let v = json(&[

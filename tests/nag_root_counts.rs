@@ -101,8 +101,12 @@ fn cyclic5_has_70_solutions() {
 #[test]
 fn cyclic6_has_156_solutions() {
     let r = check_count("cyclic-6", &cyclic(6), 156);
+    // Cyclic-6 has no positive-dimensional solution set (cyclic-4 and -8 do), so the other
+    // 6! − 156 = 564 total-degree paths all go to infinity (none ends at a finite singular
+    // point, none is lost).
     let c = r.counts();
-    assert_eq!(c.paths, 720);
+    assert_eq!(c.at_infinity + c.singular, 564, "{c:?}");
+    assert_eq!(c.singular, 0, "{c:?}");
 }
 
 #[test]

@@ -20,10 +20,13 @@ fn check(design: &Design) {
     let design = design.clone();
     let eps = 1.0;
     let s = slice_sample(&design, eps, 5, &mut |_, _| {}).unwrap();
-    // Every generic slice of C has the same number of complex points: the degree of C.
-    let d = s.degree_per_pair[0];
+    // Every generic slice of C has the same number of complex points, the degree of C: four
+    // quadrics cut by two generic hyperplanes bound it by Bézout's 16, and the five-bar's is 14
+    // (the other two paths go to infinity) on both paper designs and a random one, on every
+    // coordinate pair (docs/manifold.md). A lost or spurious slice solution changes it.
+    let d = 14;
     assert!(
-        d > 0 && s.degree_per_pair.iter().all(|&k| k == d),
+        !s.degree_per_pair.is_empty() && s.degree_per_pair.iter().all(|&k| k == d),
         "{:?}",
         s.degree_per_pair
     );
