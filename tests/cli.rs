@@ -259,3 +259,34 @@ fn sample_writes_csv() {
     assert!(!ok && err.contains("positive"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn build_writes_the_cache_that_plan_reads() {
+    let dir = std::env::temp_dir().join(format!("fivebar-cli-cache-{}", std::process::id()));
+    let cache = dir.to_str().unwrap();
+    let common = ["--eps", "0.45", "--threshold", "0", "--cache", cache];
+    let mut build = vec!["build", "case2"];
+    build.extend(common);
+    let (ok, _, stderr) = fivebar(&build);
+    assert!(ok, "{stderr}");
+    assert!(stderr.contains("saved the roadmap to"), "{stderr}");
+    let fk = json(&["fk", "case2", "--phi", "1.2", "--psi", "-0.5", "--json"]);
+    let z = |k: usize| -> String {
+        fk["solutions"][k]["configuration"]["z"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap().to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let (s, g) = (z(0), z(0));
+    let mut plan = vec!["plan", "case2", "--start", &s, "--goal", &g, "--no-shorten"];
+    plan.extend(common);
+    let (_, _, stderr) = fivebar(&plan);
+    assert!(
+        stderr.contains("loaded the roadmap from"),
+        "plan rebuilt instead of loading build's file: {stderr}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -30,7 +30,8 @@ pub struct BuildArgs {
     /// ambient space between sheets of C), for comparison (docs/roadmap.md).
     #[arg(long)]
     pub paper_edges: bool,
-    /// Where the wfs estimate W is cached (when ε is derived from it).
+    /// Cache directory: the wfs estimate W (when ε is derived from it) and the roadmap, which
+    /// `plan`, `render` and `demo` then load.
     #[arg(long, default_value = ".fivebar-cache")]
     pub cache: std::path::PathBuf,
     /// Print JSON instead of text.
@@ -91,7 +92,7 @@ fn build(
             &mut |line| eprintln!("build: {line}"),
         )?),
     };
-    let report = super::progress::with_progress("build", |control| {
+    let built = super::progress::with_progress("build", |control| {
         fivebar::roadmap::build::build_roadmap_from(
             design,
             &opts,
@@ -99,8 +100,13 @@ fn build(
             &mut |line| eprintln!("build: {line}"),
             control,
         )
-    })?
-    .report;
+    })?;
+    // Saved where `plan`, `render` and `demo` look for it.
+    match fivebar::roadmap::cache::save_built(design, &opts, cache_dir, &built) {
+        Ok(path) => eprintln!("build: saved the roadmap to {}", path.display()),
+        Err(e) => eprintln!("build: could not save the roadmap: {e}"),
+    }
+    let report = built.report;
     if json {
         return print_json(&report);
     }

@@ -1,3 +1,6 @@
+//! The command-line front end's commands, one file each: its `#[derive(Args)]` struct and
+//! `run` (parse, call the library, print text or JSON). Shared helpers: [`progress`].
+
 pub mod bench;
 pub mod build;
 pub mod converge;

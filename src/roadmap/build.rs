@@ -526,6 +526,7 @@ pub fn build_roadmap_from(
 }
 
 /// A build's report and data.
+#[derive(Clone, Debug)]
 pub struct Built {
     /// The report.
     pub report: BuildReport,

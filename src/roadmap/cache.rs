@@ -477,17 +477,12 @@ pub fn load_or_estimate_wfs(
     Ok(est)
 }
 
-/// Load the roadmap of `design` with `options` from `cache_dir`, or build and save it.
-/// A stale or corrupt file is rebuilt (the reason is in the provenance), never trusted.
-/// `control` reports progress and can cancel the build.
-pub fn load_or_build(
+/// The file of the roadmap of `design` built with `options` in `cache_dir`, and its key.
+pub fn roadmap_file(
     design: &Design,
     options: &super::build::BuildOptions,
     cache_dir: &Path,
-    progress: &mut dyn FnMut(&str),
-    control: &super::graph::Control,
-) -> Result<(CachedRoadmap, Provenance), super::build::BuildError> {
-    options.validate()?;
+) -> (PathBuf, u64) {
     let key = cache_key(
         design,
         &[
@@ -505,6 +500,34 @@ pub fn load_or_build(
         "{}-{key:016x}.roadmap",
         design.name().replace(['/', ' ', '\\'], "_")
     ));
+    (path, key)
+}
+
+/// Saves a roadmap just built with `options` where [`load_or_build`] looks for it (what
+/// `fivebar build` does, so that `plan`, `render` and `demo` reuse it).
+pub fn save_built(
+    design: &Design,
+    options: &super::build::BuildOptions,
+    cache_dir: &Path,
+    built: &super::build::Built,
+) -> std::io::Result<PathBuf> {
+    let (path, key) = roadmap_file(design, options, cache_dir);
+    save(&path, key, &CachedRoadmap::from_built(built.clone()))?;
+    Ok(path)
+}
+
+/// Load the roadmap of `design` with `options` from `cache_dir`, or build and save it.
+/// A stale or corrupt file is rebuilt (the reason is in the provenance), never trusted.
+/// `control` reports progress and can cancel the build.
+pub fn load_or_build(
+    design: &Design,
+    options: &super::build::BuildOptions,
+    cache_dir: &Path,
+    progress: &mut dyn FnMut(&str),
+    control: &super::graph::Control,
+) -> Result<(CachedRoadmap, Provenance), super::build::BuildError> {
+    options.validate()?;
+    let (path, key) = roadmap_file(design, options, cache_dir);
     let reason = match load(&path, key) {
         Ok(r) => return Ok((r, Provenance::Loaded(path))),
         Err(e) => e.to_string(),
@@ -515,16 +538,7 @@ pub fn load_or_build(
         None => Some(load_or_estimate_wfs(design, options, cache_dir, progress)?),
     };
     let built = super::build::build_roadmap_from(design, options, wfs, progress, control)?;
-    let r = CachedRoadmap {
-        epsilon: built.report.epsilon,
-        threshold: built.report.threshold,
-        graph: built.graph,
-        node_clearance: built.node_clearance.hi,
-        node_clearance_lo: built.node_clearance.lo,
-        keep: built.keep,
-        edge_clearance: built.edge_clearance,
-        crosses_output: built.crosses_output,
-    };
+    let r = CachedRoadmap::from_built(built);
     match save(&path, key, &r) {
         Ok(()) => progress(&format!("saved the roadmap to {}", path.display())),
         Err(e) => progress(&format!(
@@ -536,6 +550,20 @@ pub fn load_or_build(
 }
 
 impl CachedRoadmap {
+    /// The stored form of a build.
+    pub fn from_built(built: super::build::Built) -> Self {
+        Self {
+            epsilon: built.report.epsilon,
+            threshold: built.report.threshold,
+            graph: built.graph,
+            node_clearance: built.node_clearance.hi,
+            node_clearance_lo: built.node_clearance.lo,
+            keep: built.keep,
+            edge_clearance: built.edge_clearance,
+            crosses_output: built.crosses_output,
+        }
+    }
+
     /// The roadmap pruned at another threshold from the stored brackets: every decided edge
     /// is reused; only edges whose bracket contains `threshold` are settled again (the
     /// accelerated bracket, then exact end points and interiors, [`super::prune`]). Returns

@@ -1,4 +1,5 @@
-//! The radius graph on a sample, clearance-based pruning, modes and A*.
+//! The radius graph on a sample, components (petgraph's union–find) and A* (ours: 1.46× faster
+//! than petgraph's on a Case 1 roadmap, `benches/astar.rs`).
 //!
 //! Conventions: nodes are base-frame configurations; edge weights are Euclidean lengths in
 //! ℝ⁶; the graph is stored as a symmetric CSR (each undirected edge twice).
