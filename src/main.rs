@@ -48,69 +48,13 @@ enum Command {
     Curves(cli::curves::CurvesArgs),
     /// Render a view (or all four) offscreen to a PNG.
     #[cfg(feature = "gui")]
-    Render {
-        /// Design file (TOML) or built-in name (case1, case2).
-        design: String,
-        /// Output PNG.
-        #[arg(long)]
-        out: std::path::PathBuf,
-        /// The configuration shown by the mechanism view (default: one IK solution).
-        #[arg(long, allow_hyphen_values = true)]
-        config: Option<String>,
-        #[command(flatten)]
-        scene: SceneOpts,
-    },
+    Render(cli::render::RenderArgs),
     /// Plan a path and animate the mechanism along it (GIF and/or PNG frames).
     #[cfg(feature = "gui")]
-    Animate {
-        /// Design file (TOML) or built-in name (case1, case2).
-        design: String,
-        /// Start configuration: six comma-separated numbers, base frame.
-        #[arg(long, allow_hyphen_values = true)]
-        start: String,
-        /// Goal configuration: six comma-separated numbers, base frame.
-        #[arg(long, allow_hyphen_values = true)]
-        goal: String,
-        /// Plan without input-singularity avoidance.
-        #[arg(long)]
-        no_avoid: bool,
-        /// Number of frames.
-        #[arg(long, default_value_t = 120)]
-        frames: usize,
-        /// Output GIF.
-        #[arg(long)]
-        out: Option<std::path::PathBuf>,
-        /// Also write frame_0000.png … into this folder.
-        #[arg(long)]
-        frames_dir: Option<std::path::PathBuf>,
-        #[command(flatten)]
-        scene: SceneOpts,
-    },
+    Animate(cli::animate::AnimateArgs),
     /// A case study end to end: search its configurations, build, plan both ways, write
     /// DIR/report.json and pictures (overviews, manifold views, path.gif).
-    Demo {
-        /// Which case study.
-        #[arg(value_parser = ["case1", "case2"])]
-        case: String,
-        /// Output folder.
-        #[arg(long)]
-        out: std::path::PathBuf,
-        /// ε (default: factor · W / 2).
-        #[arg(long, allow_hyphen_values = true)]
-        eps: Option<f64>,
-        /// Pruning threshold T (default: r(ε)).
-        #[arg(long, allow_hyphen_values = true)]
-        threshold: Option<f64>,
-        /// Cache directory for built roadmaps.
-        #[arg(long, default_value = ".fivebar-cache")]
-        cache: std::path::PathBuf,
-        /// Only the report, no pictures.
-        #[arg(long)]
-        no_images: bool,
-        /// Frames of path.gif (0: none).
-        #[arg(long, default_value_t = 60)]
-        frames: usize,
-    },
+    Demo(cli::demo::DemoCmdArgs),
     /// Open the desktop app on a built-in design (the default with no command).
     #[cfg(feature = "gui")]
     App {
@@ -125,79 +69,7 @@ enum Command {
     /// as a Bertini input file, for comparisons with other solvers.
     ExportDistanceSystem(cli::export_distance_system::ExportDistanceSystemArgs),
     /// Benchmarks.
-    Bench {
-        /// What to benchmark.
-        #[arg(value_parser = ["nag", "render"])]
-        what: String,
-        /// Smaller systems, fewer targets.
-        #[arg(long)]
-        quick: bool,
-        /// The systems of scripts/bench-vs-bertini.sh instead.
-        #[arg(long)]
-        compare: bool,
-        /// Print JSON instead of text.
-        #[arg(long)]
-        json: bool,
-    },
-}
-
-/// Picture options shared by `render` and `animate`.
-#[cfg(feature = "gui")]
-#[derive(clap::Args)]
-struct SceneOpts {
-    /// Which view.
-    #[arg(long, default_value = "all", value_parser = ["manifold", "workspace", "input", "mechanism", "all"])]
-    view: String,
-    /// Frame width, pixels.
-    #[arg(long, default_value_t = 1600)]
-    width: u32,
-    /// Frame height, pixels.
-    #[arg(long, default_value_t = 1000)]
-    height: u32,
-    /// Point colouring: working-mode and branch need no roadmap; input, output, io and
-    /// clearance build or load it.
-    #[arg(long, default_value = "working-mode", value_parser = ["working-mode", "branch", "input", "output", "io", "clearance"])]
-    color: String,
-    /// 3D camera azimuth, degrees.
-    #[arg(long, default_value_t = -50.0, allow_hyphen_values = true)]
-    yaw: f32,
-    /// 3D camera elevation, degrees.
-    #[arg(long, default_value_t = 25.0, allow_hyphen_values = true)]
-    pitch: f32,
-    /// 3D camera zoom (> 1 is closer).
-    #[arg(long, default_value_t = 1.0)]
-    zoom: f32,
-    /// ε of the roadmap (default: factor · W / 2).
-    #[arg(long, allow_hyphen_values = true)]
-    eps: Option<f64>,
-    /// Pruning threshold T (default: r(ε)).
-    #[arg(long, allow_hyphen_values = true)]
-    threshold: Option<f64>,
-    /// Cache directory for built roadmaps.
-    #[arg(long, default_value = ".fivebar-cache")]
-    cache: std::path::PathBuf,
-    /// FK grid size per angle when no roadmap is used.
-    #[arg(long, default_value_t = 160)]
-    grid: usize,
-}
-
-#[cfg(feature = "gui")]
-impl SceneOpts {
-    fn args(self) -> cli::render::SceneArgs {
-        cli::render::SceneArgs {
-            view: self.view,
-            width: self.width,
-            height: self.height,
-            color: self.color,
-            yaw_deg: self.yaw,
-            pitch_deg: self.pitch,
-            zoom: self.zoom,
-            eps: self.eps,
-            threshold: self.threshold,
-            cache: self.cache,
-            grid: self.grid,
-        }
-    }
+    Bench(cli::bench::BenchArgs),
 }
 
 /// Loads a design by path, or by built-in name when no such file exists.
@@ -229,50 +101,6 @@ fn config_text(r: &ConfigReport) -> String {
     )
 }
 
-fn bench(what: &str, quick: bool, compare: bool, json: bool) -> Result<()> {
-    #[cfg(feature = "gui")]
-    if what == "render" {
-        return cli::render::bench_render(json);
-    }
-    anyhow::ensure!(
-        what == "nag",
-        "unknown benchmark `{what}` (available: nag, render)"
-    );
-    let rows = if compare {
-        cli::bench::run_compare()?
-    } else {
-        cli::bench::run(quick)?
-    };
-    if json {
-        return print_json(&rows);
-    }
-    println!(
-        "{:<22} {:>7} {:>14} {:>14} {:>8} {:>10} {:>7} {:>10}",
-        "system",
-        "paths",
-        "paths/s 1thr",
-        "paths/s all",
-        "threads",
-        "mean steps",
-        "failed",
-        "min finite"
-    );
-    for r in &rows {
-        println!(
-            "{:<22} {:>7} {:>14.0} {:>14.0} {:>8} {:>10.1} {:>7} {:>10}",
-            r.name,
-            r.paths,
-            r.paths_per_s_1thread,
-            r.paths_per_s_all,
-            r.threads,
-            r.mean_steps,
-            r.failed,
-            r.min_finite
-        );
-    }
-    Ok(())
-}
-
 fn run(cli: Cli) -> Result<()> {
     let Some(command) = cli.command else {
         #[cfg(feature = "gui")]
@@ -289,66 +117,17 @@ fn run(cli: Cli) -> Result<()> {
         Command::Fk(args) => cli::fk::run(&args),
         Command::Ik(args) => cli::ik::run(&args),
         Command::SolveDistance(args) => cli::solve_distance::run(&args),
-        Command::Bench {
-            what,
-            quick,
-            compare,
-            json,
-        } => bench(&what, quick, compare, json),
+        Command::Bench(args) => cli::bench::run_cmd(&args),
         Command::Sample(args) => cli::sample::run(&args),
         Command::Build(args) => cli::build::run(&args),
         Command::Plan(args) => cli::plan::run(&args),
         Command::Converge(args) => cli::converge::run(&args),
         Command::Curves(args) => cli::curves::run(&args),
         #[cfg(feature = "gui")]
-        Command::Render {
-            design,
-            out,
-            config,
-            scene,
-        } => cli::render::render(
-            &load_design(&design)?,
-            &scene.args(),
-            config.as_deref(),
-            &out,
-        ),
+        Command::Render(args) => cli::render::run(&args),
         #[cfg(feature = "gui")]
-        Command::Animate {
-            design,
-            start,
-            goal,
-            no_avoid,
-            frames,
-            out,
-            frames_dir,
-            scene,
-        } => cli::render::animate_cmd(
-            &load_design(&design)?,
-            &scene.args(),
-            &start,
-            &goal,
-            no_avoid,
-            frames,
-            out.as_deref(),
-            frames_dir.as_deref(),
-        ),
-        Command::Demo {
-            case,
-            out,
-            eps,
-            threshold,
-            cache,
-            no_images,
-            frames,
-        } => cli::demo::demo(&cli::demo::DemoArgs {
-            case: &case,
-            out: &out,
-            eps,
-            threshold,
-            cache: &cache,
-            images: !no_images,
-            frames,
-        }),
+        Command::Animate(args) => cli::animate::run(&args),
+        Command::Demo(args) => cli::demo::run(&args),
         Command::Topology(args) => cli::topology::run(&args),
         Command::ExportDistanceSystem(args) => cli::export_distance_system::run(&args),
     }

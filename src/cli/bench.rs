@@ -216,3 +216,62 @@ pub fn run(quick: bool) -> Result<Vec<BenchRow>> {
     }
     Ok(rows)
 }
+
+/// Arguments of `fivebar bench`.
+#[derive(clap::Args, Clone)]
+pub struct BenchArgs {
+    /// What to benchmark.
+    #[arg(value_parser = ["nag", "render"])]
+    pub what: String,
+    /// Smaller systems, fewer targets.
+    #[arg(long)]
+    pub quick: bool,
+    /// The systems of scripts/bench-vs-bertini.sh instead.
+    #[arg(long)]
+    pub compare: bool,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `fivebar bench`.
+pub fn run_cmd(a: &BenchArgs) -> anyhow::Result<()> {
+    let (what, quick, compare, json) = (a.what.as_str(), a.quick, a.compare, a.json);
+    #[cfg(feature = "gui")]
+    if what == "render" {
+        return super::render::bench_render(json);
+    }
+    anyhow::ensure!(
+        what == "nag",
+        "unknown benchmark `{what}` (available: nag, render)"
+    );
+    let rows = if compare { run_compare()? } else { run(quick)? };
+    if json {
+        return crate::print_json(&rows);
+    }
+    println!(
+        "{:<22} {:>7} {:>14} {:>14} {:>8} {:>10} {:>7} {:>10}",
+        "system",
+        "paths",
+        "paths/s 1thr",
+        "paths/s all",
+        "threads",
+        "mean steps",
+        "failed",
+        "min finite"
+    );
+    for r in &rows {
+        println!(
+            "{:<22} {:>7} {:>14.0} {:>14.0} {:>8} {:>10.1} {:>7} {:>10}",
+            r.name,
+            r.paths,
+            r.paths_per_s_1thread,
+            r.paths_per_s_all,
+            r.threads,
+            r.mean_steps,
+            r.failed,
+            r.min_finite
+        );
+    }
+    Ok(())
+}

@@ -68,6 +68,46 @@ pub struct DemoReport {
     pub images: Vec<String>,
 }
 
+/// Arguments of `fivebar demo`.
+#[derive(clap::Args, Clone)]
+pub struct DemoCmdArgs {
+    /// Which case study.
+    #[arg(value_parser = ["case1", "case2"])]
+    pub case: String,
+    /// Output folder.
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+    /// ε (default: factor · W / 2).
+    #[arg(long, allow_hyphen_values = true)]
+    pub eps: Option<f64>,
+    /// Pruning threshold T (default: r(ε)).
+    #[arg(long, allow_hyphen_values = true)]
+    pub threshold: Option<f64>,
+    /// Cache directory for built roadmaps.
+    #[arg(long, default_value = ".fivebar-cache")]
+    pub cache: std::path::PathBuf,
+    /// Only the report, no pictures.
+    #[arg(long)]
+    pub no_images: bool,
+    /// Frames of path.gif (0: none).
+    #[arg(long, default_value_t = 60)]
+    pub frames: usize,
+}
+
+/// Runs `fivebar demo`.
+pub fn run(a: &DemoCmdArgs) -> Result<()> {
+    demo(&DemoArgs {
+        case: &a.case,
+        out: &a.out,
+        eps: a.eps,
+        threshold: a.threshold,
+        cache: &a.cache,
+        images: !a.no_images,
+        frames: a.frames,
+    })
+}
+
+/// What [`demo`] needs.
 pub struct DemoArgs<'a> {
     pub case: &'a str,
     pub out: &'a Path,

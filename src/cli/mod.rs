@@ -1,6 +1,8 @@
 //! The command-line front end's commands, one file each: its `#[derive(Args)]` struct and
 //! `run` (parse, call the library, print text or JSON). Shared helpers: [`progress`].
 
+#[cfg(feature = "gui")]
+pub mod animate;
 pub mod bench;
 pub mod build;
 pub mod converge;

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
+use clap::Args;
 
 use fivebar::model::{Config, Design};
 use fivebar::render::coloring::{Coloring, scene_points};
@@ -12,6 +13,64 @@ use fivebar::render::{AdapterChoice, Gpu, Renderer, Scene, ScenePath, View, pale
 use fivebar::roadmap::build::BuildOptions;
 use fivebar::roadmap::cache::CachedRoadmap;
 use fivebar::roadmap::plan::Planner;
+
+/// Scene options shared by `render` and `animate`.
+#[derive(clap::Args, Clone)]
+pub struct SceneOpts {
+    /// Which view.
+    #[arg(long, default_value = "all", value_parser = ["manifold", "workspace", "input", "mechanism", "all"])]
+    pub view: String,
+    /// Frame width, pixels.
+    #[arg(long, default_value_t = 1600)]
+    pub width: u32,
+    /// Frame height, pixels.
+    #[arg(long, default_value_t = 1000)]
+    pub height: u32,
+    /// Point colouring: working-mode and branch need no roadmap; input, output, io and
+    /// clearance build or load it.
+    #[arg(long, default_value = "working-mode", value_parser = ["working-mode", "branch", "input", "output", "io", "clearance"])]
+    pub color: String,
+    /// 3D camera azimuth, degrees.
+    #[arg(long, default_value_t = -50.0, allow_hyphen_values = true)]
+    pub yaw: f32,
+    /// 3D camera elevation, degrees.
+    #[arg(long, default_value_t = 25.0, allow_hyphen_values = true)]
+    pub pitch: f32,
+    /// 3D camera zoom (> 1 is closer).
+    #[arg(long, default_value_t = 1.0)]
+    pub zoom: f32,
+    /// ε of the roadmap (default: factor · W / 2).
+    #[arg(long, allow_hyphen_values = true)]
+    pub eps: Option<f64>,
+    /// Pruning threshold T (default: r(ε)).
+    #[arg(long, allow_hyphen_values = true)]
+    pub threshold: Option<f64>,
+    /// Cache directory for built roadmaps.
+    #[arg(long, default_value = ".fivebar-cache")]
+    pub cache: std::path::PathBuf,
+    /// FK grid size per angle when no roadmap is used.
+    #[arg(long, default_value_t = 160)]
+    pub grid: usize,
+}
+
+impl SceneOpts {
+    /// The library-facing options.
+    pub fn args(self) -> SceneArgs {
+        SceneArgs {
+            view: self.view,
+            width: self.width,
+            height: self.height,
+            color: self.color,
+            yaw_deg: self.yaw,
+            pitch_deg: self.pitch,
+            zoom: self.zoom,
+            eps: self.eps,
+            threshold: self.threshold,
+            cache: self.cache,
+            grid: self.grid,
+        }
+    }
+}
 
 /// Options shared by render and animate.
 pub struct SceneArgs {
@@ -290,4 +349,29 @@ pub fn bench_render(json: bool) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// Arguments of `fivebar render`.
+#[derive(Args, Clone)]
+pub struct RenderArgs {
+    /// Design file (TOML) or built-in name (case1, case2).
+    pub design: String,
+    /// Output PNG.
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+    /// The configuration shown by the mechanism view (default: one IK solution).
+    #[arg(long, allow_hyphen_values = true)]
+    pub config: Option<String>,
+    #[command(flatten)]
+    pub scene: SceneOpts,
+}
+
+/// Runs `fivebar render`.
+pub fn run(a: &RenderArgs) -> Result<()> {
+    render(
+        &crate::load_design(&a.design)?,
+        &a.scene.clone().args(),
+        a.config.as_deref(),
+        &a.out,
+    )
 }
