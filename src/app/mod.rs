@@ -260,9 +260,9 @@ impl FivebarApp {
         let job = Job::spawn("plan", "planning and shortening", move || {
             let planner = Planner::new(&design, &r.graph, &r.node_clearance, &r.keep);
             let run = |avoid: bool| -> Result<PlanResult, String> {
-                let t = if avoid { r.threshold } else { 0.0 };
-                let shortener =
-                    Shortener::new(&design, ShortenOptions::new(t)).map_err(|e| e.to_string())?;
+                let seed = crate::roadmap::build::BuildOptions::default().seed;
+                let options = ShortenOptions::for_plan(avoid, r.threshold, seed);
+                let shortener = Shortener::new(&design, options).map_err(|e| e.to_string())?;
                 planner
                     .plan_shortened(&s, &g, avoid, r.threshold, &shortener, &c)
                     .map_err(|e| e.to_string())
@@ -653,34 +653,16 @@ impl FivebarApp {
                 self.apply_threshold();
             }
             if let Some((job, control)) = &self.threshold_job {
-                let done = control.done.load(std::sync::atomic::Ordering::Relaxed);
-                let total = control
-                    .total
-                    .load(std::sync::atomic::Ordering::Relaxed)
-                    .max(1);
-                ui.add(egui::ProgressBar::new(done as f32 / total as f32).text(job.label.clone()));
-                if ui.button("Cancel").clicked() {
-                    control
-                        .cancel
-                        .store(true, std::sync::atomic::Ordering::Relaxed);
-                }
+                progress_with_cancel(ui, job.label.clone(), control, "Cancel");
             }
         }
         if let Some((job, control)) = &self.build {
-            let done = control.done.load(std::sync::atomic::Ordering::Relaxed);
-            let total = control
-                .total
-                .load(std::sync::atomic::Ordering::Relaxed)
-                .max(1);
-            ui.add(
-                egui::ProgressBar::new(done as f32 / total as f32)
-                    .text(format!("{}: {done}/{total}", job.label)),
+            let (done, total) = (
+                control.done.load(std::sync::atomic::Ordering::Relaxed),
+                control.total.load(std::sync::atomic::Ordering::Relaxed),
             );
-            if ui.button("Cancel build").clicked() {
-                control
-                    .cancel
-                    .store(true, std::sync::atomic::Ordering::Relaxed);
-            }
+            let label = format!("{}: {done}/{}", job.label, total.max(1));
+            progress_with_cancel(ui, label, control, "Cancel build");
         } else if ui.button("Build roadmap").clicked() {
             self.start_build();
         }
@@ -740,17 +722,7 @@ impl FivebarApp {
         }
         let ready = self.start.is_some() && self.goal.is_some() && self.roadmap.is_some();
         if let Some((job, control)) = &self.plan_job {
-            let done = control.done.load(std::sync::atomic::Ordering::Relaxed);
-            let total = control
-                .total
-                .load(std::sync::atomic::Ordering::Relaxed)
-                .max(1);
-            ui.add(egui::ProgressBar::new(done as f32 / total as f32).text(job.label.clone()));
-            if ui.button("Cancel plan").clicked() {
-                control
-                    .cancel
-                    .store(true, std::sync::atomic::Ordering::Relaxed);
-            }
+            progress_with_cancel(ui, job.label.clone(), control, "Cancel plan");
         } else if ui.add_enabled(ready, egui::Button::new("Plan")).clicked() {
             self.start_plan();
         }
@@ -1186,6 +1158,17 @@ fn parse_opt(text: &str, name: &str) -> Result<Option<f64>, String> {
 impl eframe::App for FivebarApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         FivebarApp::ui(self, ui);
+    }
+}
+
+/// A progress bar for a worker's `control` and a button that asks it to cancel.
+fn progress_with_cancel(ui: &mut egui::Ui, label: String, control: &Control, cancel: &str) {
+    use std::sync::atomic::Ordering;
+    let done = control.done.load(Ordering::Relaxed);
+    let total = control.total.load(Ordering::Relaxed).max(1);
+    ui.add(egui::ProgressBar::new(done as f32 / total as f32).text(label));
+    if ui.button(cancel).clicked() {
+        control.cancel.store(true, Ordering::Relaxed);
     }
 }
 

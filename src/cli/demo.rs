@@ -77,15 +77,8 @@ pub struct DemoCmdArgs {
     /// Output folder.
     #[arg(long)]
     pub out: std::path::PathBuf,
-    /// ε (default: factor · W / 2).
-    #[arg(long, allow_hyphen_values = true)]
-    pub eps: Option<f64>,
-    /// Pruning threshold T (default: r(ε)).
-    #[arg(long, allow_hyphen_values = true)]
-    pub threshold: Option<f64>,
-    /// Cache directory for built roadmaps.
-    #[arg(long, default_value = ".fivebar-cache")]
-    pub cache: std::path::PathBuf,
+    #[command(flatten)]
+    pub roadmap: super::args::RoadmapArgs,
     /// Only the report, no pictures.
     #[arg(long)]
     pub no_images: bool,
@@ -99,9 +92,9 @@ pub fn run(a: &DemoCmdArgs) -> Result<()> {
     demo(&DemoArgs {
         case: &a.case,
         out: &a.out,
-        eps: a.eps,
-        threshold: a.threshold,
-        cache: &a.cache,
+        eps: a.roadmap.eps,
+        threshold: a.roadmap.threshold,
+        cache: &a.roadmap.cache,
         images: !a.no_images,
         frames: a.frames,
     })
@@ -187,13 +180,9 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
     let planner = Planner::new(&design, &r.graph, &r.node_clearance, &r.keep);
     let mut plan_errors = Vec::new();
     let mut run = |avoid: bool| -> Result<Option<PlanResult>> {
-        let t = if avoid { r.threshold } else { 0.0 };
         let shortener = Shortener::new(
             &design,
-            ShortenOptions {
-                seed: opts.seed,
-                ..ShortenOptions::new(t)
-            },
+            ShortenOptions::for_plan(avoid, r.threshold, opts.seed),
         )?;
         let label = if avoid {
             "demo: shortening the avoiding path"

@@ -3,6 +3,7 @@
 
 #[cfg(feature = "gui")]
 pub mod animate;
+pub mod args;
 pub mod bench;
 pub mod build;
 pub mod converge;

@@ -2,14 +2,11 @@
 //! C keeping T, measure its clearance, and print the lengths, the output singularities crossed
 //! and the clearance.
 
-use std::path::PathBuf;
-
 use anyhow::{Context, Result};
 use clap::Args;
 use serde::Serialize;
 
 use fivebar::model::Config;
-use fivebar::roadmap::build::BuildOptions;
 use fivebar::roadmap::cache::Provenance;
 use fivebar::roadmap::plan::{PlanResult, Planner, clearance_along, kerf_warning};
 use fivebar::roadmap::shorten::{ShortenOptions, Shortener};
@@ -31,15 +28,8 @@ pub struct PlanArgs {
     /// Keep the graph path: do not shorten it on C.
     #[arg(long)]
     pub no_shorten: bool,
-    /// ε (default: factor · W / 2).
-    #[arg(long, allow_hyphen_values = true)]
-    pub eps: Option<f64>,
-    /// Pruning threshold T (default: r(ε)).
-    #[arg(long, allow_hyphen_values = true)]
-    pub threshold: Option<f64>,
-    /// Cache directory for built roadmaps.
-    #[arg(long, default_value = ".fivebar-cache")]
-    pub cache: PathBuf,
+    #[command(flatten)]
+    pub roadmap: super::args::RoadmapArgs,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
@@ -64,12 +54,9 @@ pub fn run(a: &PlanArgs) -> Result<()> {
     let s = Config::parse(&a.start).context("--start")?;
     let g = Config::parse(&a.goal).context("--goal")?;
     let avoid = !a.no_avoid;
-    let opts = BuildOptions {
-        epsilon: a.eps,
-        threshold: a.threshold,
-        ..BuildOptions::default()
-    };
-    let (roadmap, provenance) = super::progress::load_or_build_with_bar(&design, &opts, &a.cache)?;
+    let opts = a.roadmap.build_options();
+    let (roadmap, provenance) =
+        super::progress::load_or_build_with_bar(&design, &opts, &a.roadmap.cache)?;
     if let Provenance::Loaded(path) = &provenance {
         eprintln!("plan: loaded the roadmap from {}", path.display());
     }
@@ -82,13 +69,9 @@ pub fn run(a: &PlanArgs) -> Result<()> {
     let result = if a.no_shorten {
         planner.plan(&s, &g, avoid)?
     } else {
-        let t = if avoid { roadmap.threshold } else { 0.0 };
         let shortener = Shortener::new(
             &design,
-            ShortenOptions {
-                seed: opts.seed,
-                ..ShortenOptions::new(t)
-            },
+            ShortenOptions::for_plan(avoid, roadmap.threshold, opts.seed),
         )?;
         super::progress::with_progress("plan: shortening", |c| {
             planner.plan_shortened(&s, &g, avoid, roadmap.threshold, &shortener, c)

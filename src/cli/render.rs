@@ -39,15 +39,8 @@ pub struct SceneOpts {
     /// 3D camera zoom (> 1 is closer).
     #[arg(long, default_value_t = 1.0)]
     pub zoom: f32,
-    /// ε of the roadmap (default: factor · W / 2).
-    #[arg(long, allow_hyphen_values = true)]
-    pub eps: Option<f64>,
-    /// Pruning threshold T (default: r(ε)).
-    #[arg(long, allow_hyphen_values = true)]
-    pub threshold: Option<f64>,
-    /// Cache directory for built roadmaps.
-    #[arg(long, default_value = ".fivebar-cache")]
-    pub cache: std::path::PathBuf,
+    #[command(flatten)]
+    pub roadmap: super::args::RoadmapArgs,
     /// FK grid size per angle when no roadmap is used.
     #[arg(long, default_value_t = 160)]
     pub grid: usize,
@@ -64,9 +57,9 @@ impl SceneOpts {
             yaw_deg: self.yaw,
             pitch_deg: self.pitch,
             zoom: self.zoom,
-            eps: self.eps,
-            threshold: self.threshold,
-            cache: self.cache,
+            eps: self.roadmap.eps,
+            threshold: self.roadmap.threshold,
+            cache: self.roadmap.cache,
             grid: self.grid,
         }
     }

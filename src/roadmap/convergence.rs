@@ -163,17 +163,11 @@ pub fn convergence_study(
         seed,
         ..BuildOptions::default()
     };
-    let shorten = |t: f64| -> Result<Shortener<'_>, BuildError> {
-        Shortener::new(
-            design,
-            ShortenOptions {
-                seed,
-                ..ShortenOptions::new(t)
-            },
-        )
-        .map_err(|e| BuildError::InvalidOption(e.to_string()))
+    let shorten = |avoid: bool| -> Result<Shortener<'_>, BuildError> {
+        Shortener::new(design, ShortenOptions::for_plan(avoid, threshold, seed))
+            .map_err(|e| BuildError::InvalidOption(e.to_string()))
     };
-    let (avoiding, free) = (shorten(threshold)?, shorten(0.0)?);
+    let (avoiding, free) = (shorten(true)?, shorten(false)?);
     let mut rows: Vec<ConvergenceRow> = pairs
         .iter()
         .flat_map(|p| {

@@ -94,6 +94,15 @@ impl ShortenOptions {
         }
     }
 
+    /// The defaults for a plan on a roadmap pruned at `roadmap_threshold`: its T when
+    /// avoiding the input singularities, no constraint (T = 0) when not.
+    pub fn for_plan(avoid: bool, roadmap_threshold: f64, seed: u64) -> Self {
+        Self {
+            seed,
+            ..Self::new(if avoid { roadmap_threshold } else { 0.0 })
+        }
+    }
+
     /// Rejects a threshold or spacing that is not a finite number in range.
     pub fn validate(&self) -> Result<(), ShortenError> {
         if !(self.threshold.is_finite() && self.threshold >= 0.0) {
