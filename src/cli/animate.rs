@@ -11,12 +11,8 @@ use super::render::SceneOpts;
 pub struct AnimateArgs {
     /// Design file (TOML) or built-in name (case1, case2).
     pub design: String,
-    /// Start configuration: six comma-separated numbers, base frame.
-    #[arg(long, allow_hyphen_values = true)]
-    pub start: String,
-    /// Goal configuration: six comma-separated numbers, base frame.
-    #[arg(long, allow_hyphen_values = true)]
-    pub goal: String,
+    #[command(flatten)]
+    pub endpoints: super::args::EndpointArgs,
     /// Plan without input-singularity avoidance.
     #[arg(long)]
     pub no_avoid: bool,
@@ -38,8 +34,8 @@ pub fn run(a: &AnimateArgs) -> Result<()> {
     super::render::animate_cmd(
         &crate::load_design(&a.design)?,
         &a.scene.clone().args(),
-        &a.start,
-        &a.goal,
+        &a.endpoints.start,
+        &a.endpoints.goal,
         a.no_avoid,
         a.frames,
         a.out.as_deref(),

@@ -28,3 +28,14 @@ impl RoadmapArgs {
         }
     }
 }
+
+/// Start and goal of a plan, as the user types them.
+#[derive(Args, Clone, Debug)]
+pub struct EndpointArgs {
+    /// Start configuration: six comma-separated numbers, base frame.
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: String,
+    /// Goal configuration: six comma-separated numbers, base frame.
+    #[arg(long, allow_hyphen_values = true)]
+    pub goal: String,
+}

@@ -16,12 +16,8 @@ use fivebar::roadmap::shorten::{ShortenOptions, Shortener};
 pub struct PlanArgs {
     /// Design file (TOML) or built-in name (case1, case2).
     pub design: String,
-    /// Start configuration: six comma-separated numbers, base frame.
-    #[arg(long, allow_hyphen_values = true)]
-    pub start: String,
-    /// Goal configuration: six comma-separated numbers, base frame.
-    #[arg(long, allow_hyphen_values = true)]
-    pub goal: String,
+    #[command(flatten)]
+    pub endpoints: super::args::EndpointArgs,
     /// Plan on the whole radius graph, without input-singularity avoidance.
     #[arg(long)]
     pub no_avoid: bool,
@@ -51,8 +47,8 @@ struct PlanOut<'a> {
 /// Runs `fivebar plan`.
 pub fn run(a: &PlanArgs) -> Result<()> {
     let design = crate::load_design(&a.design)?;
-    let s = Config::parse(&a.start).context("--start")?;
-    let g = Config::parse(&a.goal).context("--goal")?;
+    let s = Config::parse(&a.endpoints.start).context("--start")?;
+    let g = Config::parse(&a.endpoints.goal).context("--goal")?;
     let avoid = !a.no_avoid;
     let opts = a.roadmap.build_options();
     let (roadmap, provenance) =

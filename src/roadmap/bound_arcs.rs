@@ -184,34 +184,7 @@ fn fold_side(design: &Design, line: &[Config], k: usize, h: f64) -> Option<i8> {
     if normal[1] > 0.0 {
         normal = [-normal[0], -normal[1]];
     }
-    let c = &line[k];
-    let branch = design.singularities(c).input_cdf.signum();
-    let (phi, psi) = (c.phi_rad(), c.psi_rad());
-    let (mut down, mut up) = (0, 0);
-    for j in 0..16 {
-        let t = std::f64::consts::TAU * j as f64 / 16.0;
-        let Ok(sols) = design.forward_kinematics(phi + h * t.cos(), psi + h * t.sin()) else {
-            continue;
-        };
-        let Some(s) = sols
-            .iter()
-            .filter(|s| design.singularities(&s.config).input_cdf.signum() == branch)
-            .min_by(|x, y| x.config.distance(c).total_cmp(&y.config.distance(c)))
-        else {
-            continue;
-        };
-        let along = (s.config.z[0] - c.z[0]) * normal[0] + (s.config.z[1] - c.z[1]) * normal[1];
-        if along > 1e-3 * h * h {
-            down += 1;
-        } else if along < -1e-3 * h * h {
-            up += 1;
-        }
-    }
-    match (down, up) {
-        (d, 0) if d >= 8 => Some(1),
-        (0, u) if u >= 8 => Some(-1),
-        _ => None,
-    }
+    super::cases::motion_side(design, &line[k], h, normal)
 }
 
 /// A run of points split where x turns back (the turning point in both pieces).

@@ -195,10 +195,23 @@ pub struct CeilingFloorCase {
 /// Which side of its bound the regular motion near a singular `config` takes: the sign of
 /// −Δy over inputs perturbed on a small circle (same FK branch), `None` if mixed.
 fn bound_side(design: &Design, config: &Config, h: f64) -> Option<i8> {
+    motion_side(design, config, h, [0.0, -1.0])
+}
+
+/// The side, along the workspace direction `towards`, to which regular motion near a
+/// singular `config` goes: FK at inputs on a circle of radius `h` around its (φ, ψ), on the
+/// same assembly branch, nearest solution; +1 when at least 8 of the 16 displacements P' − P
+/// point clearly along `towards` (component > 10⁻³ h², a fold moves to one side to second
+/// order) and none clearly against it, −1 the other way, `None` if mixed.
+pub(crate) fn motion_side(
+    design: &Design,
+    config: &Config,
+    h: f64,
+    towards: [f64; 2],
+) -> Option<i8> {
     let branch = design.singularities(config).input_cdf.signum();
     let (phi, psi) = (config.phi_rad(), config.psi_rad());
-    let y0 = config.z[1];
-    let (mut below, mut above) = (0, 0);
+    let (mut along, mut against) = (0, 0);
     for k in 0..16 {
         let t = std::f64::consts::TAU * k as f64 / 16.0;
         let Ok(sols) = design.forward_kinematics(phi + h * t.cos(), psi + h * t.sin()) else {
@@ -215,20 +228,17 @@ fn bound_side(design: &Design, config: &Config, h: f64) -> Option<i8> {
         else {
             continue;
         };
-        let dy = s.config.z[1] - y0;
-        let dx = s.config.z[0] - config.z[0];
-        // Only count clearly vertical displacements: at a horizontal fold all motion is
-        // to one side to second order, so |dy| must not be tiny compared with |dx|².
-        if dy < -1e-3 * h * h {
-            below += 1;
-        } else if dy > 1e-3 * h * h {
-            above += 1;
+        let d =
+            (s.config.z[0] - config.z[0]) * towards[0] + (s.config.z[1] - config.z[1]) * towards[1];
+        if d > 1e-3 * h * h {
+            along += 1;
+        } else if d < -1e-3 * h * h {
+            against += 1;
         }
-        let _ = dx;
     }
-    match (below, above) {
-        (b, 0) if b >= 8 => Some(1),
-        (0, a) if a >= 8 => Some(-1),
+    match (along, against) {
+        (n, 0) if n >= 8 => Some(1),
+        (0, n) if n >= 8 => Some(-1),
         _ => None,
     }
 }
