@@ -92,12 +92,12 @@ fn build(
             &mut |line| eprintln!("build: {line}"),
         )?),
     };
-    let built = super::progress::with_progress("build", |control| {
+    let built = super::progress::with_progress("build", |control, say| {
         fivebar::roadmap::build::build_roadmap_from(
             design,
             &opts,
             wfs,
-            &mut |line| eprintln!("build: {line}"),
+            &mut |line| say.line(&format!("build: {line}")),
             control,
         )
     })?;

@@ -189,7 +189,7 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
         } else {
             "demo: shortening the other path"
         };
-        let planned = super::progress::with_progress(label, |c| {
+        let planned = super::progress::with_progress(label, |c, _| {
             planner.plan_shortened(&start, &goal, avoid, r.threshold, &shortener, c)
         });
         Ok(match planned {

@@ -69,7 +69,7 @@ pub fn run(a: &PlanArgs) -> Result<()> {
             &design,
             ShortenOptions::for_plan(avoid, roadmap.threshold, opts.seed),
         )?;
-        super::progress::with_progress("plan: shortening", |c| {
+        super::progress::with_progress("plan: shortening", |c, _| {
             planner.plan_shortened(&s, &g, avoid, roadmap.threshold, &shortener, c)
         })?
     };

@@ -1,26 +1,54 @@
-//! A progress bar on stderr for long library calls that report through [`Control`].
+//! A progress bar on stderr (indicatif) for long library calls that report through
+//! [`Control`], with the calls' stage lines printed above the bar, not into it.
 
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
 use fivebar::roadmap::graph::Control;
 
-/// Run `f` with a [`Control`] whose counters are drawn as a bar on stderr (redrawn in place
-/// on a terminal, a line every 10 s otherwise).
-pub fn with_progress<T>(label: &str, f: impl FnOnce(&Control) -> T) -> T {
+/// Prints stage lines above the bar (the bar is cleared, the line written, the bar redrawn).
+pub struct Say {
+    bar: ProgressBar,
+}
+
+impl Say {
+    /// One line on stderr.
+    pub fn line(&self, text: &str) {
+        self.bar.suspend(|| eprintln!("{text}"));
+    }
+}
+
+/// Run `f` with a [`Control`] whose counters are drawn as a bar on stderr (on a terminal; a
+/// plain line every 10 s otherwise, for logs) and a [`Say`] for its stage lines.
+pub fn with_progress<T>(label: &str, f: impl FnOnce(&Control, &Say) -> T) -> T {
     let control = Arc::new(Control::default());
     let stop = Arc::new(AtomicBool::new(false));
-    let (c, s, label_owned) = (control.clone(), stop.clone(), label.to_string());
     let tty = std::io::stderr().is_terminal();
+    // Hidden until a stage reports its size (no 0/0 bar between stages).
+    let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::hidden());
+    bar.set_style(
+        ProgressStyle::with_template("{msg}: [{bar:30}] {pos}/{len} ({elapsed}, eta {eta})")
+            .expect("a valid template")
+            .progress_chars("#>-"),
+    );
+    bar.set_message(label.to_string());
+    let (c, s, b, label_owned) = (
+        control.clone(),
+        stop.clone(),
+        bar.clone(),
+        label.to_string(),
+    );
     let painter = std::thread::Builder::new()
         .name("fivebar-progress".into())
         .spawn(move || {
             let mut last_line = Instant::now();
-            let mut drawn = false;
+            let mut shown_total = 0;
             while !s.load(Ordering::Relaxed) {
-                std::thread::sleep(Duration::from_millis(250));
+                std::thread::sleep(Duration::from_millis(200));
                 let (done, total) = (
                     c.done.load(Ordering::Relaxed),
                     c.total.load(Ordering::Relaxed),
@@ -28,31 +56,27 @@ pub fn with_progress<T>(label: &str, f: impl FnOnce(&Control) -> T) -> T {
                 if total == 0 {
                     continue;
                 }
-                let frac = (done as f64 / total as f64).min(1.0);
-                let width = 30;
-                let filled = (frac * width as f64).round() as usize;
-                let bar = format!(
-                    "{label_owned}: [{}{}] {done}/{total}",
-                    "#".repeat(filled),
-                    "-".repeat(width - filled)
-                );
-                if tty {
-                    eprint!("\r{bar}");
-                    let _ = std::io::stderr().flush();
-                    drawn = true;
-                } else if last_line.elapsed() > Duration::from_secs(10) {
-                    eprintln!("{bar}");
+                if total != shown_total {
+                    // A new stage: start the bar (and its rate estimate) afresh.
+                    if shown_total == 0 && tty {
+                        b.set_draw_target(ProgressDrawTarget::stderr());
+                    }
+                    b.reset();
+                    b.set_length(total as u64);
+                    shown_total = total;
+                }
+                b.set_position(done.min(total) as u64);
+                if !tty && last_line.elapsed() > Duration::from_secs(10) {
+                    eprintln!("{label_owned}: {done}/{total}");
                     last_line = Instant::now();
                 }
             }
-            if drawn {
-                eprintln!();
-            }
         })
         .expect("spawn the progress thread");
-    let out = f(&control);
+    let out = f(&control, &Say { bar: bar.clone() });
     stop.store(true, Ordering::Relaxed);
     let _ = painter.join();
+    bar.finish_and_clear();
     out
 }
 
@@ -68,12 +92,12 @@ pub fn load_or_build_with_bar(
     ),
     fivebar::roadmap::build::BuildError,
 > {
-    with_progress("build", |control| {
+    with_progress("build", |control, say| {
         fivebar::roadmap::cache::load_or_build(
             design,
             options,
             cache_dir,
-            &mut |line| eprintln!("build: {line}"),
+            &mut |line| say.line(&format!("build: {line}")),
             control,
         )
     })
