@@ -43,6 +43,33 @@ pub struct DesignParams {
 /// Names of the numeric fields, in file order.
 pub const PARAM_NAMES: [&str; 10] = ["a_x", "a_y", "b_x", "b_y", "l1", "l2", "l3", "l4", "p", "q"];
 
+impl DesignParams {
+    /// The ten dimensions in [`PARAM_NAMES`] order.
+    pub fn to_array(&self) -> [f64; 10] {
+        [
+            self.a_x, self.a_y, self.b_x, self.b_y, self.l1, self.l2, self.l3, self.l4, self.p,
+            self.q,
+        ]
+    }
+
+    /// The dimensions from an array in [`PARAM_NAMES`] order.
+    pub fn from_array(values: [f64; 10]) -> Self {
+        let [a_x, a_y, b_x, b_y, l1, l2, l3, l4, p, q] = values;
+        Self {
+            a_x,
+            a_y,
+            b_x,
+            b_y,
+            l1,
+            l2,
+            l3,
+            l4,
+            p,
+            q,
+        }
+    }
+}
+
 /// Optional descriptive fields a design file may carry.
 const TEXT_FIELDS: [&str; 2] = ["name", "description"];
 
@@ -183,11 +210,7 @@ pub struct Design {
 impl Design {
     /// Validates `params` (see [`DesignError`] for what is checked).
     pub fn new(name: impl Into<String>, params: DesignParams) -> Result<Self, DesignError> {
-        let values = [
-            params.a_x, params.a_y, params.b_x, params.b_y, params.l1, params.l2, params.l3,
-            params.l4, params.p, params.q,
-        ];
-        for (field, value) in PARAM_NAMES.into_iter().zip(values) {
+        for (field, value) in PARAM_NAMES.into_iter().zip(params.to_array()) {
             if !value.is_finite() {
                 return Err(DesignError::NonFinite { field, value });
             }
@@ -294,22 +317,7 @@ impl Design {
                 }
             }
         }
-        let [a_x, a_y, b_x, b_y, l1, l2, l3, l4, p, q] = values;
-        Self::new(
-            name,
-            DesignParams {
-                a_x,
-                a_y,
-                b_x,
-                b_y,
-                l1,
-                l2,
-                l3,
-                l4,
-                p,
-                q,
-            },
-        )
+        Self::new(name, DesignParams::from_array(values))
     }
 
     /// Reads and validates a design file.
@@ -353,10 +361,7 @@ impl Design {
     pub fn to_toml_string(&self) -> String {
         let p = &self.params;
         let mut s = format!("name = {:?}\n", self.name);
-        for (field, value) in PARAM_NAMES
-            .iter()
-            .zip([p.a_x, p.a_y, p.b_x, p.b_y, p.l1, p.l2, p.l3, p.l4, p.p, p.q])
-        {
+        for (field, value) in PARAM_NAMES.iter().zip(p.to_array()) {
             // `{:?}` prints the shortest representation that parses back exactly.
             s.push_str(&format!("{field} = {value:?}\n"));
         }

@@ -83,10 +83,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 pub fn cache_key(design: &Design, settings: &[f64]) -> u64 {
     let p = design.params();
     let mut bytes = Vec::new();
-    for v in [p.a_x, p.a_y, p.b_x, p.b_y, p.l1, p.l2, p.l3, p.l4, p.p, p.q]
-        .iter()
-        .chain(settings)
-    {
+    for v in p.to_array().iter().chain(settings) {
         bytes.extend_from_slice(&v.to_le_bytes());
     }
     bytes.extend_from_slice(&VERSION.to_le_bytes());

@@ -45,7 +45,9 @@ pub struct EllipseCase {
     pub evaluated: usize,
 }
 
-fn pair_score(a: &VelocityEllipse, b: &VelocityEllipse, aspect: f64) -> Option<(f64, f64)> {
+/// The two aspect ratios and the angle between the major axes (degrees, in [0, 90]) of a
+/// pair of velocity ellipses; `None` if either is unbounded.
+pub(crate) fn pair_measure(a: &VelocityEllipse, b: &VelocityEllipse) -> Option<[f64; 3]> {
     let (ra, rb) = (a.aspect_ratio?, b.aspect_ratio?);
     if !(ra.is_finite() && rb.is_finite()) {
         return None;
@@ -54,9 +56,45 @@ fn pair_score(a: &VelocityEllipse, b: &VelocityEllipse, aspect: f64) -> Option<(
     if d > std::f64::consts::FRAC_PI_2 {
         d = std::f64::consts::PI - d;
     }
-    let perp = (std::f64::consts::FRAC_PI_2 - d) / std::f64::consts::FRAC_PI_2;
-    let score = perp.abs() + (ra / aspect).ln().abs() + (rb / aspect).ln().abs();
-    Some((score, d.to_degrees()))
+    Some([ra, rb, d.to_degrees()])
+}
+
+/// How far a measured pair ([`pair_measure`]) is from two perpendicular `aspect`:1 ellipses:
+/// |ln(a₁/aspect)| + |ln(a₂/aspect)| + (90° − angle)/90° (0 when exact).
+pub(crate) fn pair_score(m: &[f64; 3], aspect: f64) -> f64 {
+    (m[0] / aspect).ln().abs() + (m[1] / aspect).ln().abs() + (90.0 - m[2]) / 90.0
+}
+
+/// A compass search in the plane from `start` (whose evaluation is `at_start`): try ±`step`
+/// along each axis, move to any better point, halve the step when none is better, stop below
+/// `min_step`. `eval` is `None` where the objective is undefined; `evaluated` counts calls.
+pub(crate) fn pattern_search<T>(
+    start: [f64; 2],
+    at_start: T,
+    step: f64,
+    min_step: f64,
+    score: impl Fn(&T) -> f64,
+    mut eval: impl FnMut([f64; 2]) -> Option<T>,
+    evaluated: &mut usize,
+) -> ([f64; 2], T) {
+    let (mut p, mut best, mut h) = (start, at_start, step);
+    while h > min_step {
+        let mut moved = false;
+        for d in [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]] {
+            let q = [p[0] + h * d[0], p[1] + h * d[1]];
+            *evaluated += 1;
+            if let Some(v) = eval(q)
+                && score(&v) < score(&best)
+            {
+                (p, best) = (q, v);
+                moved = true;
+            }
+        }
+        if !moved {
+            h *= 0.5;
+        }
+    }
+    (p, best)
 }
 
 type Best = (f64, f64, [f64; 2], usize, usize);
@@ -78,10 +116,11 @@ fn best_pair_at(
             let (Some(a), Some(b)) = (&es[i], &es[j]) else {
                 continue;
             };
-            if let Some((s, ang)) = pair_score(a, b, aspect)
-                && best.is_none_or(|bb| s < bb.0)
-            {
-                best = Some((s, ang, p, i, j));
+            if let Some(m) = pair_measure(a, b) {
+                let s = pair_score(&m, aspect);
+                if best.is_none_or(|bb| s < bb.0) {
+                    best = Some((s, m[2], p, i, j));
+                }
             }
         }
     }
@@ -116,24 +155,15 @@ pub fn perpendicular_ellipses(
     // Refine the 8 best cells by pattern search (the score is continuous away from the
     // workspace bounds and the IK-solution count changes).
     for seed in cells.iter().take(8) {
-        let mut cur = *seed;
-        let mut h = step;
-        while h > 1e-9 * reach {
-            let mut moved = false;
-            for d in [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]] {
-                let q = [cur.2[0] + h * d[0], cur.2[1] + h * d[1]];
-                evaluated += 1;
-                if let Some(b) = best_pair_at(design, &sys, q, aspect)
-                    && b.0 < cur.0
-                {
-                    cur = b;
-                    moved = true;
-                }
-            }
-            if !moved {
-                h *= 0.5;
-            }
-        }
+        let (_, cur) = pattern_search(
+            seed.2,
+            *seed,
+            step,
+            1e-9 * reach,
+            |b: &Best| b.0,
+            |q| best_pair_at(design, &sys, q, aspect),
+            &mut evaluated,
+        );
         if best.is_none_or(|b| cur.0 < b.0) {
             best = Some(cur);
         }

@@ -28,7 +28,7 @@ use serde::Serialize;
 use crate::model::design::DesignParams;
 use crate::model::{Config, Design};
 
-use super::cases::CaseError;
+use super::cases::{CaseError, pair_measure, pair_score, pattern_search};
 
 /// Half the last digit of Table 1's dimensions.
 pub const TABLE1_ROUNDING: f64 = 0.0005;
@@ -77,37 +77,13 @@ fn measure(design: &Design, p: [f64; 2], modes: [[i8; 2]; 2]) -> Option<([f64; 3
     let (a, b) = (pick(modes[0])?, pick(modes[1])?);
     let ea = design.velocity_ellipse(&sys, &a.config).ok()?;
     let eb = design.velocity_ellipse(&sys, &b.config).ok()?;
-    let (ra, rb) = (ea.aspect_ratio?, eb.aspect_ratio?);
-    if !(ra.is_finite() && rb.is_finite()) {
-        return None;
-    }
-    let mut d = (ea.major_axis_angle_rad - eb.major_axis_angle_rad).abs() % std::f64::consts::PI;
-    if d > std::f64::consts::FRAC_PI_2 {
-        d = std::f64::consts::PI - d;
-    }
-    Some(([ra, rb, d.to_degrees()], [a.config, b.config]))
-}
-
-fn score(m: &[f64; 3], aspect: f64) -> f64 {
-    (m[0] / aspect).ln().abs() + (m[1] / aspect).ln().abs() + (90.0 - m[2]) / 90.0
+    Some((pair_measure(&ea, &eb)?, [a.config, b.config]))
 }
 
 fn perturbed(p: &DesignParams, i: usize, delta: f64) -> DesignParams {
-    let mut q = *p;
-    let f = match i {
-        0 => &mut q.a_x,
-        1 => &mut q.a_y,
-        2 => &mut q.b_x,
-        3 => &mut q.b_y,
-        4 => &mut q.l1,
-        5 => &mut q.l2,
-        6 => &mut q.l3,
-        7 => &mut q.l4,
-        8 => &mut q.p,
-        _ => &mut q.q,
-    };
-    *f += delta;
-    q
+    let mut values = p.to_array();
+    values[i] += delta;
+    DesignParams::from_array(values)
 }
 
 /// Tolerances of (aspect₁, aspect₂, angle°) at `p` from perturbing each dimension by
@@ -151,7 +127,7 @@ pub fn ellipse_candidates(
         let cells: Vec<Vec<Option<f64>>> = (0..grid)
             .map(|i| {
                 (0..grid)
-                    .map(|j| measure(design, at(i, j), modes).map(|(m, _)| score(&m, aspect)))
+                    .map(|j| measure(design, at(i, j), modes).map(|(m, _)| pair_score(&m, aspect)))
                     .collect()
             })
             .collect();
@@ -176,24 +152,15 @@ pub fn ellipse_candidates(
                 if !is_min {
                     continue;
                 }
-                // Pattern search.
-                let (mut p, mut best, mut h) = (at(i, j), v, step);
-                while h > 1e-10 * reach {
-                    let mut moved = false;
-                    for d in [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]] {
-                        let q = [p[0] + h * d[0], p[1] + h * d[1]];
-                        evaluated += 1;
-                        if let Some((m, _)) = measure(design, q, modes)
-                            && score(&m, aspect) < best
-                        {
-                            (p, best) = (q, score(&m, aspect));
-                            moved = true;
-                        }
-                    }
-                    if !moved {
-                        h *= 0.5;
-                    }
-                }
+                let (p, best) = pattern_search(
+                    at(i, j),
+                    v,
+                    step,
+                    1e-10 * reach,
+                    |s: &f64| *s,
+                    |q| measure(design, q, modes).map(|(m, _)| pair_score(&m, aspect)),
+                    &mut evaluated,
+                );
                 if !minima
                     .iter()
                     .any(|(q, m, _)| *m == modes && (q[0] - p[0]).hypot(q[1] - p[1]) < 1e-6 * reach)
