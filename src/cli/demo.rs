@@ -13,7 +13,9 @@ use fivebar::roadmap::build::{BuildOptions, node_modes};
 use fivebar::roadmap::cache::{CachedRoadmap, Provenance};
 use fivebar::roadmap::cases::ceiling_and_floor;
 use fivebar::roadmap::ellipse_candidates::ellipse_candidates;
-use fivebar::roadmap::plan::{PlanResult, Planner, clearance_along, kerf_warning};
+use fivebar::roadmap::plan::{
+    PlanResult, Planner, clearance_along, clearance_along_with, kerf_warning,
+};
 use fivebar::roadmap::shorten::{ShortenOptions, Shortener};
 
 /// The demo report (`DIR/report.json`).
@@ -179,18 +181,22 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
     };
     let planner = Planner::new(&design, &r.graph, &r.node_clearance, &r.keep);
     let mut plan_errors = Vec::new();
-    let mut run = |avoid: bool| -> Result<Option<PlanResult>> {
-        let shortener = Shortener::new(
+    let shortener = |avoid| {
+        Shortener::new(
             &design,
             ShortenOptions::for_plan(avoid, r.threshold, opts.seed),
-        )?;
+        )
+    };
+    let (avoiding_sh, free_sh) = (shortener(true)?, shortener(false)?);
+    let mut run = |avoid: bool| -> Result<Option<PlanResult>> {
+        let shortener = if avoid { &avoiding_sh } else { &free_sh };
         let label = if avoid {
             "demo: shortening the avoiding path"
         } else {
             "demo: shortening the other path"
         };
         let planned = super::progress::with_progress(label, |c, _| {
-            planner.plan_shortened(&start, &goal, avoid, r.threshold, &shortener, c)
+            planner.plan_shortened(&start, &goal, avoid, r.threshold, shortener, c)
         });
         Ok(match planned {
             Ok(p) => Some(p),
@@ -206,9 +212,11 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
     let avoiding = run(true)?;
     let not_avoiding = run(false)?;
     // Clearance along the avoiding path.
-    let (clearance, failures) = match &avoiding {
-        Some(p) => clearance_along(&design, &p.path, 24, opts.seed)?,
-        None => (Vec::new(), 0),
+    // With the avoiding shortener's exact solvers (same seed) when it set them up (T > 0).
+    let (clearance, failures) = match (&avoiding, avoiding_sh.clearance_solver()) {
+        (Some(p), Some(solver)) => clearance_along_with(solver, &p.path, 24),
+        (Some(p), None) => clearance_along(&design, &p.path, 24, opts.seed)?,
+        (None, _) => (Vec::new(), 0),
     };
     let n = r.graph.nodes.len();
     let min_mode_size = fivebar::roadmap::build::min_mode_size(opts.min_mode_fraction, n);

@@ -8,7 +8,9 @@ use serde::Serialize;
 
 use fivebar::model::Config;
 use fivebar::roadmap::cache::Provenance;
-use fivebar::roadmap::plan::{PlanResult, Planner, clearance_along, kerf_warning};
+use fivebar::roadmap::plan::{
+    PlanResult, Planner, clearance_along, clearance_along_with, kerf_warning,
+};
 use fivebar::roadmap::shorten::{ShortenOptions, Shortener};
 
 /// Arguments of `fivebar plan`.
@@ -62,18 +64,25 @@ pub fn run(a: &PlanArgs) -> Result<()> {
         &roadmap.node_clearance,
         &roadmap.keep,
     );
-    let result = if a.no_shorten {
-        planner.plan(&s, &g, avoid)?
+    let shortener = if a.no_shorten {
+        None
     } else {
-        let shortener = Shortener::new(
+        Some(Shortener::new(
             &design,
             ShortenOptions::for_plan(avoid, roadmap.threshold, opts.seed),
-        )?;
-        super::progress::with_progress("plan: shortening", |c, _| {
-            planner.plan_shortened(&s, &g, avoid, roadmap.threshold, &shortener, c)
-        })?
+        )?)
     };
-    let (clearance, failures) = clearance_along(&design, &result.path, 24, opts.seed)?;
+    let result = match &shortener {
+        None => planner.plan(&s, &g, avoid)?,
+        Some(sh) => super::progress::with_progress("plan: shortening", |c, _| {
+            planner.plan_shortened(&s, &g, avoid, roadmap.threshold, sh, c)
+        })?,
+    };
+    // The shortener's exact solvers (same seed) when it set them up, else a fresh set-up.
+    let (clearance, failures) = match shortener.as_ref().and_then(|sh| sh.clearance_solver()) {
+        Some(solver) => clearance_along_with(solver, &result.path, 24),
+        None => clearance_along(&design, &result.path, 24, opts.seed)?,
+    };
     let min_clearance = clearance.iter().copied().fold(f64::INFINITY, f64::min);
     let warning = if avoid {
         kerf_warning(&clearance, roadmap.threshold)

@@ -357,7 +357,8 @@ pub fn kerf_warning(clearance_along_path: &[f64], threshold: f64) -> Option<Stri
 }
 
 /// Clearance (distance to I, 24-path homotopy) at `n` evenly spaced points of a path, and the
-/// number of failed paths (counted, never dropped).
+/// number of failed paths (counted, never dropped). Sets up its own solver; with one at hand
+/// (a [`super::shorten::Shortener`]'s), use [`clearance_along_with`].
 pub fn clearance_along(
     design: &Design,
     path: &[[f64; 6]],
@@ -366,6 +367,15 @@ pub fn clearance_along(
 ) -> Result<(Vec<f64>, usize), crate::nag::critical::CriticalError> {
     let solver =
         super::clearance::ClearanceSolver::new(design, seed, &crate::nag::SolveOptions::default())?;
+    Ok(clearance_along_with(&solver, path, n))
+}
+
+/// [`clearance_along`] with a solver already set up.
+pub fn clearance_along_with(
+    solver: &super::clearance::ClearanceSolver,
+    path: &[[f64; 6]],
+    n: usize,
+) -> (Vec<f64>, usize) {
     let n = n.min(path.len()).max(1);
     let mut out = Vec::with_capacity(n);
     let mut failures = 0;
@@ -379,7 +389,7 @@ pub fn clearance_along(
         failures += c.counts.failed;
         out.push(c.min_distance.unwrap_or(f64::INFINITY));
     }
-    Ok((out, failures))
+    (out, failures)
 }
 
 #[cfg(test)]
