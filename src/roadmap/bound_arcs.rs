@@ -33,8 +33,9 @@ use super::cases::CaseError;
 /// "arc on top of another").
 pub const MIN_OVERLAP: f64 = 0.05;
 
-/// One arc of an output bound.
-#[derive(Clone, Debug, Serialize)]
+/// One arc of an output bound. Serialised as a summary (family, side, modes, number of
+/// points, x- and y-range), not its hundreds of configurations.
+#[derive(Clone, Debug)]
 pub struct BoundArc {
     /// "ACP" or "BDF".
     pub family: &'static str,
@@ -44,6 +45,25 @@ pub struct BoundArc {
     pub configs: Vec<Config>,
     /// The two output modes meeting along it (signs of ACP, BDF).
     pub modes: [[i8; 2]; 2],
+}
+
+impl Serialize for BoundArc {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let ys = self.configs.iter().map(|c| c.z[1]);
+        let y_range = [
+            ys.clone().fold(f64::INFINITY, f64::min),
+            ys.fold(f64::NEG_INFINITY, f64::max),
+        ];
+        let mut st = serializer.serialize_struct("BoundArc", 6)?;
+        st.serialize_field("family", self.family)?;
+        st.serialize_field("side", &self.side)?;
+        st.serialize_field("modes", &self.modes)?;
+        st.serialize_field("points", &self.configs.len())?;
+        st.serialize_field("x_range", &self.x_range())?;
+        st.serialize_field("y_range", &y_range)?;
+        st.end()
+    }
 }
 
 impl BoundArc {

@@ -31,7 +31,7 @@ pub struct NamedPair {
 }
 
 /// One plan at one ε.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Default, Serialize)]
 pub struct ConvergenceCell {
     /// ε.
     pub epsilon: f64,
@@ -200,32 +200,24 @@ pub fn convergence_study(
                     sh,
                     &Control::default(),
                 );
-                let cell = match planned {
-                    Ok(plan) => ConvergenceCell {
-                        epsilon: e,
-                        nodes: r.graph.nodes.len(),
-                        path_length_graph: Some(plan.path_length_graph),
-                        path_length: Some(plan.path_length),
-                        min_clearance: plan.shortening.as_ref().and_then(|s| s.min_clearance),
-                        output_crossings: Some(plan.output_crossings.total),
-                        query_ms: Some(plan.query_ms),
-                        shorten_ms: plan.shortening.as_ref().map(|s| s.elapsed_ms),
-                        exact_check_ms: plan.shortening.as_ref().map(|s| s.exact_check_ms),
-                        error: None,
-                    },
-                    Err(err) => ConvergenceCell {
-                        epsilon: e,
-                        nodes: r.graph.nodes.len(),
-                        path_length_graph: None,
-                        path_length: None,
-                        min_clearance: None,
-                        output_crossings: None,
-                        query_ms: None,
-                        shorten_ms: None,
-                        exact_check_ms: None,
-                        error: Some(err.to_string()),
-                    },
+                let mut cell = ConvergenceCell {
+                    epsilon: e,
+                    nodes: r.graph.nodes.len(),
+                    ..ConvergenceCell::default()
                 };
+                match planned {
+                    Ok(plan) => {
+                        let sh = plan.shortening.as_ref();
+                        cell.path_length_graph = Some(plan.path_length_graph);
+                        cell.path_length = Some(plan.path_length);
+                        cell.min_clearance = sh.and_then(|s| s.min_clearance);
+                        cell.output_crossings = Some(plan.output_crossings.total);
+                        cell.query_ms = Some(plan.query_ms);
+                        cell.shorten_ms = sh.map(|s| s.elapsed_ms);
+                        cell.exact_check_ms = sh.map(|s| s.exact_check_ms);
+                    }
+                    Err(err) => cell.error = Some(err.to_string()),
+                }
                 progress(&format!(
                     "ε = {e:.4}: {} {}: graph {:?}, shortened {:?}",
                     p.name,

@@ -77,8 +77,6 @@ pub fn output_crossings(design: &Design, path: &[[f64; 6]], spacing: f64) -> Out
         }
         visit(signs(&w[1]), &mut out);
     }
-    // A change of both signs at once is a mode change through two singularities.
-    out.modes_visited.dedup();
     out.total = out.acp + out.bdf;
     out
 }

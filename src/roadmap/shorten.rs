@@ -724,10 +724,8 @@ impl<'a> Shortener<'a> {
                 })
                 .collect();
             match resampled {
-                Some(points) if run.len() > 2 || m > 1 => {
-                    out.extend(points);
-                }
-                _ => out.extend_from_slice(&run[1..run.len() - 1]),
+                Some(points) => out.extend(points),
+                None => out.extend_from_slice(&run[1..run.len() - 1]),
             }
             out.push(run[run.len() - 1]);
         }
