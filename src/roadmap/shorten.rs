@@ -227,6 +227,23 @@ fn dot(a: &[f64; 6], b: &[f64; 6]) -> f64 {
     (0..6).map(|i| a[i] * b[i]).sum()
 }
 
+/// The vector B u of ℝ⁶ for tangent coordinates u in the orthonormal tangent basis B.
+fn from_tangent(basis: &[[f64; 6]; 2], u: [f64; 2]) -> [f64; 6] {
+    std::array::from_fn(|i| u[0] * basis[0][i] + u[1] * basis[1][i])
+}
+
+/// The unit gradient n = (z − s)/d of the distance to the sample of I at `z` (s its nearest
+/// sample point, d > 0 the distance) and its tangent coordinates Bᵀn.
+fn distance_gradient(
+    z: &[f64; 6],
+    nearest: &[f64; 6],
+    d: f64,
+    basis: &[[f64; 6]; 2],
+) -> ([f64; 6], [f64; 2]) {
+    let n = sub(z, nearest).map(|x| x / d);
+    (n, [dot(&n, &basis[0]), dot(&n, &basis[1])])
+}
+
 /// Length of a polyline.
 pub fn polyline_length(path: &[[f64; 6]]) -> f64 {
     path.windows(2).map(|w| distance(&w[0], &w[1])).sum()
@@ -471,13 +488,12 @@ impl<'a> Shortener<'a> {
                 return None;
             }
             let b = self.design.tangent_basis(&q)?;
-            let n = sub(&q, &s).map(|x| x / d);
-            let (a0, a1) = (dot(&n, &b[0]), dot(&n, &b[1]));
-            let len = (a0 * a0 + a1 * a1).sqrt();
+            let (_, a) = distance_gradient(&q, &s, d, &b);
+            let len = a[0].hypot(a[1]);
             if len < 0.3 {
                 return None;
             }
-            let step: [f64; 6] = std::array::from_fn(|i| h * (a0 * b[0][i] + a1 * b[1][i]) / len);
+            let step = from_tangent(&b, [h * a[0] / len, h * a[1] / len]);
             q = self
                 .design
                 .project_onto_c(&add(&q, &step, 1.0))
@@ -876,17 +892,15 @@ impl<'a> Shortener<'a> {
             if d <= 0.0 {
                 return None;
             }
-            let n = sub(&z, &nearest).map(|x| x / d);
             // Tangent part of the gradient (basis from the unpushed point: close enough for a
             // push of a fraction of h; the projection puts the point back on C).
-            let (a, b) = (dot(&n, &basis[0]), dot(&n, &basis[1]));
-            let t2 = a * a + b * b;
+            let (_, a) = distance_gradient(&z, &nearest, d, basis);
+            let t2 = a[0] * a[0] + a[1] * a[1];
             if t2 < 0.09 {
                 return None;
             }
             let push = (goal - lower) / t2;
-            let moved: [f64; 6] =
-                std::array::from_fn(|i| z[i] + push * (a * basis[0][i] + b * basis[1][i]));
+            let moved = add(&z, &from_tangent(basis, a), push);
             z = self.design.project_onto_c(&moved).ok()?.z_in_base;
         }
         None
@@ -987,11 +1001,11 @@ impl Shortener<'_> {
                 if lower > goal + h || d <= 0.0 {
                     return (None, Some(fresh));
                 }
-                let g = sub(z, &s).map(|x| x / d);
+                let (n, a) = distance_gradient(z, &s, d, b);
                 let hold = Hold {
-                    a: [dot(&g, &b[0]), dot(&g, &b[1])],
+                    a,
                     tau: goal - lower,
-                    n: g,
+                    n,
                 };
                 (Some(hold), Some(fresh))
             })
@@ -1143,9 +1157,7 @@ fn geodesic_step(
         }
         for i in 0..m {
             let bi = b(i);
-            out[start + i] = Some(std::array::from_fn(|c| {
-                u[i][0] * bi[0][c] + u[i][1] * bi[1][c]
-            }));
+            out[start + i] = Some(from_tangent(bi, [u[i][0], u[i][1]]));
         }
     }
     out
