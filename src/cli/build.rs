@@ -101,12 +101,13 @@ fn build(
             control,
         )
     })?;
-    // Saved where `plan`, `render` and `demo` look for it.
-    match fivebar::roadmap::cache::save_built(design, &opts, cache_dir, &built) {
+    // Saved where `plan`, `render` and `demo` look for it (the build moves into the file's
+    // form; only the report is kept).
+    let report = built.report.clone();
+    match fivebar::roadmap::cache::save_built(design, &opts, cache_dir, built) {
         Ok(path) => eprintln!("build: saved the roadmap to {}", path.display()),
         Err(e) => eprintln!("build: could not save the roadmap: {e}"),
     }
-    let report = built.report;
     if json {
         return print_json(&report);
     }

@@ -526,7 +526,6 @@ pub fn build_roadmap_from(
 }
 
 /// A build's report and data.
-#[derive(Clone, Debug)]
 pub struct Built {
     /// The report.
     pub report: BuildReport,

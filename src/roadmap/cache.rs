@@ -506,10 +506,10 @@ pub fn save_built(
     design: &Design,
     options: &super::build::BuildOptions,
     cache_dir: &Path,
-    built: &super::build::Built,
+    built: super::build::Built,
 ) -> std::io::Result<PathBuf> {
     let (path, key) = roadmap_file(design, options, cache_dir);
-    save(&path, key, &CachedRoadmap::from_built(built.clone()))?;
+    save(&path, key, &CachedRoadmap::from_built(built))?;
     Ok(path)
 }
 
