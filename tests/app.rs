@@ -138,3 +138,26 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
     );
     assert!(h.state().plans.is_none(), "plans at the old T are dropped");
 }
+
+#[test]
+fn a_bad_field_reaches_the_ui_as_a_typed_error() {
+    let mut app = FivebarApp::new("case2").unwrap();
+    app.eps_text = "-0.2".into();
+    let mut h = Harness::builder()
+        .with_size(egui::Vec2::new(1400.0, 900.0))
+        .with_context_setup(install_fonts)
+        .wgpu()
+        .build_ui_state(|ui, app: &mut FivebarApp| app.ui(ui), app);
+    h.run_steps(1);
+    h.get_by_label("Build roadmap").click();
+    h.run_steps(2);
+    match h.state().last_error() {
+        Some(fivebar::app::JobError::Field { field, why }) => {
+            assert_eq!(*field, "ε");
+            assert!(why.contains("≥ 0"), "{why}");
+        }
+        other => panic!("expected a field error, got {other:?}"),
+    }
+    assert!(!h.state().has_roadmap());
+    assert!(h.state().status.last().unwrap().starts_with("ε:"));
+}

@@ -5,6 +5,8 @@
 //! - [`canvas`], [`camera`], [`font`], [`palette`]: a frame described on the CPU.
 //! - [`views`]: the four views (manifold (x, y, φ), workspace, input torus, mechanism) and
 //!   the composite, built from model and roadmap data into a canvas.
+//! - [`linkage`]: one configuration's bars, joints and velocity ellipse as shapes, drawn
+//!   alike by the mechanism view and the app's overlay.
 //! - [`renderer`]: the three pipelines (splats, thick lines, overlay/text), created once.
 //! - [`export`]: PNG frames and GIF animations.
 //!
@@ -18,6 +20,7 @@ pub mod coloring;
 pub mod export;
 pub mod font;
 pub mod gpu;
+pub mod linkage;
 pub mod palette;
 pub mod renderer;
 pub mod views;

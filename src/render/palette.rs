@@ -34,6 +34,14 @@ pub const PATH: Rgba = [15, 15, 15, 255];
 pub const PATH_NO_AVOID: Rgba = [140, 140, 140, 255];
 /// Current-configuration marker.
 pub const MARKER: Rgba = [255, 200, 0, 255];
+/// The base line AB of the linkage.
+pub const GROUND: Rgba = [150, 150, 150, 255];
+/// The proximal links AC, BD and the distal link DF.
+pub const LINK: Rgba = [60, 70, 90, 255];
+/// The end-effector body: link CF and the triangle C, F, P.
+pub const END_EFFECTOR: Rgba = [90, 100, 130, 255];
+/// Velocity ellipses.
+pub const ELLIPSE: Rgba = [200, 120, 0, 255];
 /// Text and axes.
 pub const INK: Rgba = [30, 30, 30, 255];
 /// Secondary text, grid.
