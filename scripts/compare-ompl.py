@@ -172,7 +172,7 @@ def main():
             )
         )
         spacing = 0.00125
-        curves = json.loads(subprocess.check_output([a.binary, "curves", name, "--spacing", str(spacing)], cwd=root))
+        curves = json.loads(subprocess.check_output([a.binary, "curves", name, "--spacing", str(spacing), "--json"], cwd=root))
         pts = np.array([z for line in curves["input"] for z in line])
         tree = cKDTree(pts)
         # Bracket of the sample: half the largest gap between consecutive points, doubled for

@@ -21,6 +21,10 @@ struct Cli {
     /// Without a command, the desktop app opens on Case 1 (needs a display).
     #[command(subcommand)]
     command: Option<Command>,
+    /// Print one JSON document on stdout instead of text (every command; schemas in
+    /// docs/cli-json.md). Progress and stage lines still go to stderr.
+    #[arg(long, global = true)]
+    json: bool,
 }
 
 #[derive(Subcommand)]
@@ -110,26 +114,27 @@ fn run(cli: Cli) -> Result<()> {
             "this build has no GUI (built without the `gui` feature); see `fivebar --help`"
         );
     };
+    let json = cli.json;
     match command {
         #[cfg(feature = "gui")]
         Command::App { design } => fivebar::app::run(&design).map_err(anyhow::Error::msg),
-        Command::Info(args) => cli::info::run(&args),
-        Command::Fk(args) => cli::fk::run(&args),
-        Command::Ik(args) => cli::ik::run(&args),
-        Command::SolveDistance(args) => cli::solve_distance::run(&args),
-        Command::Bench(args) => cli::bench::run_cmd(&args),
-        Command::Sample(args) => cli::sample::run(&args),
-        Command::Build(args) => cli::build::run(&args),
-        Command::Plan(args) => cli::plan::run(&args),
-        Command::Converge(args) => cli::converge::run(&args),
-        Command::Curves(args) => cli::curves::run(&args),
+        Command::Info(args) => cli::info::run(&args, json),
+        Command::Fk(args) => cli::fk::run(&args, json),
+        Command::Ik(args) => cli::ik::run(&args, json),
+        Command::SolveDistance(args) => cli::solve_distance::run(&args, json),
+        Command::Bench(args) => cli::bench::run_cmd(&args, json),
+        Command::Sample(args) => cli::sample::run(&args, json),
+        Command::Build(args) => cli::build::run(&args, json),
+        Command::Plan(args) => cli::plan::run(&args, json),
+        Command::Converge(args) => cli::converge::run(&args, json),
+        Command::Curves(args) => cli::curves::run(&args, json),
         #[cfg(feature = "gui")]
-        Command::Render(args) => cli::render::run(&args),
+        Command::Render(args) => cli::render::run(&args, json),
         #[cfg(feature = "gui")]
-        Command::Animate(args) => cli::animate::run(&args),
-        Command::Demo(args) => cli::demo::run(&args),
-        Command::Topology(args) => cli::topology::run(&args),
-        Command::ExportDistanceSystem(args) => cli::export_distance_system::run(&args),
+        Command::Animate(args) => cli::animate::run(&args, json),
+        Command::Demo(args) => cli::demo::run(&args, json),
+        Command::Topology(args) => cli::topology::run(&args, json),
+        Command::ExportDistanceSystem(args) => cli::export_distance_system::run(&args, json),
     }
 }
 

@@ -290,3 +290,41 @@ fn build_writes_the_cache_that_plan_reads() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--json` is global: accepted before or after the command, and it changes the output of the
+/// commands whose default is text into one JSON document (checked on the cheap ones; the
+/// curves' points are closed-form configurations, so each is on C).
+#[test]
+fn json_is_global_and_every_output_parses() {
+    let before = json(&["--json", "info", "case2"]);
+    let after = json(&["info", "case2", "--json"]);
+    assert_eq!(before, after);
+
+    let (ok, text, _) = fivebar(&["curves", "case2", "--spacing", "0.05"]);
+    assert!(ok && text.contains("input (g = 0)") && serde_json::from_str::<Value>(&text).is_err());
+    let curves = json(&["curves", "case2", "--spacing", "0.05", "--json"]);
+    let input = curves["input"].as_array().expect("input curves");
+    assert!(!input.is_empty());
+    let z = &input[0][0];
+    let point = (0..6)
+        .map(|k| z[k].as_f64().unwrap().to_string())
+        .collect::<Vec<_>>()
+        .join(",");
+    // The exported system at a point of I: a Bertini file and its parts.
+    let sys = json(&[
+        "export-distance-system",
+        "case2",
+        "--point",
+        &point,
+        "--json",
+    ]);
+    assert_eq!(sys["variables"].as_array().unwrap().len(), 11);
+    let text = sys["bertini_input"].as_str().unwrap();
+    assert!(text.contains("variable_group w0,") && text.trim_end().ends_with("END;"));
+    for f in sys["functions"].as_array().unwrap() {
+        assert!(text.contains(f.as_str().unwrap()));
+    }
+    let (ok, plain, _) = fivebar(&["export-distance-system", "case2", "--point", &point]);
+    assert!(ok);
+    assert_eq!(plain, text);
+}

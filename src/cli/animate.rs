@@ -30,8 +30,8 @@ pub struct AnimateArgs {
 }
 
 /// Runs `fivebar animate`.
-pub fn run(a: &AnimateArgs) -> Result<()> {
-    super::render::animate_cmd(
+pub fn run(a: &AnimateArgs, json: bool) -> Result<()> {
+    let out = super::render::animate_cmd(
         &crate::load_design(&a.design)?,
         &a.scene.clone().args(),
         &a.endpoints.start,
@@ -40,5 +40,9 @@ pub fn run(a: &AnimateArgs) -> Result<()> {
         a.frames,
         a.out.as_deref(),
         a.frames_dir.as_deref(),
-    )
+    )?;
+    if json {
+        crate::print_json(&out)?;
+    }
+    Ok(())
 }

@@ -217,34 +217,38 @@ pub fn run(quick: bool) -> Result<Vec<BenchRow>> {
     Ok(rows)
 }
 
+/// What `fivebar bench` measures.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BenchWhat {
+    /// Homotopy solves of the distance-to-I systems (and, with --compare, Bertini's).
+    Nag,
+    /// Offscreen frame times with a 100k-point manifold.
+    Render,
+}
+
 /// Arguments of `fivebar bench`.
 #[derive(clap::Args, Clone)]
 pub struct BenchArgs {
     /// What to benchmark.
-    #[arg(value_parser = ["nag", "render"])]
-    pub what: String,
+    #[arg(value_enum)]
+    pub what: BenchWhat,
     /// Smaller systems, fewer targets.
     #[arg(long)]
     pub quick: bool,
     /// The systems of scripts/bench-vs-bertini.sh instead.
     #[arg(long)]
     pub compare: bool,
-    /// Print JSON instead of text.
-    #[arg(long)]
-    pub json: bool,
 }
 
 /// Runs `fivebar bench`.
-pub fn run_cmd(a: &BenchArgs) -> anyhow::Result<()> {
-    let (what, quick, compare, json) = (a.what.as_str(), a.quick, a.compare, a.json);
-    #[cfg(feature = "gui")]
-    if what == "render" {
+pub fn run_cmd(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
+    let (quick, compare) = (a.quick, a.compare);
+    if a.what == BenchWhat::Render {
+        #[cfg(feature = "gui")]
         return super::render::bench_render(json);
+        #[cfg(not(feature = "gui"))]
+        anyhow::bail!("`bench render` needs the GUI stack (built without the `gui` feature)");
     }
-    anyhow::ensure!(
-        what == "nag",
-        "unknown benchmark `{what}` (available: nag, render)"
-    );
     let rows = if compare { run_compare()? } else { run(quick)? };
     if json {
         return crate::print_json(&rows);

@@ -34,13 +34,10 @@ pub struct BuildArgs {
     /// `plan`, `render` and `demo` then load.
     #[arg(long, default_value = ".fivebar-cache")]
     pub cache: std::path::PathBuf,
-    /// Print JSON instead of text.
-    #[arg(long)]
-    pub json: bool,
 }
 
 /// Runs the command.
-pub fn run(args: &BuildArgs) -> Result<()> {
+pub fn run(args: &BuildArgs, json: bool) -> Result<()> {
     let BuildArgs {
         design,
         eps,
@@ -49,7 +46,6 @@ pub fn run(args: &BuildArgs) -> Result<()> {
         general_sampler,
         paper_edges,
         cache,
-        json,
     } = args.clone();
     build(
         &load_design(&design)?,

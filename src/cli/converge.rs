@@ -32,13 +32,10 @@ pub struct ConvergeArgs {
     /// Cache directory for built roadmaps.
     #[arg(long, default_value = ".fivebar-cache")]
     pub cache: PathBuf,
-    /// Print JSON instead of the table.
-    #[arg(long)]
-    pub json: bool,
 }
 
 /// Runs `fivebar converge`.
-pub fn run(a: &ConvergeArgs) -> Result<()> {
+pub fn run(a: &ConvergeArgs, json: bool) -> Result<()> {
     let design = crate::load_design(&a.design)?;
     let defaults = BuildOptions::default();
     let w = load_or_estimate_wfs(&design, &defaults, &a.cache, &mut |l| {
@@ -84,7 +81,7 @@ pub fn run(a: &ConvergeArgs) -> Result<()> {
         &a.cache,
         &mut |l| eprintln!("converge: {l}"),
     )?;
-    if a.json {
+    if json {
         return crate::print_json(&study);
     }
     println!(

@@ -74,8 +74,8 @@ pub struct DemoReport {
 #[derive(clap::Args, Clone)]
 pub struct DemoCmdArgs {
     /// Which case study.
-    #[arg(value_parser = ["case1", "case2"])]
-    pub case: String,
+    #[arg(value_enum)]
+    pub case: super::args::CaseChoice,
     /// Output folder.
     #[arg(long)]
     pub out: std::path::PathBuf,
@@ -90,16 +90,20 @@ pub struct DemoCmdArgs {
 }
 
 /// Runs `fivebar demo`.
-pub fn run(a: &DemoCmdArgs) -> Result<()> {
-    demo(&DemoArgs {
-        case: &a.case,
+pub fn run(a: &DemoCmdArgs, json: bool) -> Result<()> {
+    let report = demo(&DemoArgs {
+        case: a.case.name(),
         out: &a.out,
         eps: a.roadmap.eps,
         threshold: a.roadmap.threshold,
         cache: &a.roadmap.cache,
         images: !a.no_images,
         frames: a.frames,
-    })
+    })?;
+    if json {
+        crate::print_json(&report)?;
+    }
+    Ok(())
 }
 
 /// What [`demo`] needs.
@@ -114,7 +118,8 @@ pub struct DemoArgs<'a> {
     pub frames: usize,
 }
 
-pub fn demo(a: &DemoArgs) -> Result<()> {
+/// The demo end to end; returns the report it wrote to `DIR/report.json`.
+pub fn demo(a: &DemoArgs) -> Result<DemoReport> {
     let design = Design::builtin(a.case).with_context(|| format!("`{}`", a.case))?;
     let (search, start, goal) = match a.case {
         "case1" => {
@@ -302,7 +307,7 @@ pub fn demo(a: &DemoArgs) -> Result<()> {
         .context("pictures (report.json is written; --no-images skips them)")?;
         write(&report)?;
     }
-    Ok(())
+    Ok(report)
 }
 
 #[cfg(feature = "gui")]

@@ -19,19 +19,11 @@ pub struct FkArgs {
     /// ψ, angle of link BD from the base +x axis, radians.
     #[arg(long, allow_hyphen_values = true)]
     pub psi: f64,
-    /// Print JSON instead of text.
-    #[arg(long)]
-    pub json: bool,
 }
 
 /// Runs the command.
-pub fn run(args: &FkArgs) -> Result<()> {
-    let FkArgs {
-        design,
-        phi,
-        psi,
-        json,
-    } = args.clone();
+pub fn run(args: &FkArgs, json: bool) -> Result<()> {
+    let FkArgs { design, phi, psi } = args.clone();
     fk(&load_design(&design)?, phi, psi, json)
 }
 

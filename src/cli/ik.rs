@@ -19,14 +19,11 @@ pub struct IkArgs {
     /// End effector y, base frame.
     #[arg(long, allow_hyphen_values = true)]
     pub y: f64,
-    /// Print JSON instead of text.
-    #[arg(long)]
-    pub json: bool,
 }
 
 /// Runs the command.
-pub fn run(args: &IkArgs) -> Result<()> {
-    let IkArgs { design, x, y, json } = args.clone();
+pub fn run(args: &IkArgs, json: bool) -> Result<()> {
+    let IkArgs { design, x, y } = args.clone();
     ik(&load_design(&design)?, x, y, json)
 }
 

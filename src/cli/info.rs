@@ -16,18 +16,11 @@ pub struct InfoArgs {
     /// Also print every polynomial in full.
     #[arg(long)]
     pub polys: bool,
-    /// Print JSON instead of text.
-    #[arg(long)]
-    pub json: bool,
 }
 
 /// Runs the command.
-pub fn run(args: &InfoArgs) -> Result<()> {
-    let InfoArgs {
-        design,
-        polys,
-        json,
-    } = args.clone();
+pub fn run(args: &InfoArgs, json: bool) -> Result<()> {
+    let InfoArgs { design, polys } = args.clone();
     info(&load_design(&design)?, polys, json)
 }
 

@@ -28,9 +28,6 @@ pub struct PlanArgs {
     pub no_shorten: bool,
     #[command(flatten)]
     pub roadmap: super::args::RoadmapArgs,
-    /// Print JSON instead of text.
-    #[arg(long)]
-    pub json: bool,
 }
 
 /// `plan --json`: the plan and the clearance along its path.
@@ -47,7 +44,7 @@ struct PlanOut<'a> {
 }
 
 /// Runs `fivebar plan`.
-pub fn run(a: &PlanArgs) -> Result<()> {
+pub fn run(a: &PlanArgs, json: bool) -> Result<()> {
     let design = crate::load_design(&a.design)?;
     let s = Config::parse(&a.endpoints.start).context("--start")?;
     let g = Config::parse(&a.endpoints.goal).context("--goal")?;
@@ -92,7 +89,7 @@ pub fn run(a: &PlanArgs) -> Result<()> {
     if let Some(w) = &warning {
         eprintln!("plan: warning: {w}");
     }
-    if a.json {
+    if json {
         return crate::print_json(&PlanOut {
             plan: &result,
             clearance_along_path: &clearance,

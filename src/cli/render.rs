@@ -6,6 +6,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 
+use super::args::{ColorChoice, ViewChoice};
+
 use fivebar::model::{Config, Design};
 use fivebar::render::coloring::{Coloring, scene_points};
 use fivebar::render::export::{animate, render_view, save_png};
@@ -18,8 +20,8 @@ use fivebar::roadmap::plan::Planner;
 #[derive(clap::Args, Clone)]
 pub struct SceneOpts {
     /// Which view.
-    #[arg(long, default_value = "all", value_parser = ["manifold", "workspace", "input", "mechanism", "all"])]
-    pub view: String,
+    #[arg(long, value_enum, default_value_t = ViewChoice::All)]
+    pub view: ViewChoice,
     /// Frame width, pixels.
     #[arg(long, default_value_t = 1600)]
     pub width: u32,
@@ -28,8 +30,8 @@ pub struct SceneOpts {
     pub height: u32,
     /// Point colouring: working-mode and branch need no roadmap; input, output, io and
     /// clearance build or load it.
-    #[arg(long, default_value = "working-mode", value_parser = ["working-mode", "branch", "input", "output", "io", "clearance"])]
-    pub color: String,
+    #[arg(long, value_enum, default_value_t = ColorChoice::WorkingMode)]
+    pub color: ColorChoice,
     /// 3D camera azimuth, degrees.
     #[arg(long, default_value_t = -50.0, allow_hyphen_values = true)]
     pub yaw: f32,
@@ -50,10 +52,10 @@ impl SceneOpts {
     /// The library-facing options.
     pub fn args(self) -> SceneArgs {
         SceneArgs {
-            view: self.view,
+            view: self.view.into(),
             width: self.width,
             height: self.height,
-            color: self.color,
+            color: self.color.into(),
             yaw_deg: self.yaw,
             pitch_deg: self.pitch,
             zoom: self.zoom,
@@ -67,10 +69,10 @@ impl SceneOpts {
 
 /// Options shared by render and animate.
 pub struct SceneArgs {
-    pub view: String,
+    pub view: View,
     pub width: u32,
     pub height: u32,
-    pub color: String,
+    pub color: Coloring,
     pub yaw_deg: f32,
     pub pitch_deg: f32,
     pub zoom: f32,
@@ -78,20 +80,6 @@ pub struct SceneArgs {
     pub threshold: Option<f64>,
     pub cache: PathBuf,
     pub grid: usize,
-}
-
-fn parse_view(name: &str) -> Result<View> {
-    View::parse(name)
-        .with_context(|| format!("unknown view `{name}` (views: {})", View::NAMES.join(", ")))
-}
-
-fn parse_coloring(name: &str) -> Result<Coloring> {
-    Coloring::parse(name).with_context(|| {
-        format!(
-            "unknown colouring `{name}` (colourings: {})",
-            Coloring::NAMES.join(", ")
-        )
-    })
 }
 
 pub fn renderer() -> Result<Renderer> {
@@ -111,7 +99,7 @@ fn roadmap(design: &Design, a: &SceneArgs) -> Result<CachedRoadmap> {
 }
 
 fn scene(design: &Design, a: &SceneArgs, roadmap: Option<&CachedRoadmap>) -> Result<Scene> {
-    let coloring = parse_coloring(&a.color)?;
+    let coloring = a.color;
     anyhow::ensure!(
         a.zoom > 0.0 && a.zoom.is_finite(),
         "--zoom must be a positive number, got {}",
@@ -138,9 +126,14 @@ fn scene(design: &Design, a: &SceneArgs, roadmap: Option<&CachedRoadmap>) -> Res
 }
 
 /// `fivebar render`.
-pub fn render(design: &Design, a: &SceneArgs, config: Option<&str>, out: &Path) -> Result<()> {
-    let view = parse_view(&a.view)?;
-    let coloring = parse_coloring(&a.color)?;
+pub fn render(
+    design: &Design,
+    a: &SceneArgs,
+    config: Option<&str>,
+    out: &Path,
+) -> Result<RenderOut> {
+    let view = a.view;
+    let coloring = a.color;
     let r = if coloring.needs_roadmap() {
         Some(roadmap(design, a)?)
     } else {
@@ -159,16 +152,24 @@ pub fn render(design: &Design, a: &SceneArgs, config: Option<&str>, out: &Path) 
     let mut renderer = renderer()?;
     let t = std::time::Instant::now();
     let img = render_view(&mut renderer, &s, view, a.width, a.height)?;
+    let render_ms = t.elapsed().as_secs_f64() * 1e3;
     save_png(&img, out)?;
     eprintln!(
-        "render: wrote {} ({}×{}, {} points, {:.0} ms)",
+        "render: wrote {} ({}×{}, {} points, {render_ms:.0} ms)",
         out.display(),
         a.width,
         a.height,
         s.points.len(),
-        t.elapsed().as_secs_f64() * 1e3
     );
-    Ok(())
+    Ok(RenderOut {
+        out: out.display().to_string(),
+        view: format!("{:?}", a.view).to_lowercase(),
+        width: a.width,
+        height: a.height,
+        points: s.points.len(),
+        adapter: renderer.gpu().describe(),
+        render_ms,
+    })
 }
 
 /// A configuration to show when none is given: an IK solution at the workspace point nearest
@@ -202,11 +203,11 @@ pub fn animate_cmd(
     frames: usize,
     out: Option<&Path>,
     frames_dir: Option<&Path>,
-) -> Result<()> {
+) -> Result<AnimateOut> {
     if out.is_none() && frames_dir.is_none() {
         bail!("nothing to write: give --out FILE.gif and/or --frames-dir DIR");
     }
-    let view = parse_view(&a.view)?;
+    let view = a.view;
     let s0 = Config::parse(start).context("--start")?;
     let g0 = Config::parse(goal).context("--goal")?;
     let r = roadmap(design, a)?;
@@ -255,7 +256,29 @@ pub fn animate_cmd(
         out.map(|p| format!(", wrote {}", p.display()))
             .unwrap_or_default()
     );
-    Ok(())
+    Ok(AnimateOut {
+        gif: out.map(|p| p.display().to_string()),
+        frames_dir: frames_dir.map(|p| p.display().to_string()),
+        avoid: !no_avoid,
+        path_length: plan.path_length,
+        report,
+    })
+}
+
+/// `animate --json`: what was written and how long it took.
+#[derive(serde::Serialize)]
+pub struct AnimateOut {
+    /// The GIF written, if any.
+    pub gif: Option<String>,
+    /// The folder of PNG frames, if any.
+    pub frames_dir: Option<String>,
+    /// Whether the path avoids the input singularities.
+    pub avoid: bool,
+    /// Length of the animated path in R⁶.
+    pub path_length: f64,
+    /// Frames, size and timings.
+    #[serde(flatten)]
+    pub report: fivebar::render::export::AnimationReport,
 }
 
 /// `fivebar bench render`: frame time with 100k splats at 1280×800 (manifold view, lit),
@@ -360,11 +383,34 @@ pub struct RenderArgs {
 }
 
 /// Runs `fivebar render`.
-pub fn run(a: &RenderArgs) -> Result<()> {
-    render(
+pub fn run(a: &RenderArgs, json: bool) -> Result<()> {
+    let out = render(
         &crate::load_design(&a.design)?,
         &a.scene.clone().args(),
         a.config.as_deref(),
         &a.out,
-    )
+    )?;
+    if json {
+        crate::print_json(&out)?;
+    }
+    Ok(())
+}
+
+/// `render --json`: what was written.
+#[derive(serde::Serialize)]
+pub struct RenderOut {
+    /// The PNG written.
+    pub out: String,
+    /// The view drawn.
+    pub view: String,
+    /// Picture size in pixels.
+    pub width: u32,
+    /// Picture size in pixels.
+    pub height: u32,
+    /// Points of the manifold sample drawn.
+    pub points: usize,
+    /// The GPU adapter used.
+    pub adapter: String,
+    /// Milliseconds to render and read back.
+    pub render_ms: f64,
 }

@@ -30,15 +30,21 @@ pub struct SampleArgs {
     pub check: bool,
     /// `charts`: closed-form FK/IK charts (fast); `slices`: the general sampler, coordinate
     /// slices in rotated coordinates solved by parameter homotopies.
-    #[arg(long, default_value = "charts", value_parser = ["charts", "slices"])]
-    pub method: String,
-    /// Print JSON instead of text.
-    #[arg(long)]
-    pub json: bool,
+    #[arg(long, value_enum, default_value_t = SampleMethod::Charts)]
+    pub method: SampleMethod,
+}
+
+/// `sample --method`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SampleMethod {
+    /// Closed-form FK/IK charts (fast).
+    Charts,
+    /// The general sampler: coordinate slices solved by parameter homotopies.
+    Slices,
 }
 
 /// Runs the command.
-pub fn run(args: &SampleArgs) -> Result<()> {
+pub fn run(args: &SampleArgs, json: bool) -> Result<()> {
     let SampleArgs {
         design,
         eps,
@@ -46,7 +52,6 @@ pub fn run(args: &SampleArgs) -> Result<()> {
         out,
         check,
         method,
-        json,
     } = args.clone();
     sample(
         &load_design(&design)?,
@@ -54,7 +59,7 @@ pub fn run(args: &SampleArgs) -> Result<()> {
         factor,
         out.as_deref(),
         check,
-        &method,
+        method,
         json,
     )
 }
@@ -89,13 +94,9 @@ fn sample(
     factor: f64,
     out: Option<&Path>,
     check: bool,
-    method: &str,
+    method: SampleMethod,
     json: bool,
 ) -> Result<()> {
-    anyhow::ensure!(
-        method == "charts" || method == "slices",
-        "unknown --method `{method}` (charts, slices)"
-    );
     use fivebar::manifold::sample::{check_set, coverage_radius, epsilon_sample};
     use fivebar::manifold::wfs::{WfsOptions, estimate_wfs};
     anyhow::ensure!(
@@ -130,7 +131,7 @@ fn sample(
         }
     };
     let t0 = std::time::Instant::now();
-    let (s, slices) = if method == "slices" {
+    let (s, slices) = if method == SampleMethod::Slices {
         let ss = fivebar::manifold::slices::slice_sample(design, eps, 1, &mut |k, n| {
             eprintln!("slices: coordinate pair {k}/{n}")
         })?;
@@ -194,7 +195,7 @@ fn sample(
         check_ms,
         path_failures,
         out: out.map(|p| p.display().to_string()),
-        method: method.to_string(),
+        method: format!("{method:?}").to_lowercase(),
         slices,
     };
     if json {

@@ -24,19 +24,15 @@ pub struct SolveDistanceArgs {
     /// Seed of the random choices of the generic solve.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Print JSON instead of text.
-    #[arg(long)]
-    pub json: bool,
 }
 
 /// Runs the command.
-pub fn run(args: &SolveDistanceArgs) -> Result<()> {
+pub fn run(args: &SolveDistanceArgs, json: bool) -> Result<()> {
     let SolveDistanceArgs {
         design,
         point,
         to,
         seed,
-        json,
     } = args.clone();
     solve_distance(&load_design(&design)?, &point, to.as_deref(), seed, json)
 }

@@ -14,14 +14,11 @@ pub struct TopologyArgs {
     /// Grid cells per angle / axis.
     #[arg(long, default_value_t = 400)]
     pub n: usize,
-    /// Print JSON instead of text.
-    #[arg(long)]
-    pub json: bool,
 }
 
 /// Runs the command.
-pub fn run(args: &TopologyArgs) -> Result<()> {
-    let TopologyArgs { design, n, json } = args.clone();
+pub fn run(args: &TopologyArgs, json: bool) -> Result<()> {
+    let TopologyArgs { design, n } = args.clone();
     let d = load_design(&design)?;
     anyhow::ensure!((8..=4000).contains(&n), "--n must be in 8..=4000, got {n}");
     let t = fivebar::roadmap::topology::grid_topology(
