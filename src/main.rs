@@ -25,6 +25,10 @@ struct Cli {
     /// docs/cli-json.md). Progress and stage lines still go to stderr.
     #[arg(long, global = true)]
     json: bool,
+    /// Threads for the parallel work (rayon's global pool, which every library entry point
+    /// uses by default); default: every core.
+    #[arg(long, global = true, value_parser = clap::value_parser!(u16).range(1..))]
+    threads: Option<u16>,
 }
 
 #[derive(Subcommand)]
@@ -115,6 +119,12 @@ fn run(cli: Cli) -> Result<()> {
         );
     };
     let json = cli.json;
+    if let Some(n) = cli.threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(usize::from(n))
+            .build_global()
+            .map_err(|e| anyhow::anyhow!("--threads {n}: {e}"))?;
+    }
     match command {
         #[cfg(feature = "gui")]
         Command::App { design } => fivebar::app::run(&design).map_err(anyhow::Error::msg),

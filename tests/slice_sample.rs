@@ -19,7 +19,14 @@ fn slice_sample_is_an_epsilon_sample_of_c() {
 fn check(design: &Design) {
     let design = design.clone();
     let eps = 1.0;
-    let s = slice_sample(&design, eps, 5, &mut |_, _| {}).unwrap();
+    let s = slice_sample(
+        &design,
+        eps,
+        5,
+        fivebar::nag::Parallelism::Rayon,
+        &mut |_, _| {},
+    )
+    .unwrap();
     // Every generic slice of C has the same number of complex points, the degree of C: four
     // quadrics cut by two generic hyperplanes bound it by Bézout's 16, and the five-bar's is 14
     // (the other two paths go to infinity) on both paper designs and a random one, on every

@@ -6,6 +6,7 @@ use serde::Serialize;
 use std::path::Path;
 
 use fivebar::model::Design;
+use fivebar::nag::Parallelism;
 
 use crate::{load_design, print_json};
 
@@ -132,9 +133,13 @@ fn sample(
     };
     let t0 = std::time::Instant::now();
     let (s, slices) = if method == SampleMethod::Slices {
-        let ss = fivebar::manifold::slices::slice_sample(design, eps, 1, &mut |k, n| {
-            eprintln!("slices: coordinate pair {k}/{n}")
-        })?;
+        let ss = fivebar::manifold::slices::slice_sample(
+            design,
+            eps,
+            1,
+            Parallelism::Rayon,
+            &mut |k, n| eprintln!("slices: coordinate pair {k}/{n}"),
+        )?;
         let s = fivebar::manifold::sample::Sample {
             points: ss.points.clone(),
             epsilon: eps,

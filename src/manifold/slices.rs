@@ -65,12 +65,24 @@ fn random_rotation(rng: &mut Rng) -> [[f64; 6]; 6] {
     std::array::from_fn(|i| std::array::from_fn(|j| q[(i, j)]))
 }
 
-/// An ε-sample of C by coordinate slices. `progress(done, total)` after each pair.
+/// An ε-sample of C by coordinate slices. `progress(done, total)` after each pair; every
+/// homotopy runs on `par`'s pool.
 pub fn slice_sample(
     design: &Design,
     epsilon: f64,
     seed: u64,
-    progress: &mut dyn FnMut(usize, usize),
+    par: Parallelism,
+    progress: &mut (dyn FnMut(usize, usize) + Send),
+) -> Result<SliceSample, SampleError> {
+    par.install(|| slice_pairs(design, epsilon, seed, progress))
+}
+
+/// The work of [`slice_sample`], on the pool it installed.
+fn slice_pairs(
+    design: &Design,
+    epsilon: f64,
+    seed: u64,
+    progress: &mut (dyn FnMut(usize, usize) + Send),
 ) -> Result<SliceSample, SampleError> {
     if !(epsilon.is_finite() && epsilon > 0.0) {
         return Err(SampleError::BadEpsilon(epsilon));

@@ -49,6 +49,10 @@ pub struct WfsOptions {
     pub max_rounds: usize,
     /// Seed of every random choice.
     pub seed: u64,
+    /// Threads the search may use ([`Parallelism::install`]; the monodromy loops and the
+    /// homotopies inside run on that pool).
+    #[serde(skip)]
+    pub parallelism: Parallelism,
 }
 
 impl Default for WfsOptions {
@@ -57,6 +61,7 @@ impl Default for WfsOptions {
             stale_rounds: 4,
             max_rounds: 30,
             seed: 1,
+            parallelism: Parallelism::Rayon,
         }
     }
 }
@@ -153,7 +158,7 @@ fn bottleneck_system(f: &[Poly]) -> PolySystem {
 pub fn estimate_wfs(
     design: &Design,
     options: &WfsOptions,
-    progress: &mut dyn FnMut(&WfsEstimate),
+    progress: &mut (dyn FnMut(&WfsEstimate) + Send),
 ) -> Result<WfsEstimate, crate::nag::critical::CriticalError> {
     let sys = design.system();
     let mut est = estimate_wfs_of(&sys.f, design.length_scale(), options, progress)?;
@@ -178,7 +183,19 @@ pub fn estimate_wfs_of(
     f_in: &[Poly],
     length_scale: f64,
     options: &WfsOptions,
-    progress: &mut dyn FnMut(&WfsEstimate),
+    progress: &mut (dyn FnMut(&WfsEstimate) + Send),
+) -> Result<WfsEstimate, crate::nag::critical::CriticalError> {
+    options
+        .parallelism
+        .install(|| wfs_rounds(f_in, length_scale, options, progress))
+}
+
+/// The work of [`estimate_wfs_of`], on the pool it installed.
+fn wfs_rounds(
+    f_in: &[Poly],
+    length_scale: f64,
+    options: &WfsOptions,
+    progress: &mut (dyn FnMut(&WfsEstimate) + Send),
 ) -> Result<WfsEstimate, crate::nag::critical::CriticalError> {
     let f: Vec<Poly> = f_in
         .iter()

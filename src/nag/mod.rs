@@ -11,6 +11,8 @@
 //! - [`endgame`]: the Cauchy endgame for singular end points.
 //! - [`solve`]: batches (sequential or rayon, identical results), end-point classification,
 //!   total-degree start systems.
+//! - [`parallelism`]: [`Parallelism`], the thread setting every parallel entry point of the
+//!   library takes (here and in `manifold`, `roadmap`), and the pools it installs.
 //!
 //! Conventions: complex numbers are [`C64`]; norms are ∞-norms; tolerances are relative to
 //! `1 + ‖x‖∞`. Randomness comes only from a seeded [`rng::Rng`].
@@ -25,6 +27,7 @@ pub mod linalg;
 pub mod monodromy;
 pub mod multihom;
 pub mod pade;
+pub mod parallelism;
 pub mod rng;
 pub mod solve;
 pub mod system;

@@ -33,16 +33,7 @@ use super::rng::Rng;
 use super::system::PolySystem;
 use super::tracker::{NewtonReport, PredictorKind, TrackFailure, Tracker, TrackerOptions};
 
-/// How many threads track paths.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Parallelism {
-    /// One path after another on the calling thread.
-    Sequential,
-    /// rayon's global pool.
-    Rayon,
-    /// A dedicated rayon pool of this many named threads.
-    Threads(usize),
-}
+pub use super::parallelism::Parallelism;
 
 /// Settings for tracking and classifying paths.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -481,18 +472,6 @@ fn infinity_valuation<H: Homotopy>(
 /// further is taken to be at infinity (see [`infinity_valuation`]).
 pub const NEAR_INFINITY: f64 = 1e-4;
 
-fn run_pool<T: Send>(par: Parallelism, f: impl FnOnce() -> T + Send) -> T {
-    match par {
-        Parallelism::Threads(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
-            .thread_name(|i| format!("fivebar-nag-{i}"))
-            .build()
-            .map(|pool| pool.install(f))
-            .unwrap_or_else(|e| panic!("cannot build a rayon pool of {n} threads: {e}")),
-        _ => f(),
-    }
-}
-
 /// Tracks every start solution and classifies every end point. Two nonsingular end points that
 /// coincide mean that a path jumped: both are re-tracked once with a quarter of the step size
 /// and a tighter corrector, and marked `retracked`.
@@ -510,7 +489,7 @@ pub fn track_paths<H: Homotopy>(
                 let mut tr = Tracker::new(homotopy, opts.tracker);
                 idx.iter().map(|&i| one(&mut tr, i)).collect()
             }
-            _ => run_pool(par, || {
+            _ => par.install(|| {
                 idx.par_iter()
                     .map_init(|| Tracker::new(homotopy, opts.tracker), |tr, &i| one(tr, i))
                     .collect()

@@ -10,6 +10,7 @@ use serde::Serialize;
 use crate::manifold::sample::epsilon_sample;
 use crate::manifold::wfs::{WfsEstimate, WfsOptions, estimate_wfs};
 use crate::model::Design;
+use crate::nag::Parallelism;
 
 use super::accel::AccelClearance;
 use super::graph::{Components, Control, RadiusGraph, components, radius_for_epsilon};
@@ -83,6 +84,13 @@ pub fn min_mode_size(fraction: f64, nodes: usize) -> usize {
 /// and at T = r(ε) both paper designs keep their exact input and output modes
 /// (docs/roadmap.md has the table).
 pub const DEFAULT_EPSILON_FACTOR: f64 = 0.5;
+/// Components with fewer than this fraction of the nodes are fragments, not modes (1 %, the
+/// same fraction the exact topology uses for its cells' areas).
+pub const DEFAULT_MIN_MODE_FRACTION: f64 = 0.01;
+/// Seed of every random choice of a build (monodromy, solver set-up).
+pub const DEFAULT_SEED: u64 = 1;
+/// Spacing of the sample of I for the accelerated clearance brackets, as a fraction of ε.
+pub const DEFAULT_ACCEL_SPACING: f64 = 0.02;
 
 /// Build settings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -107,6 +115,10 @@ pub struct BuildOptions {
     /// is the paper's plain radius graph, for comparison: its chords can join sheets of C
     /// through ambient space and merge input modes.
     pub follow_c: bool,
+    /// Threads the build may use ([`Parallelism::install`] around every stage). Not part of
+    /// the cache key: the roadmap is the same on any number of threads (tested).
+    #[serde(skip)]
+    pub parallelism: Parallelism,
 }
 
 impl Default for BuildOptions {
@@ -115,18 +127,20 @@ impl Default for BuildOptions {
             epsilon: None,
             factor: DEFAULT_EPSILON_FACTOR,
             threshold: None,
-            min_mode_fraction: 0.01,
-            seed: 1,
-            accel_spacing: 0.02,
+            min_mode_fraction: DEFAULT_MIN_MODE_FRACTION,
+            seed: DEFAULT_SEED,
+            accel_spacing: DEFAULT_ACCEL_SPACING,
             general_sampler: false,
             follow_c: true,
+            parallelism: Parallelism::Rayon,
         }
     }
 }
 
 impl BuildOptions {
     /// Rejects options no build can use: ε or T that are not finite (ε must be > 0, T ≥ 0), a
-    /// factor ≤ 0, a mode fraction outside [0, 1), a negative accelerator spacing.
+    /// factor ≤ 0, a mode fraction outside [0, 1), a negative accelerator spacing, a pool of
+    /// no threads.
     pub fn validate(&self) -> Result<(), BuildError> {
         let bad = |what: String| Err(BuildError::InvalidOption(what));
         if let Some(e) = self.epsilon
@@ -156,6 +170,9 @@ impl BuildOptions {
                 "the accelerator spacing must be ≥ 0, got {}",
                 self.accel_spacing
             ));
+        }
+        if self.parallelism == Parallelism::Threads(0) {
+            return bad("a dedicated thread pool needs at least one thread, got 0".into());
         }
         Ok(())
     }
@@ -288,7 +305,7 @@ fn ms(t: Instant) -> f64 {
 pub fn build_roadmap(
     design: &Design,
     options: &BuildOptions,
-    progress: &mut dyn FnMut(&str),
+    progress: &mut (dyn FnMut(&str) + Send),
 ) -> Result<Built, BuildError> {
     build_roadmap_with(design, options, progress, &Control::default())
 }
@@ -298,7 +315,7 @@ pub fn build_roadmap(
 pub fn build_roadmap_with(
     design: &Design,
     options: &BuildOptions,
-    progress: &mut dyn FnMut(&str),
+    progress: &mut (dyn FnMut(&str) + Send),
     control: &Control,
 ) -> Result<Built, BuildError> {
     build_roadmap_from(design, options, None, progress, control)
@@ -308,12 +325,13 @@ pub fn build_roadmap_with(
 pub fn estimate_design_wfs(
     design: &Design,
     options: &BuildOptions,
-    progress: &mut dyn FnMut(&str),
+    progress: &mut (dyn FnMut(&str) + Send),
 ) -> Result<WfsEstimate, BuildError> {
     Ok(estimate_wfs(
         design,
         &WfsOptions {
             seed: options.seed,
+            parallelism: options.parallelism,
             ..WfsOptions::default()
         },
         &mut |e| {
@@ -332,10 +350,23 @@ pub fn build_roadmap_from(
     design: &Design,
     options: &BuildOptions,
     known_wfs: Option<WfsEstimate>,
-    progress: &mut dyn FnMut(&str),
+    progress: &mut (dyn FnMut(&str) + Send),
     control: &Control,
 ) -> Result<Built, BuildError> {
     options.validate()?;
+    options
+        .parallelism
+        .install(|| build_stages(design, options, known_wfs, progress, control))
+}
+
+/// The stages of [`build_roadmap_from`], on the pool it installed.
+fn build_stages(
+    design: &Design,
+    options: &BuildOptions,
+    known_wfs: Option<WfsEstimate>,
+    progress: &mut (dyn FnMut(&str) + Send),
+    control: &Control,
+) -> Result<Built, BuildError> {
     let check = || {
         if control.cancelled() {
             Err(BuildError::Cancelled)
@@ -360,8 +391,13 @@ pub fn build_roadmap_from(
     check()?;
     let t = Instant::now();
     let points = if options.general_sampler {
-        let s =
-            crate::manifold::slices::slice_sample(design, epsilon, options.seed, &mut |_, _| {})?;
+        let s = crate::manifold::slices::slice_sample(
+            design,
+            epsilon,
+            options.seed,
+            options.parallelism,
+            &mut |_, _| {},
+        )?;
         progress(&format!(
             "slice sample: {} slices of degree {:?}, {} paths, {} failed",
             s.slices,

@@ -439,7 +439,7 @@ pub fn load_or_estimate_wfs(
     design: &Design,
     options: &super::build::BuildOptions,
     cache_dir: &Path,
-    progress: &mut dyn FnMut(&str),
+    progress: &mut (dyn FnMut(&str) + Send),
 ) -> Result<crate::manifold::wfs::WfsEstimate, super::build::BuildError> {
     let w = crate::manifold::wfs::WfsOptions::default();
     let key = cache_key(
@@ -520,7 +520,7 @@ pub fn load_or_build(
     design: &Design,
     options: &super::build::BuildOptions,
     cache_dir: &Path,
-    progress: &mut dyn FnMut(&str),
+    progress: &mut (dyn FnMut(&str) + Send),
     control: &super::graph::Control,
 ) -> Result<(CachedRoadmap, Provenance), super::build::BuildError> {
     options.validate()?;
@@ -566,6 +566,19 @@ impl CachedRoadmap {
     /// accelerated bracket, then exact end points and interiors, [`super::prune`]). Returns
     /// the number of exact solves (end points and interiors) that took.
     pub fn with_threshold(
+        &self,
+        design: &Design,
+        threshold: f64,
+        options: &super::build::BuildOptions,
+        control: &super::graph::Control,
+    ) -> Result<(CachedRoadmap, usize), crate::nag::critical::CriticalError> {
+        options
+            .parallelism
+            .install(|| self.rethreshold_stages(design, threshold, options, control))
+    }
+
+    /// The work of [`CachedRoadmap::with_threshold`], on the pool it installed.
+    fn rethreshold_stages(
         &self,
         design: &Design,
         threshold: f64,

@@ -143,7 +143,7 @@ pub fn convergence_study(
     threshold: f64,
     seed: u64,
     cache_dir: &Path,
-    progress: &mut dyn FnMut(&str),
+    progress: &mut (dyn FnMut(&str) + Send),
 ) -> Result<ConvergenceStudy, BuildError> {
     if !(threshold.is_finite() && threshold >= 0.0) {
         return Err(BuildError::InvalidOption(format!(

@@ -79,6 +79,9 @@ pub struct ShortenOptions {
     pub exact_check: bool,
     /// Seed of the clearance solvers.
     pub seed: u64,
+    /// Threads the shortening may use ([`Parallelism::install`]); the result is the same
+    /// on any number.
+    pub parallelism: Parallelism,
 }
 
 impl ShortenOptions {
@@ -91,6 +94,7 @@ impl ShortenOptions {
             repair_rounds: DEFAULT_REPAIR_ROUNDS,
             exact_check: true,
             seed: 1,
+            parallelism: Parallelism::Rayon,
         }
     }
 
@@ -117,6 +121,13 @@ impl ShortenOptions {
                 name: "spacing",
                 value: self.spacing,
                 why: "must be in (0, 1]",
+            });
+        }
+        if self.parallelism == Parallelism::Threads(0) {
+            return Err(ShortenError::InvalidOption {
+                name: "parallelism threads",
+                value: 0.0,
+                why: "a dedicated thread pool needs at least one thread",
             });
         }
         Ok(())
@@ -331,6 +342,17 @@ impl<'a> Shortener<'a> {
     /// Shortens `path` (a densified graph path on C, start first), reporting progress per
     /// stage through `control` and stopping with [`ShortenError::Cancelled`] when asked.
     pub fn shorten(
+        &self,
+        path: &[[f64; 6]],
+        control: &Control,
+    ) -> Result<ShortenedPath, ShortenError> {
+        self.options
+            .parallelism
+            .install(|| self.shorten_stages(path, control))
+    }
+
+    /// The work of [`Shortener::shorten`], on the pool it installed.
+    fn shorten_stages(
         &self,
         path: &[[f64; 6]],
         control: &Control,
