@@ -20,6 +20,12 @@
 //!
 //! Paths the Padé tracker fails on are tracked once more with RK4 (marked `retracked`).
 //! Paths are independent, so sequential and parallel runs give identical results.
+//!
+//! Why one file (760 lines): tracking a batch, re-tracking end points that coincide, the
+//! endgame hand-over, detours of failed parameter paths and the classification of every end
+//! point all read and write the same per-path record ([`PathResult`]) under one rule — every
+//! path ends in exactly one status and nothing is dropped — which stays checkable only when
+//! every place that sets a status is in view.
 
 use rayon::prelude::*;
 

@@ -30,6 +30,12 @@
 //! `MaxNewtonIts`): steps in units of |t|, `max_step = 0.1` (at least 10 steps from t = 1 to 0
 //! for RK4; the Padé tracker is allowed 0.25 — its trust region does the limiting); at most 3
 //! Newton iterations per step after the first.
+//!
+//! Why one file (679 lines): the predictor, the corrector and the step control share one
+//! step's state (the LU factors the corrector made and the next predictor reuses, the
+//! contraction θ that sizes the next step, the Padé trust region); split apart, that state
+//! would have to be passed around or made public, and the one-factorisation-per-step
+//! invariant could no longer be read in one place.
 
 use super::C64;
 use super::homotopy::{Homotopy, HomotopyWorkspace};

@@ -1,5 +1,10 @@
 //! Pipelines (created once) and frame rendering: 4× MSAA colour + depth, resolved into an
 //! Rgba8Unorm texture that is either read back (PNG/GIF export) or shown by the app.
+//!
+//! Why one file (603 lines): the three pipelines share the frame's device resources (the
+//! MSAA colour and depth targets, the resolve texture, the camera uniforms and the
+//! bind-group layouts) and are recorded into one render pass in a fixed order; splitting
+//! them would spread that order over files.
 
 use wgpu::util::DeviceExt;
 

@@ -11,6 +11,10 @@
 //! per undirected edge; version 2), the output-crossing flags (u8 per undirected edge; version
 //! 4), and a trailing u64 FNV-1a checksum of everything before
 //! it.
+//!
+//! Why one file (631 lines, 300 of them tests): the writer and the reader of the layout above
+//! must agree field by field; kept side by side, a field added to one and not the other shows
+//! in the same diff, and the corruption tests exercise both.
 
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
