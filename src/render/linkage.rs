@@ -120,7 +120,14 @@ mod tests {
     #[test]
     fn bars_join_the_joints_with_the_link_lengths() {
         let d = Design::builtin("case2").unwrap();
-        let c = d.forward_kinematics(0.4, 1.9).unwrap()[0].config;
+        // The first assemblable inputs of a coarse grid.
+        let c = (0..40)
+            .flat_map(|i| (0..40).map(move |j| (i, j)))
+            .find_map(|(i, j)| {
+                let (phi, psi) = (-3.0 + 0.15 * f64::from(i), -3.0 + 0.15 * f64::from(j));
+                d.forward_kinematics(phi, psi).ok()?.first().map(|s| s.config)
+            })
+            .expect("an assemblable input");
         let s = linkage_shapes(&d, &c, 0.1);
         let p = d.params();
         let len = |b: &Bar| (b.to[0] - b.from[0]).hypot(b.to[1] - b.from[1]);

@@ -67,57 +67,32 @@ pub struct GridTopology {
 /// The one union–find of the crate (petgraph's), as the grids use it.
 type Dsu = UnionFind<u32>;
 
-/// Components of the alive cells, weighted by `weight` (`None`: by cell count).
+/// Components of the alive cells, weighted by `weight` (`None`: by cell count), numbered by
+/// the crate's one rule ([`super::graph::label_sets`]).
 fn components(
     dsu: &mut Dsu,
     alive: &[bool],
     weight: Option<&[f64]>,
     min_fraction: f64,
 ) -> GridComponents {
-    let mut by_root: std::collections::HashMap<u32, (usize, f64, u32)> =
-        std::collections::HashMap::new();
-    let mut total = 0.0;
-    for (k, &a) in alive.iter().enumerate() {
-        if a {
-            let w = weight.map_or(1.0, |w| w[k]);
-            let e = by_root
-                .entry(dsu.find_mut(k as u32))
-                .or_insert((0, 0.0, k as u32));
-            e.0 += 1;
-            e.1 += w;
-            total += w;
-        }
-    }
-    // Ties by smallest member, independent of how the union–find picks its roots.
-    let mut roots: Vec<(u32, usize, f64, u32)> = by_root
-        .into_iter()
-        .map(|(r, (n, a, m))| (r, n, a, m))
-        .collect();
-    roots.sort_by(|a, b| b.2.total_cmp(&a.2).then(b.1.cmp(&a.1)).then(a.3.cmp(&b.3)));
-    let label_of: std::collections::HashMap<u32, u32> = roots
+    let sets = super::graph::label_sets(dsu, alive.len(), |k| {
+        alive[k].then(|| weight.map_or(1.0, |w| w[k]))
+    });
+    let total: f64 = sets.weights.iter().sum();
+    let count = sets
+        .weights
         .iter()
-        .enumerate()
-        .map(|(k, r)| (r.0, k as u32))
-        .collect();
-    let labels = (0..alive.len())
-        .map(|k| {
-            if alive[k] {
-                label_of[&dsu.find_mut(k as u32)]
-            } else {
-                u32::MAX
-            }
-        })
-        .collect();
-    let count = roots.iter().filter(|r| r.2 >= min_fraction * total).count();
+        .filter(|&&w| w >= min_fraction * total)
+        .count();
     GridComponents {
-        sizes: roots.iter().map(|r| r.1).collect(),
         area_fractions: if weight.is_some() {
-            roots.iter().map(|r| r.2 / total).collect()
+            sets.weights.iter().map(|w| w / total).collect()
         } else {
             Vec::new()
         },
+        sizes: sets.counts,
         count,
-        labels,
+        labels: sets.labels.iter().map(|l| l.unwrap_or(u32::MAX)).collect(),
     }
 }
 

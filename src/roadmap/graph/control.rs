@@ -1,0 +1,36 @@
+//! Progress counters and a cancel flag shared between a long stage and whoever watches it
+//! (the CLI's progress bar, the app's panels), read and written from any thread.
+
+/// Progress counters and a cancel flag shared with long stages (read from other threads).
+#[derive(Debug, Default)]
+pub struct Control {
+    /// Set to stop: stages skip their remaining work and the build returns `Cancelled`.
+    pub cancel: std::sync::atomic::AtomicBool,
+    /// Items done in the current stage.
+    pub done: std::sync::atomic::AtomicUsize,
+    /// Items in the current stage.
+    pub total: std::sync::atomic::AtomicUsize,
+}
+
+impl Control {
+    /// Whether cancel was asked for.
+    pub fn cancelled(&self) -> bool {
+        self.cancel.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// Start a stage of `total` items.
+    pub fn begin(&self, total: usize) {
+        self.done.store(0, std::sync::atomic::Ordering::Relaxed);
+        self.total
+            .store(total, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// Set the items done in the current stage.
+    pub fn set_done(&self, done: usize) {
+        self.done.store(done, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    pub(crate) fn tick(&self) {
+        self.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    }
+}
