@@ -328,3 +328,81 @@ fn json_is_global_and_every_output_parses() {
     assert!(ok);
     assert_eq!(plain, text);
 }
+
+/// `--start-ik X,Y,MODE` and `--goal-fk PHI,PSI,BRANCH` give the same plan as the six-number
+/// forms of the configurations `ik` and `fk` print; a mode or branch that does not exist at
+/// the point is refused with the ones that do.
+#[test]
+fn plan_accepts_ik_and_fk_forms_of_start_and_goal() {
+    let ik = json(&["ik", "case2", "--x", "0.9", "--y", "-0.2", "--json"]);
+    let sol = ik["solutions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["left"] == -1 && s["right"] == 1)
+        .expect("mode -+ reaches (0.9, -0.2)");
+    let z_of = |c: &Value| {
+        (0..6)
+            .map(|k| c["z"][k].as_f64().unwrap().to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let start = z_of(&sol["configuration"]);
+    let fk = json(&["fk", "case2", "--phi", "-0.9", "--psi", "-1.9", "--json"]);
+    let goal_sol = fk["solutions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["branch"] == 1)
+        .expect("branch + at (-0.9, -1.9)");
+    let goal = z_of(&goal_sol["configuration"]);
+    let dir = std::env::temp_dir().join(format!("fivebar-cli-forms-{}", std::process::id()));
+    let cache = dir.to_str().unwrap();
+    let common = [
+        "--eps",
+        "0.45",
+        "--threshold",
+        "0",
+        "--no-shorten",
+        "--no-avoid",
+        "--cache",
+        cache,
+        "--json",
+    ];
+    let run = |ends: [&str; 4]| {
+        let mut args = vec!["plan", "case2"];
+        args.extend(ends);
+        args.extend(common);
+        json(&args)
+    };
+    let by_numbers = run(["--start", &start, "--goal", &goal]);
+    let by_forms = run(["--start-ik", "0.9,-0.2,-+", "--goal-fk", "-0.9,-1.9,+"]);
+    assert!(by_numbers["path_length"].as_f64().unwrap() > 0.0);
+    assert!(by_numbers["path"].as_array().unwrap().len() > 2);
+    assert_eq!(by_numbers["path_length"], by_forms["path_length"]);
+    assert_eq!(by_numbers["path"], by_forms["path"]);
+
+    let (ok, _, err) = fivebar(&[
+        "plan",
+        "case2",
+        "--start-ik",
+        "0.9,-0.2,+-",
+        "--goal-ik",
+        "-0.2,-0.9,-+",
+    ]);
+    assert!(!ok);
+    assert!(
+        err.contains("not in working mode +-") && err.contains("-+, --"),
+        "{err}"
+    );
+    let (ok, _, err) = fivebar(&[
+        "plan",
+        "case2",
+        "--start-fk",
+        "0.4,1.0,x",
+        "--goal-ik",
+        "-0.2,-0.9,-+",
+    ]);
+    assert!(!ok && err.contains("the branch is + or -"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

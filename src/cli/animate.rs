@@ -31,11 +31,13 @@ pub struct AnimateArgs {
 
 /// Runs `fivebar animate`.
 pub fn run(a: &AnimateArgs, json: bool) -> Result<()> {
+    let design = crate::load_design(&a.design)?;
+    let (start, goal) = a.endpoints.configs(&design)?;
     let out = super::render::animate_cmd(
-        &crate::load_design(&a.design)?,
+        &design,
         &a.scene.clone().args(),
-        &a.endpoints.start,
-        &a.endpoints.goal,
+        &start,
+        &goal,
         a.no_avoid,
         a.frames,
         a.out.as_deref(),

@@ -2,11 +2,10 @@
 //! C keeping T, measure its clearance, and print the lengths, the output singularities crossed
 //! and the clearance.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use serde::Serialize;
 
-use fivebar::model::Config;
 use fivebar::roadmap::cache::Provenance;
 use fivebar::roadmap::plan::{
     PlanResult, Planner, clearance_along, clearance_along_with, kerf_warning,
@@ -46,8 +45,7 @@ struct PlanOut<'a> {
 /// Runs `fivebar plan`.
 pub fn run(a: &PlanArgs, json: bool) -> Result<()> {
     let design = crate::load_design(&a.design)?;
-    let s = Config::parse(&a.endpoints.start).context("--start")?;
-    let g = Config::parse(&a.endpoints.goal).context("--goal")?;
+    let (s, g) = a.endpoints.configs(&design)?;
     let avoid = !a.no_avoid;
     let opts = a.roadmap.build_options();
     let (roadmap, provenance) =

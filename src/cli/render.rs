@@ -197,8 +197,8 @@ pub fn default_config(design: &Design) -> Option<Config> {
 pub fn animate_cmd(
     design: &Design,
     a: &SceneArgs,
-    start: &str,
-    goal: &str,
+    s0: &Config,
+    g0: &Config,
     no_avoid: bool,
     frames: usize,
     out: Option<&Path>,
@@ -208,11 +208,9 @@ pub fn animate_cmd(
         bail!("nothing to write: give --out FILE.gif and/or --frames-dir DIR");
     }
     let view = a.view;
-    let s0 = Config::parse(start).context("--start")?;
-    let g0 = Config::parse(goal).context("--goal")?;
     let r = roadmap(design, a)?;
     let planner = Planner::new(design, &r.graph, &r.node_clearance, &r.keep);
-    let plan = planner.plan(&s0, &g0, !no_avoid)?;
+    let plan = planner.plan(s0, g0, !no_avoid)?;
     let mut s = scene(design, a, Some(&r))?;
     s.paths.push(ScenePath {
         configs: plan.path.iter().map(|z| Config { z: *z }).collect(),

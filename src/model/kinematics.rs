@@ -19,6 +19,26 @@ use super::design::Design;
 /// Why a kinematics query has no solution.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum KinematicsError {
+    /// IK: P is reachable, but not in the working mode asked for.
+    #[error(
+        "P is reachable, but not in working mode {wanted}; the modes that reach it: {}",
+        available.iter().map(ToString::to_string).collect::<Vec<_>>().join(", ")
+    )]
+    ModeAbsent {
+        /// The mode asked for.
+        wanted: WorkingMode,
+        /// The modes that reach P.
+        available: Vec<WorkingMode>,
+    },
+    /// FK: the inputs assemble only in the other branch (at an input singularity the two
+    /// coincide and carry branch 0).
+    #[error("inputs (φ, ψ) assemble, but not on branch {wanted:+}; branches there: {available:?}")]
+    BranchAbsent {
+        /// The branch asked for (+1 or −1).
+        wanted: i8,
+        /// The branches there.
+        available: Vec<i8>,
+    },
     /// An input is NaN or infinite.
     #[error("kinematics input `{name}` is not finite ({value})")]
     NonFinite {
@@ -89,6 +109,46 @@ pub struct IkSolution {
     pub right: i8,
     /// The configuration.
     pub config: Config,
+}
+
+/// A working mode: the signs (left, right) of the A,C,P and B,D,F collinearity functions,
+/// written `++`, `+-`, `-+`, `--`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct WorkingMode {
+    /// Sign of A,C,P collinearity, ±1.
+    pub left: i8,
+    /// Sign of B,D,F collinearity, ±1.
+    pub right: i8,
+}
+
+impl std::fmt::Display for WorkingMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let c = |s: i8| if s > 0 { '+' } else { '-' };
+        write!(f, "{}{}", c(self.left), c(self.right))
+    }
+}
+
+impl std::str::FromStr for WorkingMode {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        let sign = |c: char| match c {
+            '+' => Some(1),
+            '-' => Some(-1),
+            _ => None,
+        };
+        let mut chars = text.trim().chars();
+        match (
+            chars.next().and_then(sign),
+            chars.next().and_then(sign),
+            chars.next(),
+        ) {
+            (Some(left), Some(right), None) => Ok(Self { left, right }),
+            _ => Err(format!(
+                "a working mode is two signs (of ACP and BDF): ++, +-, -+ or --; got `{text}`"
+            )),
+        }
+    }
 }
 
 /// Intersections of the circle |X − c0| = r0 with |X − c1| = r1 (shared with the sampler,
@@ -189,6 +249,44 @@ impl Design {
                 config: Config::from_angles(p, phi_rad, psi_rad),
             }
         }))
+    }
+
+    /// Inverse kinematics in one working mode: the configuration reaching P = (x, y) with
+    /// those signs, or why not (P out of reach, or reachable only in other modes). A mode
+    /// exactly at an output singularity (sign 0) matches neither sign.
+    pub fn ik_in_mode(&self, x: f64, y: f64, mode: WorkingMode) -> Result<Config, KinematicsError> {
+        let sols = self.inverse_kinematics(x, y)?;
+        sols.iter()
+            .find(|s| s.left == mode.left && s.right == mode.right)
+            .map(|s| s.config)
+            .ok_or_else(|| KinematicsError::ModeAbsent {
+                wanted: mode,
+                available: sols
+                    .iter()
+                    .filter(|s| s.left != 0 && s.right != 0)
+                    .map(|s| WorkingMode {
+                        left: s.left,
+                        right: s.right,
+                    })
+                    .collect(),
+            })
+    }
+
+    /// Forward kinematics on one assembly branch (`+1` or `−1`), or why not.
+    pub fn fk_on_branch(
+        &self,
+        phi_rad: f64,
+        psi_rad: f64,
+        branch: i8,
+    ) -> Result<Config, KinematicsError> {
+        let sols = self.forward_kinematics(phi_rad, psi_rad)?;
+        sols.iter()
+            .find(|s| s.branch == branch)
+            .map(|s| s.config)
+            .ok_or_else(|| KinematicsError::BranchAbsent {
+                wanted: branch,
+                available: sols.iter().map(|s| s.branch).collect(),
+            })
     }
 
     /// Inverse kinematics: every working mode that reaches P = (x, y), base frame.
@@ -304,5 +402,54 @@ mod tests {
         // Exact tangency gives one point twice.
         let t = circle_intersections([0.0, 0.0], 1.0, [2.0, 0.0], 1.0).unwrap();
         assert_eq!(t[0], t[1]);
+    }
+
+    #[test]
+    fn one_mode_and_one_branch_are_chosen_by_their_signs() {
+        let d = Design::builtin("case2").unwrap();
+        // A point with several working modes.
+        let (x, y, sols) = (0..60)
+            .flat_map(|i| (0..60).map(move |j| (i, j)))
+            .find_map(|(i, j)| {
+                let (x, y) = (-2.0 + 0.07 * f64::from(i), -2.0 + 0.07 * f64::from(j));
+                let s = d.inverse_kinematics(x, y).ok()?;
+                (s.len() >= 2 && s.len() < 4).then_some((x, y, s))
+            })
+            .expect("a point reached in two or three modes");
+        for s in &sols {
+            let mode = WorkingMode {
+                left: s.left,
+                right: s.right,
+            };
+            assert_eq!(mode.to_string().parse::<WorkingMode>(), Ok(mode));
+            let c = d.ik_in_mode(x, y, mode).unwrap();
+            assert_eq!(c, s.config);
+            // FK on the branch of that configuration gives it back (FK ∘ IK = id).
+            let branch = d.forward_kinematics(c.phi_rad(), c.psi_rad()).unwrap();
+            let b = branch
+                .iter()
+                .find(|f| (f.config.z[0] - x).hypot(f.config.z[1] - y) < 1e-9)
+                .unwrap()
+                .branch;
+            let back = d.fk_on_branch(c.phi_rad(), c.psi_rad(), b).unwrap();
+            assert!((back.z[0] - x).hypot(back.z[1] - y) < 1e-9);
+        }
+        let missing = [(1, 1), (1, -1), (-1, 1), (-1, -1)]
+            .into_iter()
+            .map(|(left, right)| WorkingMode { left, right })
+            .find(|m| !sols.iter().any(|s| s.left == m.left && s.right == m.right))
+            .unwrap();
+        match d.ik_in_mode(x, y, missing) {
+            Err(KinematicsError::ModeAbsent { wanted, available }) => {
+                assert_eq!(wanted, missing);
+                assert_eq!(available.len(), sols.len());
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!("+".parse::<WorkingMode>().is_err() && "+-+".parse::<WorkingMode>().is_err());
+        assert!(matches!(
+            d.fk_on_branch(0.0, 0.0, 2),
+            Err(KinematicsError::BranchAbsent { .. }) | Err(KinematicsError::FkUnreachable { .. })
+        ));
     }
 }

@@ -27,7 +27,7 @@ pub use config::{Config, ConfigError, Joints};
 pub use curves::{Polyline, SingularCurves};
 pub use design::{BUILTIN_DESIGNS, Design, DesignError, DesignParams};
 pub use frame::CanonicalFrame;
-pub use kinematics::{FkSolution, IkSolution, KinematicsError};
+pub use kinematics::{FkSolution, IkSolution, KinematicsError, WorkingMode};
 pub use projection::{Projection, ProjectionError};
 pub use report::ConfigReport;
 pub use singularity::Singularities;

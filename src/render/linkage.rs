@@ -125,7 +125,10 @@ mod tests {
             .flat_map(|i| (0..40).map(move |j| (i, j)))
             .find_map(|(i, j)| {
                 let (phi, psi) = (-3.0 + 0.15 * f64::from(i), -3.0 + 0.15 * f64::from(j));
-                d.forward_kinematics(phi, psi).ok()?.first().map(|s| s.config)
+                d.forward_kinematics(phi, psi)
+                    .ok()?
+                    .first()
+                    .map(|s| s.config)
             })
             .expect("an assemblable input");
         let s = linkage_shapes(&d, &c, 0.1);
