@@ -1,5 +1,6 @@
 //! The five-bar: dimensions, frames, configurations, kinematics, the polynomial system F and
-//! g, singularity functions, the Jacobian and velocity ellipses.
+//! g, singularity functions, the Jacobian and velocity ellipses, and dragging a configuration
+//! with continuity ([`drag`]).
 //!
 //! Conventions for the whole layer:
 //! - Everything a user sees is in the **base frame** (the frame of the design file). The
@@ -15,6 +16,7 @@
 pub mod config;
 pub mod curves;
 pub mod design;
+pub mod drag;
 pub mod frame;
 pub mod kinematics;
 pub mod projection;
@@ -26,6 +28,7 @@ pub mod velocity;
 pub use config::{Config, ConfigError, Joints};
 pub use curves::{Polyline, SingularCurves};
 pub use design::{BUILTIN_DESIGNS, Design, DesignError, DesignParams};
+pub use drag::{DragResult, DragStop};
 pub use frame::CanonicalFrame;
 pub use kinematics::{FkSolution, IkSolution, KinematicsError, WorkingMode};
 pub use projection::{Projection, ProjectionError};
