@@ -161,3 +161,81 @@ fn a_bad_field_reaches_the_ui_as_a_typed_error() {
     assert!(!h.state().has_roadmap());
     assert!(h.state().status.last().unwrap().starts_with("ε:"));
 }
+
+/// Dragging the start's marker in the workspace out past the reach of its working mode: the
+/// end effector follows (IK continued), stops at the output singularity with a message, and
+/// the configuration keeps its working mode.
+#[test]
+fn dragging_the_start_stops_at_the_output_singularity() {
+    let mut app = FivebarApp::new("case2").unwrap();
+    let design = app.design().clone();
+    let start = design
+        .ik_in_mode(
+            0.9,
+            -0.2,
+            fivebar::model::WorkingMode { left: -1, right: 1 },
+        )
+        .unwrap();
+    app.start = Some(start);
+    let mut h = Harness::builder()
+        .with_size(egui::Vec2::new(1400.0, 900.0))
+        .with_context_setup(install_fonts)
+        .wgpu()
+        .build_ui_state(|ui, app: &mut FivebarApp| app.ui(ui), app);
+    show_picture(&mut h);
+    let rect = h.state().picture_rect().expect("picture shown");
+    let ws = h.state().layout().workspace.expect("workspace view");
+    let to_screen = |p: [f64; 2]| {
+        let px = ws.to_px(p);
+        egui::pos2(rect.min.x + px[0], rect.min.y + px[1])
+    };
+    let from = to_screen([0.9, -0.2]);
+    // The plot's top-right corner: outside the workspace, so out of every mode's reach.
+    let corner = ws.from_px([ws.rect.x + ws.rect.w - 4.0, ws.rect.y + 4.0]);
+    let to = to_screen(corner);
+    h.hover_at(from);
+    h.run_steps(1);
+    h.event(egui::Event::PointerButton {
+        pos: from,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: Default::default(),
+    });
+    h.run_steps(1);
+    for k in 1..=30 {
+        let t = k as f32 / 30.0;
+        h.event(egui::Event::PointerMoved(from + (to - from) * t));
+        h.run_steps(1);
+    }
+    h.event(egui::Event::PointerButton {
+        pos: to,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: Default::default(),
+    });
+    h.run_steps(2);
+    let img = h.render().expect("render the window");
+    if let Err(e) = common::snapshot::check_snapshot("app_drag_stopped", "kittest-wgpu", &img) {
+        panic!("{e}");
+    }
+    let app = h.state();
+    let moved = app.start.expect("start kept");
+    assert!(
+        app.status
+            .iter()
+            .any(|l| l.starts_with("drag: stopped at an output singularity")),
+        "{:?}",
+        app.status
+    );
+    assert!(
+        (moved.z[0] - 0.9).hypot(moved.z[1] + 0.2) > 0.05,
+        "P followed the pointer"
+    );
+    let (s0, s1) = (design.singularities(&start), design.singularities(&moved));
+    assert!(s0.output_acp * s1.output_acp > 0.0 && s0.output_bdf * s1.output_bdf > 0.0);
+    let scale = design.length_scale().powi(2);
+    assert!(
+        s1.output_acp.abs().min(s1.output_bdf.abs()) < 1e-5 * scale,
+        "at the boundary: {s1:?}"
+    );
+}

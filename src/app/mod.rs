@@ -11,11 +11,12 @@
 //! Files, by responsibility (egui's app struct + panels shape): this one holds the state
 //! ([`FivebarApp`]), the frame ([`FivebarApp::ui`]) and the window; [`jobs`] the worker jobs
 //! and their typed failures; [`panels`] one file per control panel; [`picture`] the central
-//! panel; [`probe`] what lies under the pointer; [`overlay`] what egui paints on the picture;
+//! panel; [`probe`] what lies under the pointer; [`drag`] dragging start and goal; [`overlay`] what egui paints on the picture;
 //! [`animation`] playing the path; [`export`] PNG, GIF and path files; [`worker`] the render
 //! thread and job threads.
 
 mod animation;
+pub mod drag;
 mod export;
 pub mod jobs;
 mod overlay;
@@ -84,6 +85,7 @@ pub struct FivebarApp {
     export_path: String,
     picture_rect: Option<egui::Rect>,
     last_error: Option<Arc<JobError>>,
+    drag: Option<drag::Drag>,
 }
 
 impl FivebarApp {
@@ -123,6 +125,7 @@ impl FivebarApp {
             export_path: "fivebar-export".into(),
             picture_rect: None,
             last_error: None,
+            drag: None,
         };
         app.rebuild_scene();
         Ok(app)

@@ -108,11 +108,34 @@ impl FivebarApp {
             return;
         };
         let img_size = Vec2::new(self.picture_size[0] as f32, self.picture_size[1] as f32);
-        let response = ui.add(egui::Image::new((tex.id(), img_size)).sense(egui::Sense::click()));
+        let response =
+            ui.add(egui::Image::new((tex.id(), img_size)).sense(egui::Sense::click_and_drag()));
         let origin = response.rect.min;
         self.picture_rect = Some(response.rect);
         let to_screen = |px: [f32; 2]| Pos2::new(origin.x + px[0], origin.y + px[1]);
         let painter = ui.painter_at(response.rect);
+        // Drag start or goal by its marker.
+        let px_of = |pos: Pos2| [pos.x - origin.x, pos.y - origin.y];
+        if response.drag_started()
+            && let Some(pos) = response.interact_pointer_pos()
+        {
+            self.drag = self
+                .grab_at(px_of(pos))
+                .map(|(target, view)| super::drag::Drag {
+                    target,
+                    view,
+                    stopped: None,
+                });
+        }
+        if self.drag.is_some()
+            && response.dragged()
+            && let Some(pos) = response.interact_pointer_pos()
+        {
+            self.drag_to(px_of(pos));
+        }
+        if response.drag_stopped() {
+            self.drag = None;
+        }
         // Hover and click.
         self.probe = response
             .hover_pos()

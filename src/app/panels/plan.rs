@@ -8,7 +8,11 @@ impl FivebarApp {
     /// Picks, start and goal, plan.
     pub(in crate::app) fn plan_panel(&mut self, ui: &mut egui::Ui) {
         ui.add(
-            egui::Label::new("Pick: click the workspace, the input square or the manifold.").wrap(),
+            egui::Label::new(
+                "Pick: click a view. Drag the start or goal marker: in the workspace P moves \
+                 (same working mode), on the input square φ, ψ (same branch).",
+            )
+            .wrap(),
         );
         let picks = self.picks.clone();
         for (k, c) in picks.iter().enumerate() {
