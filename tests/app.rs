@@ -125,6 +125,42 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
         panic!("{e}");
     }
 
+    // The joint-trajectory window: its data follow the plan's path (every path point is a
+    // sample, in order; the crossings are the plan's count) and the CSV export is that data.
+    h.get_by_label("joint trajectories").click();
+    h.run_steps(2);
+    let tr = h.state().trajectory().expect("a trajectory").clone();
+    let plan = avoid.as_ref().expect("planned with avoidance");
+    let mut k = 0;
+    for z in &plan.path {
+        while k < tr.samples.len() && (tr.samples[k].x - z[0]).hypot(tr.samples[k].y - z[1]) > 1e-12
+        {
+            k += 1;
+        }
+        assert!(
+            k < tr.samples.len(),
+            "path point missing from the trajectory"
+        );
+    }
+    assert_eq!(tr.crossings.len(), plan.output_crossings.total);
+    assert!(!tr.crossings.is_empty(), "this plan switches output mode");
+    // A fixed, relative stem (cargo runs tests from the crate root): the status line that
+    // names it is in the snapshot.
+    let stem = std::path::PathBuf::from("target/test-cache/app-trajectory");
+    h.state_mut().export_path = stem.to_str().unwrap().to_string();
+    h.get_by_label("path CSV/JSON").click();
+    h.run_steps(1);
+    let csv = std::fs::read_to_string(format!("{}.csv", stem.display())).unwrap();
+    assert_eq!(csv, tr.to_csv());
+    let _ = std::fs::remove_file(format!("{}.csv", stem.display()));
+    let _ = std::fs::remove_file(format!("{}.json", stem.display()));
+    h.state_mut().export_path = "fivebar-export".into();
+    h.run_steps(2);
+    let img = h.render().expect("render the window");
+    if let Err(e) = common::snapshot::check_snapshot("app_trajectory", "kittest-wgpu", &img) {
+        panic!("{e}");
+    }
+
     // The T slider re-prunes from the stored brackets (no rebuild): the status says how many
     // edges needed a solve and the modes are recounted.
     h.state_mut().threshold_value = 0.2;

@@ -376,7 +376,50 @@ fn plan_accepts_ik_and_fk_forms_of_start_and_goal() {
         json(&args)
     };
     let by_numbers = run(["--start", &start, "--goal", &goal]);
-    let by_forms = run(["--start-ik", "0.9,-0.2,-+", "--goal-fk", "-0.9,-1.9,+"]);
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv_path = dir.join("trajectory.csv");
+    let by_forms = {
+        let mut args = vec![
+            "plan",
+            "case2",
+            "--start-ik",
+            "0.9,-0.2,-+",
+            "--goal-fk",
+            "-0.9,-1.9,+",
+            "--trajectory",
+            csv_path.to_str().unwrap(),
+        ];
+        args.extend(common);
+        json(&args)
+    };
+    // The trajectory CSV follows the path: it starts at the start's P in mode -+, ends at
+    // the goal's, its angles are continuous, and its mode changes are the crossings counted.
+    let csv = std::fs::read_to_string(&csv_path).unwrap();
+    let rows: Vec<Vec<String>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    assert_eq!(
+        csv.lines().next().unwrap(),
+        "s,t,phi_rad,psi_rad,x,y,working_mode"
+    );
+    let f = |r: &Vec<String>, k: usize| r[k].parse::<f64>().unwrap();
+    let path = by_forms["path"].as_array().unwrap();
+    assert!(rows.len() >= path.len());
+    let (first, last) = (&rows[0], rows.last().unwrap());
+    assert!((f(first, 4) - 0.9).abs() < 1e-9 && (f(first, 5) + 0.2).abs() < 1e-9);
+    assert_eq!(first[6], "-+");
+    let goal_p = &path[path.len() - 1];
+    assert!((f(last, 4) - goal_p[0].as_f64().unwrap()).abs() < 1e-9);
+    assert!((f(last, 1) - 1.0).abs() < 1e-12);
+    for w in rows.windows(2) {
+        assert!((f(&w[1], 2) - f(&w[0], 2)).abs() < 0.5, "φ continuous");
+        assert!(f(&w[1], 0) >= f(&w[0], 0));
+    }
+    let changes = rows.windows(2).filter(|w| w[0][6] != w[1][6]).count();
+    let crossed = by_forms["output_crossings"]["total"].as_u64().unwrap() as usize;
+    assert!(changes <= crossed && (changes == 0) == (crossed == 0));
     assert!(by_numbers["path_length"].as_f64().unwrap() > 0.0);
     assert!(by_numbers["path"].as_array().unwrap().len() > 2);
     assert_eq!(by_numbers["path_length"], by_forms["path_length"]);

@@ -110,6 +110,7 @@ impl FivebarApp {
         if self.plans.is_some() {
             self.plans = None;
             self.anim = None;
+            self.trajectory = None;
             self.rebuild_scene();
             self.say("plan dropped: its end points moved (Plan again)");
         }

@@ -6,7 +6,6 @@ use std::sync::Arc;
 
 use super::FivebarApp;
 use super::worker::RenderJob;
-use crate::model::Config;
 
 impl FivebarApp {
     pub(super) fn export_png(&mut self) {
@@ -20,43 +19,23 @@ impl FivebarApp {
         }
     }
 
+    /// The joint trajectory of the current plan as CSV (`s,t,phi_rad,psi_rad,x,y,working_mode`,
+    /// [`crate::roadmap::trajectory`]) and JSON (samples and crossings).
     pub(super) fn export_path_files(&mut self) {
-        let Some((a, b)) = &self.plans else { return };
-        let Some(p) = a.as_ref().or(b.as_ref()).ok() else {
+        let Some(tr) = &self.trajectory else {
             return self.say("path: no successful plan to export");
         };
-        // t: normalised time along the path (by arc length, as the animation plays it);
-        // s: arc length in R⁶.
-        let mut arc = vec![0.0];
-        for w in p.path.windows(2) {
-            arc.push(
-                arc.last().copied().unwrap_or(0.0) + crate::model::config::distance(&w[0], &w[1]),
-            );
-        }
-        let total = arc.last().copied().unwrap_or(0.0).max(f64::MIN_POSITIVE);
-        let mut csv = String::from("t,s,phi_rad,psi_rad,x,y\n");
-        let mut rows = Vec::new();
-        for (z, &s) in p.path.iter().zip(&arc) {
-            let c = Config { z: *z };
-            let t = s / total;
-            csv += &format!(
-                "{t},{s},{},{},{},{}\n",
-                c.phi_rad(),
-                c.psi_rad(),
-                z[0],
-                z[1]
-            );
-            rows.push(serde_json::json!({"t": t, "s": s, "phi_rad": c.phi_rad(), "psi_rad": c.psi_rad(), "x": z[0], "y": z[1]}));
-        }
         let stem = self.export_path.clone();
-        let r1 = std::fs::write(format!("{stem}.csv"), csv);
-        let r2 = std::fs::write(
-            format!("{stem}.json"),
-            serde_json::to_string_pretty(&rows).unwrap_or_default(),
-        );
+        let r1 = std::fs::write(format!("{stem}.csv"), tr.to_csv());
+        let r2 = serde_json::to_string_pretty(tr)
+            .map_err(std::io::Error::other)
+            .and_then(|j| std::fs::write(format!("{stem}.json"), j));
         match (r1, r2) {
             (Ok(()), Ok(())) => self.say(format!(
-                "path: wrote {stem}.csv and {stem}.json (t = normalised time, s = arc length in R⁶)"
+                "path: wrote {stem}.csv and {stem}.json ({} samples, {} output singularities \
+                 crossed; s = arc length in R⁶, angles unwrapped)",
+                tr.samples.len(),
+                tr.crossings.len()
             )),
             (Err(e), _) | (_, Err(e)) => self.say(format!("path: cannot write: {e}")),
         }

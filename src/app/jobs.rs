@@ -180,6 +180,13 @@ impl FivebarApp {
             playing: false,
             speed: 0.2,
         });
+        self.trajectory = r.0.as_ref().or(r.1.as_ref()).ok().map(|p| {
+            crate::roadmap::trajectory::trajectory(
+                &self.design,
+                &p.path,
+                crate::roadmap::plan::CROSSING_SPACING,
+            )
+        });
         self.plans = Some(r);
         self.rebuild_scene();
     }
@@ -219,6 +226,7 @@ impl FivebarApp {
                 );
                 self.plans = None;
                 self.anim = None;
+                self.trajectory = None;
                 let modes = self.install_roadmap(roadmap);
                 self.say(format!("{line}; {modes}"));
             }

@@ -12,7 +12,7 @@
 //! ([`FivebarApp`]), the frame ([`FivebarApp::ui`]) and the window; [`jobs`] the worker jobs
 //! and their typed failures; [`panels`] one file per control panel; [`picture`] the central
 //! panel; [`probe`] what lies under the pointer; [`drag`] dragging start and goal; [`overlay`] what egui paints on the picture;
-//! [`animation`] playing the path; [`export`] PNG, GIF and path files; [`worker`] the render
+//! [`animation`] playing the path; [`trajectory_plot`] the joint trajectories; [`export`] PNG, GIF and path files; [`worker`] the render
 //! thread and job threads.
 
 mod animation;
@@ -23,6 +23,7 @@ mod overlay;
 mod panels;
 mod picture;
 mod probe;
+mod trajectory_plot;
 pub mod worker;
 
 use std::path::PathBuf;
@@ -82,10 +83,14 @@ pub struct FivebarApp {
     anim: Option<Animation>,
     /// Status line (errors and results), newest last.
     pub status: Vec<String>,
-    export_path: String,
+    /// File stem of exports (PNG, GIF, path CSV/JSON, design TOML).
+    pub export_path: String,
     picture_rect: Option<egui::Rect>,
     last_error: Option<Arc<JobError>>,
     drag: Option<drag::Drag>,
+    trajectory: Option<crate::roadmap::trajectory::Trajectory>,
+    /// Whether the joint-trajectory window is open.
+    pub show_trajectory: bool,
 }
 
 impl FivebarApp {
@@ -126,6 +131,8 @@ impl FivebarApp {
             picture_rect: None,
             last_error: None,
             drag: None,
+            trajectory: None,
+            show_trajectory: false,
         };
         app.rebuild_scene();
         Ok(app)
@@ -167,6 +174,7 @@ impl FivebarApp {
         self.goal = None;
         self.plans = None;
         self.anim = None;
+        self.trajectory = None;
         self.picks.clear();
         if self.coloring.needs_roadmap() {
             self.coloring = Coloring::WorkingMode;
@@ -237,6 +245,7 @@ impl FivebarApp {
                     });
             });
         egui::CentralPanel::default().show(ui, |ui| self.views(ui));
+        self.trajectory_window(&ctx);
         let busy = self.busy() || self.shown_version != self.scene_version;
         if self.anim.as_ref().is_some_and(|a| a.playing) {
             let dt = ctx.input(|i| i.stable_dt).min(0.1) as f64;

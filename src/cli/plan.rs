@@ -8,9 +8,10 @@ use serde::Serialize;
 
 use fivebar::roadmap::cache::Provenance;
 use fivebar::roadmap::plan::{
-    PlanResult, Planner, clearance_along, clearance_along_with, kerf_warning,
+    CROSSING_SPACING, PlanResult, Planner, clearance_along, clearance_along_with, kerf_warning,
 };
 use fivebar::roadmap::shorten::{ShortenOptions, Shortener};
+use fivebar::roadmap::trajectory::trajectory;
 
 /// Arguments of `fivebar plan`.
 #[derive(Args)]
@@ -25,6 +26,10 @@ pub struct PlanArgs {
     /// Keep the graph path: do not shorten it on C.
     #[arg(long)]
     pub no_shorten: bool,
+    /// Also write the joint trajectory along the path as CSV
+    /// (s,t,phi_rad,psi_rad,x,y,working_mode; angles unwrapped).
+    #[arg(long, value_name = "FILE.csv")]
+    pub trajectory: Option<std::path::PathBuf>,
     #[command(flatten)]
     pub roadmap: super::args::RoadmapArgs,
 }
@@ -86,6 +91,18 @@ pub fn run(a: &PlanArgs, json: bool) -> Result<()> {
     };
     if let Some(w) = &warning {
         eprintln!("plan: warning: {w}");
+    }
+    if let Some(file) = &a.trajectory {
+        use anyhow::Context;
+        let tr = trajectory(&design, &result.path, CROSSING_SPACING);
+        std::fs::write(file, tr.to_csv())
+            .with_context(|| format!("cannot write {}", file.display()))?;
+        eprintln!(
+            "plan: wrote {} ({} samples, {} output singularities crossed)",
+            file.display(),
+            tr.samples.len(),
+            tr.crossings.len()
+        );
     }
     if json {
         return crate::print_json(&PlanOut {

@@ -3,7 +3,8 @@
 //! [`clearance`], certified brackets from a sample of I in [`accel`], both combined and pruned
 //! at T in [`prune`]), the whole pipeline ([`build`]), cache files ([`cache`]), modes checked
 //! against the exact topology ([`topology`], [`mode_check`]), planning ([`plan`]), output
-//! singularities crossed along a path ([`crossings`]), path shortening on C ([`shorten`]), path
+//! singularities crossed along a path ([`crossings`]), joint trajectories along it
+//! ([`trajectory`]), path shortening on C ([`shorten`]), path
 //! length against resolution ([`convergence`]) and the case studies ([`ellipse_candidates`],
 //! [`bound_arcs`]; the earlier searches in [`cases`], kept for comparison).
 
@@ -23,3 +24,4 @@ pub mod prune;
 pub mod shortcut;
 pub mod shorten;
 pub mod topology;
+pub mod trajectory;

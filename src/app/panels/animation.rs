@@ -20,6 +20,7 @@ impl FivebarApp {
                 }
                 ui.add(egui::Slider::new(&mut a.t, 0.0..=1.0).text("t"));
             });
+            ui.checkbox(&mut self.show_trajectory, "joint trajectories");
             ui.add(
                 egui::Slider::new(&mut a.speed, 0.02..=1.0)
                     .logarithmic(true)
