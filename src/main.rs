@@ -70,6 +70,10 @@ enum Command {
         #[arg(default_value = "case1")]
         design: String,
     },
+    /// The method step by step: one picture per stage (sample, radius graph, clearance,
+    /// pruned graph, input/output/io modes, path) and a GIF of them, for slides.
+    #[cfg(feature = "gui")]
+    Tour(cli::tour::TourArgs),
     /// Exact mode counts from fine grids of the (φ, ψ) torus and of the workspace, to compare
     /// with a roadmap's counts.
     Topology(cli::topology::TopologyArgs),
@@ -143,6 +147,8 @@ fn run(cli: Cli) -> Result<()> {
         #[cfg(feature = "gui")]
         Command::Animate(args) => cli::animate::run(&args, json),
         Command::Demo(args) => cli::demo::run(&args, json),
+        #[cfg(feature = "gui")]
+        Command::Tour(args) => cli::tour::run(&args, json),
         Command::Topology(args) => cli::topology::run(&args, json),
         Command::ExportDistanceSystem(args) => cli::export_distance_system::run(&args, json),
     }

@@ -173,6 +173,28 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
         "{last}"
     );
     assert!(h.state().plans.is_none(), "plans at the old T are dropped");
+
+    // The method step by step: each stage is drawn with its numbers in the title, and the
+    // pruned graph at T = 0.2 shows its pruned edges (snapshot).
+    for (k, stage) in fivebar::render::stages::Stage::ALL.into_iter().enumerate() {
+        h.state_mut().set_stage(Some(stage));
+        show_picture(&mut h);
+        let title = h.state().scene_title().to_string();
+        assert!(
+            title.starts_with(&format!("case2: stage {}/8: ", k + 1)),
+            "{title}"
+        );
+        if stage == fivebar::render::stages::Stage::Pruned {
+            assert!(title.contains("T = 0.2000"), "{title}");
+            let img = h.render().expect("render the window");
+            if let Err(e) =
+                common::snapshot::check_snapshot("app_stage_pruned", "kittest-wgpu", &img)
+            {
+                panic!("{e}");
+            }
+        }
+    }
+    h.state_mut().set_stage(None);
 }
 
 #[test]

@@ -140,3 +140,51 @@ fn bad_frame_sizes_are_errors() {
         assert!(e.to_string().contains("invalid"), "{e}");
     }
 }
+
+/// `fivebar tour`: one picture per stage, in the method's order, each titled with its stage
+/// and numbers, and a GIF with a frame per stage.
+#[test]
+fn tour_writes_every_stage_and_a_gif() {
+    let dir = std::env::temp_dir().join(format!("fivebar-tour-{}", std::process::id()));
+    let cache = dir.join("cache");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_fivebar"))
+        .args(["tour", "case2", "--eps", "0.45", "--threshold", "0.2"])
+        .args(["--width", "640", "--height", "400", "--json", "--out"])
+        .arg(&dir)
+        .arg("--cache")
+        .arg(&cache)
+        .output()
+        .expect("run fivebar");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let stages = v["stages"].as_array().unwrap();
+    assert_eq!(stages.len(), fivebar::render::stages::Stage::ALL.len());
+    for (k, s) in stages.iter().enumerate() {
+        let caption = s["caption"].as_str().unwrap();
+        assert!(
+            caption.starts_with(&format!("case2: stage {}/8: ", k + 1)),
+            "{caption}"
+        );
+        let img = image::open(s["png"].as_str().unwrap()).unwrap();
+        assert_eq!((img.width(), img.height()), (640, 400));
+    }
+    assert!(
+        stages[3]["caption"]
+            .as_str()
+            .unwrap()
+            .contains("T = 0.2000")
+    );
+    let gif = std::fs::File::open(v["gif"].as_str().unwrap()).unwrap();
+    use image::AnimationDecoder;
+    let frames = image::codecs::gif::GifDecoder::new(std::io::BufReader::new(gif))
+        .unwrap()
+        .into_frames()
+        .collect_frames()
+        .unwrap();
+    assert_eq!(frames.len(), stages.len());
+    let _ = std::fs::remove_dir_all(&dir);
+}

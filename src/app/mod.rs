@@ -32,6 +32,7 @@ use std::time::Duration;
 
 use crate::model::{Config, Design, DesignParams};
 use crate::render::coloring::{Coloring, scene_points};
+use crate::render::stages::{Stage, stage_scene};
 use crate::render::views::Layout;
 use crate::render::{Scene, ScenePath, palette};
 use crate::roadmap::build::{BuildOptions, NodeModes};
@@ -88,6 +89,8 @@ pub struct FivebarApp {
     picture_rect: Option<egui::Rect>,
     last_error: Option<Arc<JobError>>,
     drag: Option<drag::Drag>,
+    /// The method's stage shown instead of the normal picture (needs a roadmap).
+    stage: Option<Stage>,
     trajectory: Option<crate::roadmap::trajectory::Trajectory>,
     /// Whether the joint-trajectory window is open.
     pub show_trajectory: bool,
@@ -131,6 +134,7 @@ impl FivebarApp {
             picture_rect: None,
             last_error: None,
             drag: None,
+            stage: None,
             trajectory: None,
             show_trajectory: false,
         };
@@ -160,12 +164,24 @@ impl FivebarApp {
         self.layout
     }
 
+    /// Show one stage of the method (`None`: the normal picture); needs a roadmap.
+    pub fn set_stage(&mut self, stage: Option<Stage>) {
+        self.stage = stage;
+        self.rebuild_scene();
+    }
+
+    /// The title of the scene shown (a stage's numbers when one is shown).
+    pub fn scene_title(&self) -> &str {
+        &self.scene.title
+    }
+
     /// The last failure of a job, as the library reported it.
     pub fn last_error(&self) -> Option<&JobError> {
         self.last_error.as_deref()
     }
 
     fn set_design(&mut self, design: Design) {
+        self.stage = None;
         self.params_edit = *design.params();
         self.design = design;
         self.roadmap = None;
@@ -185,6 +201,28 @@ impl FivebarApp {
     }
 
     fn rebuild_scene(&mut self) {
+        if let (Some(stage), Some(r)) = (self.stage, self.roadmap.clone()) {
+            let path = self
+                .plans
+                .as_ref()
+                .and_then(|(a, b)| a.as_ref().or(b.as_ref()).ok())
+                .map(|p| p.path.clone());
+            match stage_scene(
+                &self.design,
+                &r,
+                path.as_deref(),
+                stage,
+                BuildOptions::default().min_mode_fraction,
+            ) {
+                Ok(mut s) => {
+                    s.draw_linkage = false;
+                    self.scene = Arc::new(s);
+                    self.scene_version += 1;
+                    return;
+                }
+                Err(e) => self.say(format!("stage: {e}")),
+            }
+        }
         let mut s = Scene::new(&self.design);
         s.draw_linkage = false;
         match scene_points(

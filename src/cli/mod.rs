@@ -20,3 +20,5 @@ pub mod render;
 pub mod sample;
 pub mod solve_distance;
 pub mod topology;
+#[cfg(feature = "gui")]
+pub mod tour;

@@ -175,3 +175,32 @@ pub fn animate(
         encode_ms: encode_s * 1e3,
     })
 }
+
+/// Write `frames` as a looping GIF, each shown `delay_ms` (the stages of `fivebar tour`).
+pub fn save_gif(
+    frames: &[image::RgbaImage],
+    delay_ms: u32,
+    path: &Path,
+) -> Result<(), RenderError> {
+    let write_err = |p: &Path, e: &dyn std::fmt::Display| RenderError::Write {
+        path: p.display().to_string(),
+        message: e.to_string(),
+    };
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| write_err(dir, &e))?;
+    }
+    let file = std::fs::File::create(path).map_err(|e| write_err(path, &e))?;
+    let mut enc = image::codecs::gif::GifEncoder::new_with_speed(std::io::BufWriter::new(file), 20);
+    enc.set_repeat(image::codecs::gif::Repeat::Infinite)
+        .map_err(|e| write_err(path, &e))?;
+    for img in frames {
+        let frame = image::Frame::from_parts(
+            img.clone(),
+            0,
+            0,
+            image::Delay::from_numer_denom_ms(delay_ms, 1),
+        );
+        enc.encode_frame(frame).map_err(|e| write_err(path, &e))?;
+    }
+    Ok(())
+}

@@ -7,6 +7,8 @@
 //!   the composite, built from model and roadmap data into a canvas.
 //! - [`linkage`]: one configuration's bars, joints and velocity ellipse as shapes, drawn
 //!   alike by the mechanism view and the app's overlay.
+//! - [`stages`]: one scene per stage of the method (sample, radius graph, clearance, pruned
+//!   graph, modes, path) with its numbers, for teaching.
 //! - [`renderer`]: the three pipelines (splats, thick lines, overlay/text), created once.
 //! - [`export`]: PNG frames and GIF animations.
 //!
@@ -23,13 +25,14 @@ pub mod gpu;
 pub mod linkage;
 pub mod palette;
 pub mod renderer;
+pub mod stages;
 pub mod views;
 
 pub use camera::{Orbit, Ortho2d};
 pub use canvas::{Canvas, Rect, Rgba};
 pub use gpu::{AdapterChoice, Gpu};
 pub use renderer::Renderer;
-pub use views::{Scene, ScenePath, View};
+pub use views::{Scene, SceneEdges, ScenePath, View};
 
 /// Why a picture could not be made.
 #[derive(Debug, thiserror::Error)]

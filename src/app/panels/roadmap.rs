@@ -2,6 +2,7 @@
 
 use super::progress_with_cancel;
 use crate::render::coloring::Coloring;
+use crate::render::stages::Stage;
 
 use super::super::FivebarApp;
 
@@ -51,6 +52,21 @@ impl FivebarApp {
             progress_with_cancel(ui, label, control, "Cancel build");
         } else if ui.button("Build roadmap").clicked() {
             self.start_build();
+        }
+        if self.roadmap.is_some() {
+            let label = |s: Option<Stage>| s.map_or("the picture (no stage)", Stage::name);
+            let mut chosen = self.stage;
+            egui::ComboBox::from_label("method stage")
+                .selected_text(label(chosen))
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut chosen, None, label(None));
+                    for s in Stage::ALL {
+                        ui.selectable_value(&mut chosen, Some(s), s.name());
+                    }
+                });
+            if chosen != self.stage {
+                self.set_stage(chosen);
+            }
         }
         ui.horizontal_wrapped(|ui| {
             ui.label("Colour by");

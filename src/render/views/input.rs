@@ -59,6 +59,7 @@ pub fn draw_input(canvas: &mut Canvas, atlas: &FontAtlas, scene: &Scene, rect: R
         let a = phi_psi(z);
         Vec3::new(a[0] as f32, a[1] as f32, 0.0)
     };
+    panel.lines(edge_segments(scene, s, pp, |z| phi_psi(z).to_vec()));
     panel.splats(point_splats(scene, s, pp));
     let angles = |c: &Config| phi_psi(&c.z).to_vec();
     for (lines, color, _) in curve_families(scene) {

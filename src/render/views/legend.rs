@@ -9,6 +9,9 @@ use super::strokes::*;
 /// The legend entries of a scene: point colours, curves, paths, marker.
 pub fn legend_entries(scene: &Scene) -> Vec<(String, Rgba)> {
     let mut out = scene.legend.clone();
+    for e in scene.edges.iter().filter(|e| !e.label.is_empty()) {
+        out.push((e.label.clone(), e.color));
+    }
     for (lines, color, name) in curve_families(scene) {
         if !lines.is_empty() {
             out.push((name.to_string(), color));

@@ -45,6 +45,12 @@ pub fn draw_manifold(canvas: &mut Canvas, atlas: &FontAtlas, scene: &Scene, rect
         }
     }
     panel.lines(box_edges);
+    panel.lines(edge_segments(
+        scene,
+        s,
+        |z| scene.manifold_world(z),
+        |z| vec![phi_psi(z)[0]],
+    ));
     panel.splats(point_splats(scene, s, |z| scene.manifold_world(z)));
     for (lines, color, _) in curve_families(scene) {
         let mut segs = Vec::new();

@@ -26,7 +26,7 @@ pub use input::draw_input;
 pub use legend::{draw_legend, legend_entries, legend_rows_needed};
 pub use manifold::draw_manifold;
 pub use mechanism::draw_mechanism;
-pub use scene::{Scene, ScenePath};
+pub use scene::{Scene, SceneEdges, ScenePath};
 pub use workspace::draw_workspace;
 
 use super::camera::Ortho2d;

@@ -20,6 +20,19 @@ pub struct ScenePath {
     pub ellipses: bool,
 }
 
+/// A set of graph edges to draw (chords between configurations), one colour.
+#[derive(Clone, Debug)]
+pub struct SceneEdges {
+    /// End points of each edge (base-frame z).
+    pub segments: Vec<([f64; 6], [f64; 6])>,
+    /// Line colour.
+    pub color: Rgba,
+    /// Legend text (empty: no legend entry).
+    pub label: String,
+    /// Line width in pixels at a 600-pixel panel.
+    pub width_px: f32,
+}
+
 /// Everything the views draw.
 #[derive(Clone, Debug)]
 pub struct Scene {
@@ -35,6 +48,8 @@ pub struct Scene {
     pub legend: Vec<(String, Rgba)>,
     /// Title line of the composite.
     pub title: String,
+    /// Graph edges, drawn under the points' curves and paths (the method's stages).
+    pub edges: Vec<SceneEdges>,
     /// Paths, drawn in order.
     pub paths: Vec<ScenePath>,
     /// The configuration shown by the mechanism view and marked on the others.
@@ -60,6 +75,7 @@ impl Scene {
             point_colors: Vec::new(),
             legend: Vec::new(),
             title: format!("five-bar `{}`", design.name()),
+            edges: Vec::new(),
             paths: Vec::new(),
             marker: None,
             orbit: Orbit::default(),

@@ -99,6 +99,29 @@ pub(super) fn point_splats(scene: &Scene, s: f32, world: impl Fn(&[f64; 6]) -> V
         .collect()
 }
 
+/// The scene's edges as segments placed by `world`, leaving out those whose angles jump by
+/// more than π (they cross a cut of the torus picture: drawn straight they would span it).
+pub(super) fn edge_segments(
+    scene: &Scene,
+    s: f32,
+    world: impl Fn(&[f64; 6]) -> Vec3,
+    angles: impl Fn(&[f64; 6]) -> Vec<f64>,
+) -> Vec<Segment> {
+    let mut out = Vec::new();
+    for set in &scene.edges {
+        for (a, b) in &set.segments {
+            let jumps = angles(a)
+                .iter()
+                .zip(angles(b))
+                .any(|(u, v)| (u - v).abs() > std::f64::consts::PI);
+            if !jumps {
+                out.push(seg(world(a), world(b), set.width_px * s, set.color));
+            }
+        }
+    }
+    out
+}
+
 /// Pixel scale of splats and lines for a panel (1 at 600 px).
 pub(super) fn px_scale(rect: Rect) -> f32 {
     (rect.w.min(rect.h) / 600.0).clamp(0.6, 2.0)

@@ -35,6 +35,7 @@ pub fn draw_workspace(
     let s = px_scale(ch.plot);
     let mut panel = Panel::new(ch.plot, cam.clip_from_world(), false);
     let xy = |z: &[f64; 6]| Vec3::new(z[0] as f32, z[1] as f32, 0.0);
+    panel.lines(edge_segments(scene, s, xy, |_| Vec::new()));
     panel.splats(point_splats(scene, s, xy));
     for (lines, color, _) in curve_families(scene) {
         let mut segs = Vec::new();
