@@ -22,6 +22,15 @@ fn click_at(h: &Harness<'_, FivebarApp>, pos: egui::Pos2) {
     }
 }
 
+/// The app in a 1400 × 900 window on the wgpu harness, with the shipped fonts.
+fn harness<'a>(app: FivebarApp) -> Harness<'a, FivebarApp> {
+    Harness::builder()
+        .with_size(egui::Vec2::new(1400.0, 900.0))
+        .with_context_setup(install_fonts)
+        .wgpu()
+        .build_ui_state(|ui, app: &mut FivebarApp| app.ui(ui), app)
+}
+
 fn show_picture(h: &mut Harness<'_, FivebarApp>) {
     h.run_steps(1);
     let ctx = h.ctx.clone();
@@ -201,11 +210,7 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
 fn a_bad_field_reaches_the_ui_as_a_typed_error() {
     let mut app = FivebarApp::new("case2").unwrap();
     app.eps_text = "-0.2".into();
-    let mut h = Harness::builder()
-        .with_size(egui::Vec2::new(1400.0, 900.0))
-        .with_context_setup(install_fonts)
-        .wgpu()
-        .build_ui_state(|ui, app: &mut FivebarApp| app.ui(ui), app);
+    let mut h = harness(app);
     h.run_steps(1);
     h.get_by_label("Build roadmap").click();
     h.run_steps(2);
@@ -235,11 +240,7 @@ fn dragging_the_start_stops_at_the_output_singularity() {
         )
         .unwrap();
     app.start = Some(start);
-    let mut h = Harness::builder()
-        .with_size(egui::Vec2::new(1400.0, 900.0))
-        .with_context_setup(install_fonts)
-        .wgpu()
-        .build_ui_state(|ui, app: &mut FivebarApp| app.ui(ui), app);
+    let mut h = harness(app);
     show_picture(&mut h);
     let rect = h.state().picture_rect().expect("picture shown");
     let ws = h.state().layout().workspace.expect("workspace view");

@@ -36,6 +36,38 @@ fn mode_name(s: (bool, bool)) -> String {
     )
 }
 
+/// `path` with points added so that no step is longer than `spacing`, each new point the
+/// projection onto C of its chord point (the chord point itself where the projection fails,
+/// counted). The path's own points are kept.
+pub fn densify_on_c(design: &Design, path: &[[f64; 6]], spacing: f64) -> (Vec<[f64; 6]>, usize) {
+    let mut points = Vec::with_capacity(path.len());
+    let mut failures = 0;
+    if let Some(first) = path.first() {
+        points.push(*first);
+    }
+    for w in path.windows(2) {
+        let d = distance(&w[0], &w[1]);
+        let k = if spacing > 0.0 && d.is_finite() {
+            (d / spacing).ceil().max(1.0) as usize
+        } else {
+            1
+        };
+        for j in 1..k {
+            let t = j as f64 / k as f64;
+            let chord: [f64; 6] = std::array::from_fn(|i| w[0][i] + t * (w[1][i] - w[0][i]));
+            points.push(match design.project_onto_c(&chord) {
+                Ok(p) => p.z_in_base,
+                Err(_) => {
+                    failures += 1;
+                    chord
+                }
+            });
+        }
+        points.push(w[1]);
+    }
+    (points, failures)
+}
+
 /// Counts the output-singularity crossings along `path` at spacing ≤ `spacing`.
 pub fn output_crossings(design: &Design, path: &[[f64; 6]], spacing: f64) -> OutputCrossings {
     let signs = |z: &[f64; 6]| {
@@ -56,26 +88,10 @@ pub fn output_crossings(design: &Design, path: &[[f64; 6]], spacing: f64) -> Out
         }
         last = s;
     };
-    for w in path.windows(2) {
-        let d = distance(&w[0], &w[1]);
-        let k = if spacing > 0.0 && d.is_finite() {
-            (d / spacing).ceil().max(1.0) as usize
-        } else {
-            1
-        };
-        for j in 1..k {
-            let t = j as f64 / k as f64;
-            let chord: [f64; 6] = std::array::from_fn(|i| w[0][i] + t * (w[1][i] - w[0][i]));
-            let z = match design.project_onto_c(&chord) {
-                Ok(p) => p.z_in_base,
-                Err(_) => {
-                    out.projection_failures += 1;
-                    chord
-                }
-            };
-            visit(signs(&z), &mut out);
-        }
-        visit(signs(&w[1]), &mut out);
+    let (points, failures) = densify_on_c(design, path, spacing);
+    out.projection_failures = failures;
+    for z in &points[1..] {
+        visit(signs(z), &mut out);
     }
     out.total = out.acp + out.bdf;
     out

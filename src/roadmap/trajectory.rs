@@ -64,30 +64,8 @@ pub struct Trajectory {
 /// The trajectory along `path` (base-frame configurations on C) densified to `spacing`.
 pub fn trajectory(design: &Design, path: &[[f64; 6]], spacing: f64) -> Trajectory {
     let mut out = Trajectory::default();
-    let mut points: Vec<[f64; 6]> = Vec::with_capacity(path.len());
-    if let Some(first) = path.first() {
-        points.push(*first);
-    }
-    for w in path.windows(2) {
-        let d = distance(&w[0], &w[1]);
-        let k = if spacing > 0.0 && d.is_finite() {
-            (d / spacing).ceil().max(1.0) as usize
-        } else {
-            1
-        };
-        for j in 1..k {
-            let t = j as f64 / k as f64;
-            let chord: [f64; 6] = std::array::from_fn(|i| w[0][i] + t * (w[1][i] - w[0][i]));
-            points.push(match design.project_onto_c(&chord) {
-                Ok(p) => p.z_in_base,
-                Err(_) => {
-                    out.projection_failures += 1;
-                    chord
-                }
-            });
-        }
-        points.push(w[1]);
-    }
+    let (points, failures) = super::crossings::densify_on_c(design, path, spacing);
+    out.projection_failures = failures;
     let mut s = 0.0;
     let mut prev: Option<(TrajectorySample, f64, f64, [f64; 6])> = None;
     let sign = |v: f64| if v > 0.0 { 1 } else { -1 };
