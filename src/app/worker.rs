@@ -44,7 +44,9 @@ pub enum RenderJob {
 
 /// The render thread.
 pub struct RenderWorker {
-    tx: SyncSender<RenderJob>,
+    /// `None` once dropped (the thread then ends).
+    tx: Option<SyncSender<RenderJob>>,
+    thread: Option<std::thread::JoinHandle<()>>,
     rx: Receiver<RenderResult>,
     gif_rx: Receiver<Result<String, String>>,
     /// Adapter description, once known.
@@ -59,7 +61,7 @@ impl RenderWorker {
         let (gif_tx, gif_rx) = sync_channel::<Result<String, String>>(1);
         let adapter = Arc::new(std::sync::Mutex::new(String::from("starting…")));
         let adapter_w = adapter.clone();
-        std::thread::Builder::new()
+        let thread = std::thread::Builder::new()
             .name("fivebar-render".into())
             .spawn(move || {
                 let mut renderer = match Gpu::headless(AdapterChoice::from_env()) {
@@ -131,7 +133,8 @@ impl RenderWorker {
             })
             .expect("spawn the render thread");
         Self {
-            tx,
+            tx: Some(tx),
+            thread: Some(thread),
             rx,
             gif_rx,
             adapter,
@@ -140,7 +143,7 @@ impl RenderWorker {
 
     /// Queue a job; `false` when the queue is full (try again next frame).
     pub fn try_send(&self, job: RenderJob) -> bool {
-        self.tx.try_send(job).is_ok()
+        self.tx.as_ref().is_some_and(|tx| tx.try_send(job).is_ok())
     }
 
     /// A finished frame, if any.
@@ -194,5 +197,19 @@ impl<T: Send + 'static> Job<T> {
     /// Block until done (tests, shutdown).
     pub fn wait(&self, t: std::time::Duration) -> Option<T> {
         self.rx.recv_timeout(t).ok()
+    }
+}
+
+impl Drop for RenderWorker {
+    /// Stop the render thread and wait for it, so that its GPU device is released before the
+    /// process exits (a thread still inside the driver at exit can crash it): closing the job
+    /// channel ends its loop, and closing the result channels unblocks a send in progress.
+    fn drop(&mut self) {
+        self.tx = None;
+        drop(std::mem::replace(&mut self.rx, sync_channel(0).1));
+        drop(std::mem::replace(&mut self.gif_rx, sync_channel(0).1));
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
     }
 }
