@@ -24,29 +24,6 @@ pub enum Coloring {
 }
 
 impl Coloring {
-    /// Names the CLI accepts.
-    pub const NAMES: [&'static str; 6] = [
-        "input",
-        "output",
-        "io",
-        "clearance",
-        "working-mode",
-        "branch",
-    ];
-
-    /// Parse a name.
-    pub fn parse(name: &str) -> Option<Self> {
-        Some(match name {
-            "input" => Self::InputMode,
-            "output" => Self::OutputMode,
-            "io" => Self::IoMode,
-            "clearance" => Self::Clearance,
-            "working-mode" => Self::WorkingMode,
-            "branch" => Self::Branch,
-            _ => return None,
-        })
-    }
-
     /// Whether it needs a roadmap.
     pub fn needs_roadmap(self) -> bool {
         matches!(

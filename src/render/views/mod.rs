@@ -49,23 +49,6 @@ pub enum View {
     All,
 }
 
-impl View {
-    /// Every view name the CLI accepts.
-    pub const NAMES: [&'static str; 5] = ["manifold", "workspace", "input", "mechanism", "all"];
-
-    /// Parse a view name.
-    pub fn parse(name: &str) -> Option<Self> {
-        Some(match name {
-            "manifold" => Self::Manifold,
-            "workspace" => Self::Workspace,
-            "input" => Self::Input,
-            "mechanism" => Self::Mechanism,
-            "all" => Self::All,
-            _ => return None,
-        })
-    }
-}
-
 /// Where each view of a composite went (for picking in the app).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Layout {
