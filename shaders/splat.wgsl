@@ -1,4 +1,4 @@
-// Splats: camera-facing discs with a fixed radius in pixels, one instance per point.
+// Splats: camera-facing discs with a fixed radius in pixels, three vertices per point.
 // `lit != 0` shades each disc as a small sphere (3D views); otherwise a flat disc with a
 // darker rim (2D views). Colours are sRGB bytes written to an Rgba8Unorm target as they are.
 
@@ -10,11 +10,10 @@ struct Panel {
 
 @group(0) @binding(0) var<uniform> panel: Panel;
 
-struct Instance {
-    @location(0) center: vec3<f32>,
-    @location(1) radius_px: f32,
-    @location(2) color: vec4<f32>,
-};
+// The splats as packed words, 5 per splat: centre x, y, z and radius (f32 bits), colour
+// (RGBA8). Read by vertex index and not instanced: a software rasteriser pays a fixed cost
+// per instance, which dominated 100k-point frames.
+@group(1) @binding(0) var<storage, read> splats: array<u32>;
 
 struct VsOut {
     @builtin(position) position: vec4<f32>,
@@ -22,23 +21,32 @@ struct VsOut {
     @location(1) color: vec4<f32>,
 };
 
-const CORNERS = array<vec2<f32>, 6>(
-    vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
-    vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
+// One triangle per splat, circumscribing the unit disc (inradius 1, circumradius 2): half
+// the vertices of a quad; fragments outside the disc are discarded.
+const CORNERS = array<vec2<f32>, 3>(
+    vec2<f32>(0.0, 2.0), vec2<f32>(-1.7320508, -1.0), vec2<f32>(1.7320508, -1.0),
 );
 
 @vertex
-fn vs_main(@builtin(vertex_index) vi: u32, inst: Instance) -> VsOut {
-    let corner = CORNERS[vi % 6u];
-    var clip = panel.clip_from_world * vec4<f32>(inst.center, 1.0);
+fn vs_main(@builtin(vertex_index) vi: u32) -> VsOut {
+    let base = (vi / 3u) * 5u;
+    let center = vec3<f32>(
+        bitcast<f32>(splats[base]),
+        bitcast<f32>(splats[base + 1u]),
+        bitcast<f32>(splats[base + 2u]),
+    );
+    let radius_px = bitcast<f32>(splats[base + 3u]);
+    let color = unpack4x8unorm(splats[base + 4u]);
+    let corner = CORNERS[vi % 3u];
+    var clip = panel.clip_from_world * vec4<f32>(center, 1.0);
     // One pixel is 2 / size in clip x, y (times w).
     let px_to_clip = vec2<f32>(2.0, 2.0) / panel.viewport.xy;
-    let offset = corner * (inst.radius_px + 0.75) * px_to_clip * clip.w;
+    let offset = corner * (radius_px + 0.75) * px_to_clip * clip.w;
     clip = vec4<f32>(clip.xy + offset, clip.zw);
     var out: VsOut;
     out.position = clip;
-    out.local = corner * (inst.radius_px + 0.75) / max(inst.radius_px, 0.5);
-    out.color = inst.color;
+    out.local = corner * (radius_px + 0.75) / max(radius_px, 0.5);
+    out.color = color;
     return out;
 }
 

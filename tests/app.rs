@@ -22,24 +22,34 @@ fn click_at(h: &Harness<'_, FivebarApp>, pos: egui::Pos2) {
     }
 }
 
+/// A wgpu render state like eframe's (kittest's software-first adapter choice); the app
+/// draws its views on its device and the harness renders the window with it.
+fn render_state() -> egui_wgpu::RenderState {
+    egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    )
+}
+
 /// The app in a 1400 × 900 window on the wgpu harness, with the shipped fonts.
 fn harness<'a>(app: FivebarApp) -> Harness<'a, FivebarApp> {
+    let rs = render_state();
     Harness::builder()
         .with_size(egui::Vec2::new(1400.0, 900.0))
         .with_context_setup(install_fonts)
-        .wgpu()
-        .build_ui_state(|ui, app: &mut FivebarApp| app.ui(ui), app)
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+            rs.clone(),
+        ))
+        .build_ui_state(
+            move |ui, app: &mut FivebarApp| app.frame(ui, Some(&rs)),
+            app,
+        )
 }
 
 fn show_picture(h: &mut Harness<'_, FivebarApp>) {
-    h.run_steps(1);
-    let ctx = h.ctx.clone();
-    assert!(
-        h.state_mut()
-            .wait_for_picture(&ctx, Duration::from_secs(120)),
-        "no picture"
-    );
+    // The picture is drawn on the harness's own device in the frame that finds it stale.
     h.run_steps(2);
+    assert!(h.state().picture_is_current(), "no picture");
 }
 
 #[test]
@@ -52,14 +62,20 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
     let cache = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-cache/app");
     let _ = std::fs::remove_dir_all(&cache);
     app.cache_dir = cache;
+    let rs = render_state();
     let mut h = Harness::builder()
         .with_size(egui::Vec2::new(1400.0, 900.0))
         .with_context_setup(|ctx| {
             install_fonts(ctx);
             ctx.set_theme(egui::Theme::Light);
         })
-        .wgpu()
-        .build_ui_state(|ui, app: &mut FivebarApp| app.ui(ui), app);
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+            rs.clone(),
+        ))
+        .build_ui_state(
+            move |ui, app: &mut FivebarApp| app.frame(ui, Some(&rs)),
+            app,
+        );
     show_picture(&mut h);
 
     // Clicking outside the workspace says why.
@@ -296,5 +312,100 @@ fn dragging_the_start_stops_at_the_output_singularity() {
     assert!(
         s1.output_acp.abs().min(s1.output_bdf.abs()) < 1e-5 * scale,
         "at the boundary: {s1:?}"
+    );
+}
+
+/// The picture is drawn on the harness's device: a steady frame draws nothing, dragging the
+/// 3D view turns it by writing the cameras and chrome only (the data stay on the device), and
+/// the PNG export (rendered on the export thread by a second renderer on the same device)
+/// equals what the window shows.
+#[test]
+fn turning_the_view_writes_cameras_only_and_the_png_export_matches_the_screen() {
+    let mut app = FivebarApp::new("case2").unwrap();
+    let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-out");
+    std::fs::create_dir_all(&out).unwrap();
+    let stem = out.join("app_export");
+    let _ = std::fs::remove_file(stem.with_extension("png"));
+    app.export_path = stem.display().to_string();
+    let mut h = harness(app);
+    show_picture(&mut h);
+    let (frames0, counts0) = h.state().gpu_stats().expect("views on the device");
+    assert!(frames0 >= 1 && counts0.data >= 1);
+    h.run_steps(3);
+    assert_eq!(
+        h.state().gpu_stats().unwrap().0,
+        frames0,
+        "steady frames draw nothing"
+    );
+
+    let rect = h.state().picture_rect().unwrap();
+    let m = h.state().layout().manifold.expect("manifold view");
+    let from = egui::pos2(rect.min.x + m.x + 0.5 * m.w, rect.min.y + m.y + 0.5 * m.h);
+    let yaw0 = h.state().scene_orbit().yaw_rad;
+    h.hover_at(from);
+    h.run_steps(1);
+    h.event(egui::Event::PointerButton {
+        pos: from,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: Default::default(),
+    });
+    h.run_steps(1);
+    for k in 1..=8 {
+        h.event(egui::Event::PointerMoved(
+            from + egui::vec2(10.0 * k as f32, 0.0),
+        ));
+        h.run_steps(1);
+    }
+    let to = from + egui::vec2(80.0, 0.0);
+    h.event(egui::Event::PointerButton {
+        pos: to,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: Default::default(),
+    });
+    h.run_steps(2);
+    let (frames1, counts1) = h.state().gpu_stats().unwrap();
+    let yaw1 = h.state().scene_orbit().yaw_rad;
+    // 80 points at 0.01 rad per point, to the left (the drag's x is negated); the drag
+    // threshold of egui may swallow the first few points.
+    assert!(
+        (yaw1 - yaw0) < -0.5 && (yaw1 - yaw0) >= -0.8 - 1e-6,
+        "yaw {yaw0} → {yaw1}"
+    );
+    assert!(frames1 > frames0, "the turn redrew the picture");
+    assert_eq!(
+        counts1.data, counts0.data,
+        "turning wrote no splats or segments"
+    );
+    assert!(counts1.chrome_only > counts0.chrome_only);
+    assert!(h.state().picture_is_current());
+    let img = h.render().expect("render the window");
+    if let Err(e) = common::snapshot::check_snapshot("app_turned_view", "kittest-wgpu", &img) {
+        panic!("{e}");
+    }
+
+    // The PNG button renders the same picture offscreen and reads it back.
+    h.get_by_label("PNG").click();
+    h.run_steps(1);
+    let msg = h
+        .state_mut()
+        .wait_for_export(Duration::from_secs(120))
+        .expect("the export finished");
+    assert!(
+        msg.as_ref().is_ok_and(|m| m.starts_with("PNG: wrote")),
+        "{msg:?}"
+    );
+    let png = image::open(stem.with_extension("png")).unwrap().to_rgba8();
+    let (w, hgt) = png.dimensions();
+    assert_eq!([w, hgt], [rect.width() as u32, rect.height() as u32]);
+    let screen =
+        image::imageops::crop_imm(&img, rect.min.x as u32, rect.min.y as u32, w, hgt).to_image();
+    let (differing, _) = common::snapshot::diff_images(&screen, &png);
+    let allowed = (common::snapshot::MAX_DIFFERING_FRACTION * (w * hgt) as f64) as usize;
+    assert!(
+        differing <= allowed,
+        "{differing} of {} pixels differ between the screen and the PNG (allowed {allowed})",
+        w * hgt
     );
 }

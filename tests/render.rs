@@ -188,3 +188,52 @@ fn tour_writes_every_stage_and_a_gif() {
     assert_eq!(frames.len(), stages.len());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A canvas kept on the device: re-uploading only the chrome and cameras (same data key)
+/// after a turn of the 3D view draws exactly what a full upload of the turned scene draws,
+/// and a new key or a changed batch shape writes the data again.
+#[test]
+fn a_kept_canvas_draws_a_turned_view_like_a_full_upload() {
+    use fivebar::render::GpuCanvas;
+    let mut r = renderer();
+    let mut scene = small_scene();
+    let mut kept = GpuCanvas::new(&r.gpu().device);
+    let draw = |r: &mut Renderer, kept: &GpuCanvas| {
+        let mut encoder = r.gpu().device.create_command_encoder(&Default::default());
+        r.draw(kept, &mut encoder).unwrap();
+        r.gpu().queue.submit([encoder.finish()]);
+        r.read_back().unwrap()
+    };
+    let (canvas, _) = compose(&scene, View::All, 480, 360, r.atlas());
+    r.upload(&canvas, &mut kept, Some(7)).unwrap();
+    let first = draw(&mut r, &kept);
+    assert_eq!(first, r.render_image(&canvas).unwrap(), "kept = one-shot");
+    assert_eq!(kept.counts().data, 1);
+
+    scene.orbit.yaw_rad += 0.6;
+    let (turned, _) = compose(&scene, View::All, 480, 360, r.atlas());
+    r.upload(&turned, &mut kept, Some(7)).unwrap();
+    assert_eq!(kept.counts().data, 1, "the data stayed on the device");
+    assert_eq!(kept.counts().chrome_only, 1);
+    let kept_img = draw(&mut r, &kept);
+    let full_img = r.render_image(&turned).unwrap();
+    assert_eq!(kept_img, full_img, "chrome-only upload = full upload");
+    let (moved, _) = diff_images(&kept_img, &first);
+    assert!(
+        moved > 1000,
+        "the turn changed the picture ({moved} pixels)"
+    );
+
+    // Another key writes the data; so does the same key with fewer points (other shape).
+    r.upload(&turned, &mut kept, Some(8)).unwrap();
+    assert_eq!(kept.counts().data, 2);
+    let mut fewer = scene.clone();
+    let n = fewer.points.len() / 2;
+    let (p, c) = (fewer.points[..n].to_vec(), fewer.point_colors[..n].to_vec());
+    let legend = fewer.legend.clone();
+    fewer.set_points(p, c, legend);
+    let (fewer_canvas, _) = compose(&fewer, View::All, 480, 360, r.atlas());
+    r.upload(&fewer_canvas, &mut kept, Some(8)).unwrap();
+    assert_eq!(kept.counts().data, 3, "a new batch shape writes the data");
+    assert_eq!(draw(&mut r, &kept), r.render_image(&fewer_canvas).unwrap());
+}

@@ -1,21 +1,39 @@
 //! Exports from the app: the picture as PNG, the path as CSV and JSON, the animation as GIF
-//! (rendered on the render thread).
+//! (rendered on the export thread).
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
 use super::FivebarApp;
-use super::worker::RenderJob;
+use super::worker::{RenderJob, RenderWorker};
 
 impl FivebarApp {
+    /// Render the four views as the picture shows them into a PNG, on the export thread.
     pub(super) fn export_png(&mut self) {
-        let path = format!("{}.png", self.export_path);
-        let Some(img) = &self.picture else {
-            return self.say("PNG: nothing rendered yet");
+        let path = PathBuf::from(format!("{}.png", self.export_path));
+        if self.picture_size[0] == 0 {
+            return self.say("PNG: nothing shown yet");
+        }
+        let job = RenderJob::Png {
+            scene: self.scene.clone(),
+            path,
+            size: self.picture_size,
         };
-        match crate::render::export::save_png(img, std::path::Path::new(&path)) {
-            Ok(()) => self.say(format!("PNG: wrote {path}")),
-            Err(e) => self.say(format!("PNG: {e}")),
+        self.send_export(job, "PNG: rendering on the export thread…");
+    }
+
+    /// Queue an export on the export thread (started on first use, on the app's device).
+    fn send_export(&mut self, job: RenderJob, started: &str) {
+        if self.exporter.is_none() {
+            let Some(views) = &self.device_views else {
+                return self.say("export: no GPU device (see the adapter line)");
+            };
+            self.exporter = Some(RenderWorker::spawn(views.gpu()));
+        }
+        if self.exporter.as_ref().is_some_and(|w| w.try_send(job)) {
+            self.say(started);
+        } else {
+            self.say("export: two exports are queued already; try again when one is done");
         }
     }
 
@@ -41,18 +59,17 @@ impl FivebarApp {
         }
     }
 
-    /// Ask the render thread for the GIF of the current plan.
+    /// Ask the export thread for the GIF of the current plan.
     pub(super) fn export_gif(&mut self) {
         let mut s = (*self.scene).clone();
         s.draw_linkage = true;
         s.paths.reverse();
         let path = PathBuf::from(format!("{}.gif", self.export_path));
-        if self.render.try_send(RenderJob::Gif {
+        let job = RenderJob::Gif {
             scene: Arc::new(s),
             path,
             frames: 120,
-        }) {
-            self.say("GIF: rendering 120 frames on the render thread…");
-        }
+        };
+        self.send_export(job, "GIF: rendering 120 frames on the export thread…");
     }
 }

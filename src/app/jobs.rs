@@ -265,6 +265,11 @@ impl FivebarApp {
     }
 
     /// Whether a job is running.
+    /// Whether a build, plan or re-pruning runs on the workers.
+    pub fn is_busy(&self) -> bool {
+        self.busy()
+    }
+
     pub(super) fn busy(&self) -> bool {
         self.build.is_some() || self.plan_job.is_some() || self.threshold_job.is_some()
     }

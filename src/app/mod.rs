@@ -1,21 +1,23 @@
 //! The interactive app (eframe + egui): the four views side by side, start/goal picking by
 //! clicking, planning on worker threads, animation, design editing, exports.
 //!
-//! How drawing is split: the heavy picture (points, curves, paths) is rendered offscreen by
-//! the render thread with [`crate::render`] and shown as a texture; everything that follows
+//! How drawing is split: the heavy picture (points, curves, paths) is drawn with
+//! [`crate::render`] on eframe's own wgpu device into a texture egui shows, redrawn only when
+//! the scene, the size or the 3D camera changes ([`device_views`]); everything that follows
 //! the pointer or the animation (hover highlights, IK ghosts, the marker, the linkage) is
 //! painted by egui on top, through the same cameras ([`Layout`]), so it is instant even on a
-//! software adapter. Numerics (roadmap builds, plans, GIF export) run on named worker threads
-//! with progress and cancel; the UI thread only polls bounded channels.
+//! software adapter. Numerics (roadmap builds, plans) and exports (PNG, GIF) run on named
+//! worker threads with progress and cancel; the UI thread only polls bounded channels.
 //!
 //! Files, by responsibility (egui's app struct + panels shape): this one holds the state
 //! ([`FivebarApp`]), the frame ([`FivebarApp::ui`]) and the window; [`jobs`] the worker jobs
 //! and their typed failures; [`panels`] one file per control panel; [`picture`] the central
 //! panel; [`probe`] what lies under the pointer; [`drag`] dragging start and goal; [`overlay`] what egui paints on the picture;
-//! [`animation`] playing the path; [`trajectory_plot`] the joint trajectories; [`export`] PNG, GIF and path files; [`worker`] the render
-//! thread and job threads.
+//! [`animation`] playing the path; [`trajectory_plot`] the joint trajectories; [`export`] PNG, GIF and path files; [`device_views`] the
+//! views on eframe's device; [`worker`] the export thread and job threads.
 
 mod animation;
+mod device_views;
 pub mod drag;
 mod export;
 pub mod jobs;
@@ -64,15 +66,16 @@ pub struct FivebarApp {
     threshold_job: Option<(Job<ThresholdOutcome>, Arc<Control>)>,
     /// The T slider's value.
     pub threshold_value: f64,
-    render: RenderWorker,
-    texture: Option<egui::TextureHandle>,
-    picture: Option<image::RgbaImage>,
+    /// The views on eframe's device (made on the first frame with its render state).
+    device_views: Option<device_views::DeviceViews>,
+    /// The export thread (made on the first PNG or GIF export).
+    exporter: Option<RenderWorker>,
+    /// The adapter, in one line ("" until known).
+    adapter: String,
     layout: Layout,
     picture_size: [u32; 2],
     scene: Arc<Scene>,
     scene_version: u64,
-    shown_version: u64,
-    requested: Option<(u64, [u32; 2])>,
     picks: Vec<Config>,
     probe: Option<Probe>,
     /// Start configuration.
@@ -94,7 +97,15 @@ pub struct FivebarApp {
     trajectory: Option<crate::roadmap::trajectory::Trajectory>,
     /// Whether the joint-trajectory window is open.
     pub show_trajectory: bool,
+    /// Input-grid points per axis of the picture's sample of C before a roadmap is built
+    /// (each assemblable (φ, ψ) gives its two configurations).
+    grid_per_axis: usize,
 }
+
+/// Input-grid points per axis by default (about 20k configurations for the built-in designs).
+pub const DEFAULT_GRID_PER_AXIS: usize = 120;
+/// Largest input grid the app accepts (about 1.5M configurations at most).
+pub const MAX_GRID_PER_AXIS: usize = 1000;
 
 impl FivebarApp {
     /// The app on a built-in design.
@@ -114,15 +125,13 @@ impl FivebarApp {
             plan_job: None,
             threshold_job: None,
             threshold_value: 0.0,
-            render: RenderWorker::spawn(),
-            texture: None,
-            picture: None,
+            device_views: None,
+            exporter: None,
+            adapter: String::new(),
             layout: Layout::default(),
             picture_size: [0, 0],
             scene: Arc::new(Scene::new(&design)),
             scene_version: 0,
-            shown_version: 0,
-            requested: None,
             picks: Vec::new(),
             probe: None,
             start: None,
@@ -137,6 +146,7 @@ impl FivebarApp {
             stage: None,
             trajectory: None,
             show_trajectory: false,
+            grid_per_axis: DEFAULT_GRID_PER_AXIS,
         };
         app.rebuild_scene();
         Ok(app)
@@ -147,6 +157,28 @@ impl FivebarApp {
         if self.status.len() > 200 {
             self.status.remove(0);
         }
+    }
+
+    /// Set the input grid of the picture's sample (points per axis, 2 to
+    /// [`MAX_GRID_PER_AXIS`]); the scene is rebuilt when no roadmap replaces the grid.
+    pub fn set_grid_per_axis(&mut self, n: usize) -> Result<(), String> {
+        if !(2..=MAX_GRID_PER_AXIS).contains(&n) {
+            return Err(format!(
+                "grid points per axis must be 2 to {MAX_GRID_PER_AXIS}, got {n}"
+            ));
+        }
+        if n != self.grid_per_axis {
+            self.grid_per_axis = n;
+            if self.roadmap.is_none() {
+                self.rebuild_scene();
+            }
+        }
+        Ok(())
+    }
+
+    /// Configurations in the picture's sample of C.
+    pub fn points_shown(&self) -> usize {
+        self.scene.points.len()
     }
 
     /// The design shown.
@@ -168,6 +200,11 @@ impl FivebarApp {
     pub fn set_stage(&mut self, stage: Option<Stage>) {
         self.stage = stage;
         self.rebuild_scene();
+    }
+
+    /// The camera of the 3D view.
+    pub fn scene_orbit(&self) -> crate::render::Orbit {
+        self.scene.orbit
     }
 
     /// The title of the scene shown (a stage's numbers when one is shown).
@@ -230,7 +267,7 @@ impl FivebarApp {
             self.roadmap.as_deref(),
             self.coloring,
             BuildOptions::default().min_mode_fraction,
-            120,
+            self.grid_per_axis,
         ) {
             Ok((p, c, l)) => s.set_points(p, c, l),
             Err(e) => self.say(format!("colouring: {e}")),
@@ -260,10 +297,12 @@ impl FivebarApp {
         self.anim.as_ref()?.current()
     }
 
-    /// One frame of the UI (used by eframe and by the tests' harness).
-    pub fn ui(&mut self, ui: &mut egui::Ui) {
+    /// One frame of the UI, with eframe's wgpu render state (the views are drawn on its
+    /// device; without one the picture says so).
+    pub fn frame(&mut self, ui: &mut egui::Ui, render_state: Option<&egui_wgpu::RenderState>) {
         let ctx = ui.ctx().clone();
-        self.poll_pictures(&ctx);
+        self.attach_device(render_state);
+        self.poll_exports();
         self.poll_jobs();
         egui::Panel::left("controls")
             .resizable(false)
@@ -284,7 +323,7 @@ impl FivebarApp {
             });
         egui::CentralPanel::default().show(ui, |ui| self.views(ui));
         self.trajectory_window(&ctx);
-        let busy = self.busy() || self.shown_version != self.scene_version;
+        let busy = self.busy() || !self.picture_is_current();
         if self.anim.as_ref().is_some_and(|a| a.playing) {
             let dt = ctx.input(|i| i.stable_dt).min(0.1) as f64;
             if let Some(a) = &mut self.anim {
@@ -322,8 +361,9 @@ pub fn install_fonts(ctx: &egui::Context) {
 }
 
 impl eframe::App for FivebarApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        FivebarApp::ui(self, ui);
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let render_state = frame.wgpu_render_state().cloned();
+        self.frame(ui, render_state.as_ref());
     }
 }
 

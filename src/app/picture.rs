@@ -1,41 +1,32 @@
-//! The central panel: the picture of the four views (rendered offscreen by the render thread,
-//! shown as a texture), and the instant overlays painted by egui on top of it.
-
-use std::time::Duration;
+//! The central panel: the picture of the four views (drawn on eframe's own device by
+//! [`super::device_views`] and shown as a native texture), the instant overlays painted by
+//! egui on top of it, and turning the 3D view by dragging it.
 
 use egui::{Color32, Pos2, Vec2};
 
 use super::FivebarApp;
+use super::device_views::DeviceViews;
 use super::probe::Probe;
-use super::worker::{self, RenderJob, RenderRequest};
 use crate::model::Config;
-use crate::render::{View, palette};
+use crate::render::palette;
 
 use super::overlay::c32;
 
+/// Radians of yaw (and pitch) per point of pointer travel when the 3D view is turned.
+const ORBIT_RAD_PER_POINT: f32 = 0.01;
+
 impl FivebarApp {
-    /// Block until the picture requested by the last frame has arrived and is taken (tests:
-    /// run one frame first so the request is made, then one after to show it).
-    pub fn wait_for_picture(&mut self, ctx: &egui::Context, timeout: Duration) -> bool {
-        let deadline = std::time::Instant::now() + timeout;
-        loop {
-            let Some((v, size)) = self.requested else {
-                return false;
-            };
-            if self.shown_version == v && self.picture_size == size {
-                return true;
-            }
-            let left = deadline.saturating_duration_since(std::time::Instant::now());
-            if left.is_zero() {
-                return false;
-            }
-            if let Some(r) = self
-                .render
-                .recv_timeout(left.min(Duration::from_millis(200)))
-            {
-                self.take_picture(ctx, r);
-            }
-        }
+    /// Whether the picture on screen shows the current scene at the current size (it is
+    /// drawn in the frame that finds it stale, so this holds after one frame).
+    pub fn picture_is_current(&self) -> bool {
+        self.device_views
+            .as_ref()
+            .is_some_and(|d| d.shows(self.scene_version, self.picture_size))
+    }
+
+    /// Frames drawn on the GPU so far and what their uploads wrote (tests, benchmarks).
+    pub fn gpu_stats(&self) -> Option<(u64, crate::render::gpu_canvas::UploadCounts)> {
+        self.device_views.as_ref().map(|d| d.stats())
     }
 
     /// Screen rectangle of the picture in the last frame, and its pixel size.
@@ -43,73 +34,81 @@ impl FivebarApp {
         self.picture_rect
     }
 
-    pub(super) fn request_picture(&mut self, size: [u32; 2]) {
-        let job = RenderJob::Frame(RenderRequest {
-            version: self.scene_version,
-            scene: self.scene.clone(),
-            view: View::All,
-            size,
-        });
-        if self.render.try_send(job) {
-            self.requested = Some((self.scene_version, size));
-        }
+    /// Turn the 3D view by `d_yaw_rad` and `d_pitch_rad` (pitch kept within ±80°); only the
+    /// camera changes, not the scene's data.
+    pub fn turn_view(&mut self, d_yaw_rad: f32, d_pitch_rad: f32) {
+        let scene = std::sync::Arc::make_mut(&mut self.scene);
+        scene.orbit.yaw_rad += d_yaw_rad;
+        let limit = 80f32.to_radians();
+        scene.orbit.pitch_rad = (scene.orbit.pitch_rad + d_pitch_rad).clamp(-limit, limit);
     }
 
-    pub(super) fn take_picture(&mut self, ctx: &egui::Context, r: worker::RenderResult) {
-        match r.frame {
-            Ok((img, layout)) => {
-                let size = [img.width() as usize, img.height() as usize];
-                let color = egui::ColorImage::from_rgba_unmultiplied(size, img.as_raw());
-                match &mut self.texture {
-                    Some(t) => t.set(color, egui::TextureOptions::LINEAR),
-                    None => {
-                        self.texture =
-                            Some(ctx.load_texture("views", color, egui::TextureOptions::LINEAR))
-                    }
+    /// Make the device views on the first frame that has eframe's wgpu render state.
+    pub(super) fn attach_device(&mut self, render_state: Option<&egui_wgpu::RenderState>) {
+        if self.device_views.is_some() {
+            return;
+        }
+        match render_state {
+            Some(rs) => {
+                let views = DeviceViews::new(rs);
+                self.adapter = views.describe();
+                self.device_views = Some(views);
+            }
+            None => {
+                if self.adapter.is_empty() {
+                    self.adapter =
+                        "none: eframe gave no wgpu render state (the app needs its wgpu renderer)"
+                            .into();
+                    let line = format!("render: {}", self.adapter);
+                    self.say(line);
                 }
-                self.picture_size = [img.width(), img.height()];
-                self.picture = Some(img);
-                self.layout = layout;
-                self.shown_version = r.version;
-            }
-            Err(e) => {
-                self.shown_version = r.version;
-                self.say(format!("render: {e}"));
             }
         }
     }
 
-    /// Take every picture that has arrived (non-blocking), and a GIF's message.
-    pub(super) fn poll_pictures(&mut self, ctx: &egui::Context) {
-        while let Some(r) = self.render.try_recv() {
-            self.take_picture(ctx, r);
+    /// An export's message, if one finished (non-blocking).
+    pub(super) fn poll_exports(&mut self) {
+        if let Some(msg) = self.exporter.as_ref().and_then(|w| w.try_recv()) {
+            self.say(msg.unwrap_or_else(|e| e));
         }
-        if let Some(msg) = self.render.try_recv_gif() {
-            self.say(match msg {
-                Ok(m) => format!("GIF: {m}"),
-                Err(e) => format!("GIF: {e}"),
-            });
-        }
+    }
+
+    /// Block until an export finishes (tests).
+    pub fn wait_for_export(
+        &mut self,
+        timeout: std::time::Duration,
+    ) -> Option<Result<String, String>> {
+        self.exporter.as_ref()?.recv_timeout(timeout)
     }
 
     pub(super) fn views(&mut self, ui: &mut egui::Ui) {
         let avail = ui.available_size();
         let size = [(avail.x.max(200.0)) as u32, (avail.y.max(150.0)) as u32];
-        let stale = self.shown_version != self.scene_version || self.picture_size != size;
-        if stale
-            && self
-                .requested
-                .is_none_or(|(v, s)| v != self.scene_version || s != size)
-        {
-            self.request_picture(size);
-        }
-        let Some(tex) = &self.texture else {
-            ui.centered_and_justified(|ui| ui.label("rendering…"));
+        let Some(views) = self.device_views.as_mut() else {
+            ui.centered_and_justified(|ui| {
+                ui.label(format!("no picture: adapter {}", self.adapter))
+            });
             return;
         };
-        let img_size = Vec2::new(self.picture_size[0] as f32, self.picture_size[1] as f32);
+        let tex = match views.show(&self.scene, self.scene_version, size) {
+            Ok((tex, layout)) => {
+                if let Some(l) = layout {
+                    self.layout = l;
+                }
+                self.picture_size = size;
+                tex
+            }
+            Err(e) => {
+                let line = format!("render: {e}");
+                if self.status.last() != Some(&line) {
+                    self.say(line);
+                }
+                return;
+            }
+        };
+        let img_size = Vec2::new(size[0] as f32, size[1] as f32);
         let response =
-            ui.add(egui::Image::new((tex.id(), img_size)).sense(egui::Sense::click_and_drag()));
+            ui.add(egui::Image::new((tex, img_size)).sense(egui::Sense::click_and_drag()));
         let origin = response.rect.min;
         self.picture_rect = Some(response.rect);
         let to_screen = |px: [f32; 2]| Pos2::new(origin.x + px[0], origin.y + px[1]);
@@ -132,6 +131,14 @@ impl FivebarApp {
             && let Some(pos) = response.interact_pointer_pos()
         {
             self.drag_to(px_of(pos));
+        } else if self.drag.is_none()
+            && response.dragged()
+            && let Some(pos) = response.interact_pointer_pos()
+            && self.layout.manifold.is_some_and(|r| r.contains(px_of(pos)))
+        {
+            // Dragging the 3D view (not a marker) turns it.
+            let d = response.drag_delta();
+            self.turn_view(-d.x * ORBIT_RAD_PER_POINT, d.y * ORBIT_RAD_PER_POINT);
         }
         if response.drag_stopped() {
             self.drag = None;

@@ -1,36 +1,15 @@
-//! Worker threads of the app: the renderer (owns the wgpu device, renders scenes offscreen
-//! into images) and one-shot jobs (roadmap builds, plans, exports). All channels are bounded.
+//! Worker threads of the app: the export renderer (a second [`Renderer`] on the app's own
+//! device, drawing GIF animations and PNG pictures offscreen and reading them back) and
+//! one-shot jobs (roadmap builds, plans). All channels are bounded.
 
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 
-use crate::render::views::{Layout, compose};
-use crate::render::{AdapterChoice, Gpu, Renderer, Scene, View};
+use crate::render::views::compose;
+use crate::render::{Gpu, Renderer, Scene, View};
 
-/// A frame to render.
-pub struct RenderRequest {
-    /// Scene version (the app shows only the newest).
-    pub version: u64,
-    /// What to draw.
-    pub scene: Arc<Scene>,
-    /// Which view.
-    pub view: View,
-    /// Size in pixels.
-    pub size: [u32; 2],
-}
-
-/// A rendered frame or why not.
-pub struct RenderResult {
-    /// Version of the scene drawn.
-    pub version: u64,
-    /// The picture and where each view went, or the error.
-    pub frame: Result<(image::RgbaImage, Layout), String>,
-}
-
-/// What the render thread can be asked to do.
+/// What the export thread can be asked to do.
 pub enum RenderJob {
-    /// Draw one frame.
-    Frame(RenderRequest),
     /// Animate along the scene's first path into a GIF.
     Gif {
         /// The scene.
@@ -40,125 +19,93 @@ pub enum RenderJob {
         /// Frames.
         frames: usize,
     },
+    /// The four views as one PNG.
+    Png {
+        /// The scene.
+        scene: Arc<Scene>,
+        /// Output file.
+        path: std::path::PathBuf,
+        /// Size in pixels.
+        size: [u32; 2],
+    },
 }
 
-/// The render thread.
+/// The export thread.
 pub struct RenderWorker {
     /// `None` once dropped (the thread then ends).
     tx: Option<SyncSender<RenderJob>>,
     thread: Option<std::thread::JoinHandle<()>>,
-    rx: Receiver<RenderResult>,
-    gif_rx: Receiver<Result<String, String>>,
-    /// Adapter description, once known.
-    pub adapter: Arc<std::sync::Mutex<String>>,
+    rx: Receiver<Result<String, String>>,
+}
+
+fn run_job(renderer: &mut Renderer, job: RenderJob) -> Result<String, String> {
+    match job {
+        RenderJob::Gif {
+            scene,
+            path,
+            frames,
+        } => crate::render::export::animate(
+            renderer,
+            &scene,
+            View::All,
+            960,
+            600,
+            frames,
+            Some(&path),
+            None,
+            50,
+            |_, _| true,
+        )
+        .map(|rep| format!("GIF: wrote {} ({} frames)", path.display(), rep.frames))
+        .map_err(|e| format!("GIF: {e}")),
+        RenderJob::Png { scene, path, size } => {
+            let (canvas, _) = compose(&scene, View::All, size[0], size[1], renderer.atlas());
+            renderer
+                .render_image(&canvas)
+                .and_then(|img| crate::render::export::save_png(&img, &path))
+                .map(|()| format!("PNG: wrote {}", path.display()))
+                .map_err(|e| format!("PNG: {e}"))
+        }
+    }
 }
 
 impl RenderWorker {
-    /// Start the thread; the adapter is created on it.
-    pub fn spawn() -> Self {
+    /// Start the thread with its renderer on `gpu` (the app's device; pipelines are made on
+    /// the thread).
+    pub fn spawn(gpu: Gpu) -> Self {
         let (tx, job_rx) = sync_channel::<RenderJob>(2);
-        let (res_tx, rx) = sync_channel::<RenderResult>(2);
-        let (gif_tx, gif_rx) = sync_channel::<Result<String, String>>(1);
-        let adapter = Arc::new(std::sync::Mutex::new(String::from("starting…")));
-        let adapter_w = adapter.clone();
+        let (res_tx, rx) = sync_channel::<Result<String, String>>(2);
         let thread = std::thread::Builder::new()
-            .name("fivebar-render".into())
+            .name("fivebar-export".into())
             .spawn(move || {
-                let mut renderer = match Gpu::headless(AdapterChoice::from_env()) {
-                    Ok(gpu) => {
-                        *adapter_w.lock().expect("adapter lock") = gpu.describe();
-                        Some(Renderer::new(gpu))
-                    }
-                    Err(e) => {
-                        *adapter_w.lock().expect("adapter lock") = format!("no adapter: {e}");
-                        None
-                    }
-                };
+                let mut renderer = Renderer::new(gpu);
                 while let Ok(job) = job_rx.recv() {
-                    match job {
-                        RenderJob::Frame(req) => {
-                            let frame = match renderer.as_mut() {
-                                None => Err("no GPU adapter (see the status line)".to_string()),
-                                Some(r) => {
-                                    let (canvas, layout) = compose(
-                                        &req.scene,
-                                        req.view,
-                                        req.size[0],
-                                        req.size[1],
-                                        r.atlas(),
-                                    );
-                                    r.render_image(&canvas)
-                                        .map(|img| (img, layout))
-                                        .map_err(|e| e.to_string())
-                                }
-                            };
-                            if res_tx
-                                .send(RenderResult {
-                                    version: req.version,
-                                    frame,
-                                })
-                                .is_err()
-                            {
-                                break;
-                            }
-                        }
-                        RenderJob::Gif {
-                            scene,
-                            path,
-                            frames,
-                        } => {
-                            let out = match renderer.as_mut() {
-                                None => Err("no GPU adapter".to_string()),
-                                Some(r) => crate::render::export::animate(
-                                    r,
-                                    &scene,
-                                    View::All,
-                                    960,
-                                    600,
-                                    frames,
-                                    Some(&path),
-                                    None,
-                                    50,
-                                    |_, _| true,
-                                )
-                                .map(|rep| {
-                                    format!("wrote {} ({} frames)", path.display(), rep.frames)
-                                })
-                                .map_err(|e| e.to_string()),
-                            };
-                            let _ = gif_tx.send(out);
-                        }
+                    if res_tx.send(run_job(&mut renderer, job)).is_err() {
+                        break;
                     }
                 }
             })
-            .expect("spawn the render thread");
+            .expect("spawn the export thread");
         Self {
             tx: Some(tx),
             thread: Some(thread),
             rx,
-            gif_rx,
-            adapter,
         }
     }
 
-    /// Queue a job; `false` when the queue is full (try again next frame).
+    /// Queue a job; `false` when the queue is full (try again later).
     pub fn try_send(&self, job: RenderJob) -> bool {
         self.tx.as_ref().is_some_and(|tx| tx.try_send(job).is_ok())
     }
 
-    /// A finished frame, if any.
-    pub fn try_recv(&self) -> Option<RenderResult> {
+    /// A finished export's message, if any.
+    pub fn try_recv(&self) -> Option<Result<String, String>> {
         self.rx.try_recv().ok()
     }
 
-    /// Block for the next frame (tests).
-    pub fn recv_timeout(&self, t: std::time::Duration) -> Option<RenderResult> {
+    /// Block for the next export's message (tests).
+    pub fn recv_timeout(&self, t: std::time::Duration) -> Option<Result<String, String>> {
         self.rx.recv_timeout(t).ok()
-    }
-
-    /// A finished GIF export, if any.
-    pub fn try_recv_gif(&self) -> Option<Result<String, String>> {
-        self.gif_rx.try_recv().ok()
     }
 }
 
@@ -201,13 +148,12 @@ impl<T: Send + 'static> Job<T> {
 }
 
 impl Drop for RenderWorker {
-    /// Stop the render thread and wait for it, so that its GPU device is released before the
-    /// process exits (a thread still inside the driver at exit can crash it): closing the job
-    /// channel ends its loop, and closing the result channels unblocks a send in progress.
+    /// Stop the export thread and wait for it, so that no thread is inside the GPU driver
+    /// when the process exits (that can crash it): closing the job channel ends its loop, and
+    /// closing the result channel unblocks a send in progress.
     fn drop(&mut self) {
         self.tx = None;
         drop(std::mem::replace(&mut self.rx, sync_channel(0).1));
-        drop(std::mem::replace(&mut self.gif_rx, sync_channel(0).1));
         if let Some(t) = self.thread.take() {
             let _ = t.join();
         }

@@ -10,6 +10,8 @@
 //! - [`stages`]: one scene per stage of the method (sample, radius graph, clearance, pruned
 //!   graph, modes, path) with its numbers, for teaching.
 //! - [`renderer`]: the three pipelines (splats, thick lines, overlay/text), created once.
+//! - [`gpu_canvas`]: a canvas kept on the device across frames (the app's views), its data
+//!   written only when they change.
 //! - [`export`]: PNG frames and GIF animations.
 //!
 //! Conventions: colours are sRGB bytes in an Rgba8Unorm target (no gamma conversion
@@ -22,6 +24,7 @@ pub mod coloring;
 pub mod export;
 pub mod font;
 pub mod gpu;
+pub mod gpu_canvas;
 pub mod linkage;
 pub mod palette;
 pub mod renderer;
@@ -31,6 +34,7 @@ pub mod views;
 pub use camera::{Orbit, Ortho2d};
 pub use canvas::{Canvas, Rect, Rgba};
 pub use gpu::{AdapterChoice, Gpu};
+pub use gpu_canvas::GpuCanvas;
 pub use renderer::Renderer;
 pub use views::{Scene, SceneEdges, ScenePath, View};
 

@@ -1,7 +1,12 @@
 //! Pipelines (created once) and frame rendering: 4× MSAA colour + depth, resolved into an
-//! Rgba8Unorm texture that is either read back (PNG/GIF export) or shown by the app.
+//! Rgba8Unorm texture that is either read back (PNG/GIF export) or shown by the app. A frame
+//! is [`Renderer::upload`] (a canvas into a kept [`GpuCanvas`]), [`Renderer::draw`]
+//! (recorded into the caller's encoder) and a submit; [`Renderer::render`] does all three for
+//! one-shot pictures. Splats are read from a storage buffer by vertex index (three vertices,
+//! one triangle per splat) rather than instanced: software rasterisers pay a fixed cost per
+//! instance, which dominated 100k-point frames on lavapipe.
 //!
-//! Why one file (603 lines): the three pipelines share the frame's device resources (the
+//! Why one file (~650 lines): the three pipelines share the frame's device resources (the
 //! MSAA colour and depth targets, the resolve texture, the camera uniforms and the
 //! bind-group layouts) and are recorded into one render pass in a fixed order; splitting
 //! them would spread that order over files.
@@ -9,9 +14,10 @@
 use wgpu::util::DeviceExt;
 
 use super::RenderError;
-use super::canvas::{Batch, Canvas, OverlayVertex, Segment, Splat};
+use super::canvas::{Canvas, OverlayVertex, Segment};
 use super::font::FontAtlas;
 use super::gpu::Gpu;
+use super::gpu_canvas::{Draw, GpuCanvas};
 
 /// The colour format of every frame (sRGB bytes stored as they are).
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -58,6 +64,10 @@ pub struct Renderer {
     overlay_bind: wgpu::BindGroup,
     frame_uniform: wgpu::Buffer,
     targets: Option<Targets>,
+    /// Layout of the splats' storage buffer (group 1 of the splat pipeline).
+    splat_layout: wgpu::BindGroupLayout,
+    /// The canvas buffers of [`Self::render`] (one-shot pictures), kept for the next one.
+    scratch: Option<GpuCanvas>,
 }
 
 fn shader(device: &wgpu::Device, name: &str) -> wgpu::ShaderModule {
@@ -187,6 +197,24 @@ impl Renderer {
             bind_group_layouts: &[Some(&panel_layout)],
             immediate_size: 0,
         });
+        let splat_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("splat storage"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage { read_only: true },
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let splat_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("splats"),
+            bind_group_layouts: &[Some(&panel_layout), Some(&splat_layout)],
+            immediate_size: 0,
+        });
         let overlay_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("overlay"),
             bind_group_layouts: &[Some(&overlay_layout)],
@@ -236,12 +264,27 @@ impl Renderer {
             })
         };
         let splat_module = shader(device, "splat.wgsl");
-        let splat_pipeline = instanced(
-            &splat_module,
-            "splats",
-            &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32, 2 => Unorm8x4],
-            std::mem::size_of::<Splat>() as u64,
-        );
+        let splat_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("splats"),
+            layout: Some(&splat_pl),
+            vertex: wgpu::VertexState {
+                module: &splat_module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: depth(true, wgpu::CompareFunction::LessEqual),
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module: &splat_module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &blend_target(),
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
         let line_module = shader(device, "line.wgsl");
         let line_pipeline = instanced(
             &line_module,
@@ -285,6 +328,8 @@ impl Renderer {
             overlay_bind,
             frame_uniform,
             targets: None,
+            splat_layout,
+            scratch: None,
         }
     }
 
@@ -354,8 +399,16 @@ impl Renderer {
         self.targets.as_ref().expect("just made")
     }
 
-    /// Render `canvas` into the renderer's frame texture (returned for the app to show).
-    pub fn render(&mut self, canvas: &Canvas) -> Result<&wgpu::Texture, RenderError> {
+    /// Write `canvas` into `gpu_canvas` on the device: everything, or only its chrome and
+    /// cameras when `data_key` equals the key of the data already there (see
+    /// [`GpuCanvas`]). The caller picks the key so that it changes whenever the splats or
+    /// segments do (the app: scene version and frame size).
+    pub fn upload(
+        &self,
+        canvas: &Canvas,
+        gpu_canvas: &mut GpuCanvas,
+        data_key: Option<u64>,
+    ) -> Result<(), RenderError> {
         let (w, h) = (canvas.width, canvas.height);
         if w == 0 || h == 0 || w > MAX_FRAME_EDGE || h > MAX_FRAME_EDGE {
             return Err(RenderError::FrameSize {
@@ -364,24 +417,8 @@ impl Renderer {
                 max: MAX_FRAME_EDGE,
             });
         }
-        self.targets(w, h);
-        let device = &self.gpu.device;
-        let queue = &self.gpu.queue;
-        queue.write_buffer(
-            &self.frame_uniform,
-            0,
-            bytemuck::cast_slice(&[w as f32, h as f32, 0.0, 0.0]),
-        );
-
-        // All panel uniforms in one buffer; all instances in two buffers.
+        // All panel uniforms in one buffer, one stride apart (dynamic offsets).
         let mut uniforms = vec![0u8; PANEL_STRIDE as usize * canvas.panels.len().max(1)];
-        let mut splats: Vec<Splat> = Vec::new();
-        let mut segments: Vec<Segment> = Vec::new();
-        enum Draw {
-            Splats(std::ops::Range<u32>),
-            Lines(std::ops::Range<u32>),
-        }
-        let mut draws: Vec<Vec<Draw>> = Vec::new();
         for (i, panel) in canvas.panels.iter().enumerate() {
             let u = PanelUniform {
                 clip_from_world: panel.clip_from_world.to_cols_array_2d(),
@@ -395,75 +432,60 @@ impl Renderer {
             let off = i * PANEL_STRIDE as usize;
             uniforms[off..off + std::mem::size_of::<PanelUniform>()]
                 .copy_from_slice(bytemuck::bytes_of(&u));
-            let mut list = Vec::new();
-            for b in &panel.batches {
-                match b {
-                    Batch::Splats(s) => {
-                        let start = splats.len() as u32;
-                        splats.extend_from_slice(s);
-                        list.push(Draw::Splats(start..splats.len() as u32));
-                    }
-                    Batch::Lines(s) => {
-                        let start = segments.len() as u32;
-                        segments.extend_from_slice(s);
-                        list.push(Draw::Lines(start..segments.len() as u32));
-                    }
-                }
-            }
-            draws.push(list);
         }
-        let init = |label, contents: &[u8], usage| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents,
-                usage,
-            })
-        };
-        let panel_buf = init("panel uniforms", &uniforms, wgpu::BufferUsages::UNIFORM);
-        let panel_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("panels"),
-            layout: &self.panel_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: &panel_buf,
-                    offset: 0,
-                    size: wgpu::BufferSize::new(std::mem::size_of::<PanelUniform>() as u64),
-                }),
-            }],
-        });
-        let pad = |v: &[u8]| {
-            if v.is_empty() {
-                vec![0u8; 64]
-            } else {
-                v.to_vec()
-            }
-        };
-        let splat_buf = init(
-            "splats",
-            &pad(bytemuck::cast_slice(&splats)),
-            wgpu::BufferUsages::VERTEX,
-        );
-        let seg_buf = init(
-            "segments",
-            &pad(bytemuck::cast_slice(&segments)),
-            wgpu::BufferUsages::VERTEX,
-        );
-        let under_buf = init(
-            "overlay under",
-            &pad(bytemuck::cast_slice(&canvas.under)),
-            wgpu::BufferUsages::VERTEX,
-        );
-        let over_buf = init(
-            "overlay over",
-            &pad(bytemuck::cast_slice(&canvas.over)),
-            wgpu::BufferUsages::VERTEX,
-        );
+        let device = &self.gpu.device;
+        let regrown = gpu_canvas.write(device, &self.gpu.queue, canvas, data_key, &uniforms);
+        if regrown.panels || gpu_canvas.panel_bind.is_none() {
+            gpu_canvas.panel_bind = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("panels"),
+                layout: &self.panel_layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                        buffer: &gpu_canvas.panel_uniforms.buffer,
+                        offset: 0,
+                        size: wgpu::BufferSize::new(std::mem::size_of::<PanelUniform>() as u64),
+                    }),
+                }],
+            }));
+        }
+        if regrown.splats || gpu_canvas.splat_bind.is_none() {
+            gpu_canvas.splat_bind = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("splats"),
+                layout: &self.splat_layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: gpu_canvas.splats.buffer.as_entire_binding(),
+                }],
+            }));
+        }
+        Ok(())
+    }
 
+    /// Record the drawing of an uploaded canvas into `encoder`, onto the renderer's frame
+    /// texture (made or remade at the canvas's size), which is returned; nothing is
+    /// submitted.
+    pub fn draw(
+        &mut self,
+        gpu_canvas: &GpuCanvas,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<&wgpu::Texture, RenderError> {
+        let [w, h] = gpu_canvas.size();
+        let (Some(panel_bind), Some(splat_bind)) = (
+            gpu_canvas.panel_bind.as_ref(),
+            gpu_canvas.splat_bind.as_ref(),
+        ) else {
+            return Err(RenderError::Scene("nothing uploaded to draw".into()));
+        };
+        self.targets(w, h);
+        self.gpu.queue.write_buffer(
+            &self.frame_uniform,
+            0,
+            bytemuck::cast_slice(&[w as f32, h as f32, 0.0, 0.0]),
+        );
         let t = self.targets.as_ref().expect("made above");
-        let mut encoder = device.create_command_encoder(&Default::default());
         {
-            let bg = canvas.background;
+            let bg = gpu_canvas.background;
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("frame"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -492,19 +514,18 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            let overlay = |pass: &mut wgpu::RenderPass, buf: &wgpu::Buffer, n: usize| {
+            let overlay = |pass: &mut wgpu::RenderPass, buf: &wgpu::Buffer, n: u32| {
                 if n > 0 {
                     pass.set_viewport(0.0, 0.0, w as f32, h as f32, 0.0, 1.0);
                     pass.set_scissor_rect(0, 0, w, h);
                     pass.set_pipeline(&self.overlay_pipeline);
                     pass.set_bind_group(0, &self.overlay_bind, &[]);
                     pass.set_vertex_buffer(0, buf.slice(..));
-                    pass.draw(0..n as u32, 0..1);
+                    pass.draw(0..n, 0..1);
                 }
             };
-            overlay(&mut pass, &under_buf, canvas.under.len());
-            for (i, (panel, list)) in canvas.panels.iter().zip(&draws).enumerate() {
-                let r = panel.rect;
+            overlay(&mut pass, &gpu_canvas.under.buffer, gpu_canvas.under_len);
+            for (i, (r, list)) in gpu_canvas.draws.iter().enumerate() {
                 let (x0, y0) = (r.x.max(0.0), r.y.max(0.0));
                 let (x1, y1) = ((r.x + r.w).min(w as f32), (r.y + r.h).min(h as f32));
                 if x1 <= x0 || y1 <= y0 {
@@ -512,32 +533,59 @@ impl Renderer {
                 }
                 pass.set_viewport(r.x, r.y, r.w, r.h, 0.0, 1.0);
                 pass.set_scissor_rect(x0 as u32, y0 as u32, (x1 - x0) as u32, (y1 - y0) as u32);
-                pass.set_bind_group(0, &panel_bind, &[(i as u64 * PANEL_STRIDE) as u32]);
+                pass.set_bind_group(0, panel_bind, &[(i as u64 * PANEL_STRIDE) as u32]);
                 for d in list {
                     match d {
                         Draw::Splats(range) => {
+                            // Not instanced: vertex k draws corner k % 3 of splat k / 3, read
+                            // from the storage buffer (software rasterisers pay per instance).
                             pass.set_pipeline(&self.splat_pipeline);
-                            pass.set_vertex_buffer(0, splat_buf.slice(..));
-                            pass.draw(0..6, range.clone());
+                            pass.set_bind_group(1, splat_bind, &[]);
+                            pass.draw(3 * range.start..3 * range.end, 0..1);
                         }
                         Draw::Lines(range) => {
                             pass.set_pipeline(&self.line_pipeline);
-                            pass.set_vertex_buffer(0, seg_buf.slice(..));
+                            pass.set_vertex_buffer(0, gpu_canvas.segments.buffer.slice(..));
                             pass.draw(0..6, range.clone());
                         }
                     }
                 }
             }
-            overlay(&mut pass, &over_buf, canvas.over.len());
+            overlay(&mut pass, &gpu_canvas.over.buffer, gpu_canvas.over_len);
         }
-        queue.submit([encoder.finish()]);
         Ok(&self.targets.as_ref().expect("made above").resolve)
+    }
+
+    /// Upload `canvas` (all of it, into the renderer's own [`GpuCanvas`]), draw it and submit:
+    /// one picture for export. The frame texture is returned.
+    pub fn render(&mut self, canvas: &Canvas) -> Result<&wgpu::Texture, RenderError> {
+        let mut gpu_canvas = self
+            .scratch
+            .take()
+            .unwrap_or_else(|| GpuCanvas::new(&self.gpu.device));
+        let drawn = self.upload(canvas, &mut gpu_canvas, None).and_then(|()| {
+            let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+            self.draw(&gpu_canvas, &mut encoder)?;
+            self.gpu.queue.submit([encoder.finish()]);
+            Ok(())
+        });
+        self.scratch = Some(gpu_canvas);
+        drawn?;
+        Ok(&self.targets.as_ref().expect("drawn").resolve)
     }
 
     /// Render and read the frame back as an RGBA image.
     pub fn render_image(&mut self, canvas: &Canvas) -> Result<image::RgbaImage, RenderError> {
         self.render(canvas)?;
-        let t = self.targets.as_ref().expect("rendered");
+        self.read_back()
+    }
+
+    /// Read the frame texture back as an RGBA image (after [`Self::render`], or after
+    /// [`Self::draw`] once its commands are submitted).
+    pub fn read_back(&self) -> Result<image::RgbaImage, RenderError> {
+        let Some(t) = self.targets.as_ref() else {
+            return Err(RenderError::Readback("nothing drawn yet".into()));
+        };
         let (w, h) = (t.width, t.height);
         let device = &self.gpu.device;
         let row = 4 * w;

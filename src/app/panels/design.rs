@@ -1,4 +1,5 @@
-//! The design panel: load a built-in design or a TOML file, edit the ten dimensions, save.
+//! The design panel: load a built-in design or a TOML file, the input grid of the picture's
+//! sample, edit the ten dimensions, save.
 
 use crate::model::Design;
 
@@ -23,6 +24,22 @@ impl FivebarApp {
                     Err(e) => self.say(format!("design: {e}")),
                 }
             }
+        });
+        ui.horizontal(|ui| {
+            let label = ui.label("Input grid per axis");
+            let mut n = self.grid_per_axis;
+            let changed = ui
+                .add(egui::DragValue::new(&mut n).range(2..=super::super::MAX_GRID_PER_AXIS))
+                .labelled_by(label.id)
+                .on_hover_text(
+                    "The picture's sample of C before a roadmap is built: an n × n grid of \
+                     inputs (φ, ψ), each assemblable pair giving its two configurations",
+                )
+                .changed();
+            if changed && let Err(e) = self.set_grid_per_axis(n) {
+                self.say(format!("grid: {e}"));
+            }
+            ui.label(format!("{} points shown", self.scene.points.len()));
         });
         egui::CollapsingHeader::new("Dimensions").show(ui, |ui| {
             let p = &mut self.params_edit;

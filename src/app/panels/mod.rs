@@ -14,14 +14,7 @@ impl FivebarApp {
     /// The whole left panel.
     pub(super) fn controls(&mut self, ui: &mut egui::Ui) {
         ui.heading("Fivebar");
-        ui.label(format!(
-            "adapter: {}",
-            self.render
-                .adapter
-                .lock()
-                .map(|s| s.clone())
-                .unwrap_or_default()
-        ));
+        ui.label(format!("adapter: {}", self.adapter));
         ui.separator();
         self.design_panel(ui);
         ui.separator();
