@@ -39,7 +39,7 @@ impl FivebarApp {
             if changed && let Err(e) = self.set_grid_per_axis(n) {
                 self.say(format!("grid: {e}"));
             }
-            ui.label(format!("{} points shown", self.scene.points.len()));
+            ui.label(format!("{} points", self.scene.points.len()));
         });
         egui::CollapsingHeader::new("Dimensions").show(ui, |ui| {
             let p = &mut self.params_edit;
