@@ -3,7 +3,7 @@
 # GUI crates pinned only to keep one version of each (../shared/design/STACK.md), listed here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-pinned_only="winit egui-winit egui-wgpu"
+pinned_only="winit egui-winit"
 deps=$(awk '/^\[(dev-)?dependencies\]/{on=1; next} /^\[/{on=0} on && /^[A-Za-z0-9_-]+ *=/{print $1}' Cargo.toml)
 bad=0
 for d in $deps; do
