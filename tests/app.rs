@@ -408,4 +408,16 @@ fn turning_the_view_writes_cameras_only_and_the_png_export_matches_the_screen() 
         "{differing} of {} pixels differ between the screen and the PNG (allowed {allowed})",
         w * hgt
     );
+
+    // A new scene (another colouring) writes the data and keeps the turned camera.
+    h.get_by_label("branch").click();
+    h.run_steps(2);
+    let (_, counts2) = h.state().gpu_stats().unwrap();
+    assert!(counts2.data > counts1.data, "the new colours were written");
+    assert_eq!(
+        h.state().scene_orbit().yaw_rad,
+        yaw1,
+        "the camera survives new scenes"
+    );
+    assert!(h.state().picture_is_current());
 }

@@ -238,6 +238,8 @@ impl FivebarApp {
     }
 
     fn rebuild_scene(&mut self) {
+        // The camera the user turned the 3D view to survives new scenes.
+        let orbit = self.scene.orbit;
         if let (Some(stage), Some(r)) = (self.stage, self.roadmap.clone()) {
             let path = self
                 .plans
@@ -253,6 +255,7 @@ impl FivebarApp {
             ) {
                 Ok(mut s) => {
                     s.draw_linkage = false;
+                    s.orbit = orbit;
                     self.scene = Arc::new(s);
                     self.scene_version += 1;
                     return;
@@ -262,6 +265,7 @@ impl FivebarApp {
         }
         let mut s = Scene::new(&self.design);
         s.draw_linkage = false;
+        s.orbit = orbit;
         match scene_points(
             &self.design,
             self.roadmap.as_deref(),
