@@ -16,7 +16,12 @@
 //! the two normal conditions shifted by c and e), so that the diagonal z1 = z2 (a surface of
 //! singular solutions at a = b = c = e = 0) disappears; its generic solutions are populated by
 //! monodromy from one random solution, round by round, and after every round the new ones are
-//! tracked by parameter homotopy to the real target (all shifts zero). Real end points with
+//! tracked by parameter homotopy to the real target (all shifts zero). That tracking runs in a
+//! random projective chart of the system homogenised in its variables: at the target many
+//! generic solutions go to infinity, and in affine coordinates those paths failed the endgame
+//! (loop not closed) and were each tracked again through detours; in the chart they end with
+//! the homogenising coordinate → 0 and are classified at infinity (Case 1: 335 failed target
+//! paths → 15, target stage 140 s → 71 s on a slow day, the same W; docs/benchmarks.md). Real end points with
 //! z1 ≠ z2 are bottlenecks; each is tested for being geometric by the exact distance from its
 //! midpoint to C (the end-point distance solver of [`crate::nag::critical`], applied to C).
 //! **Early stop**: after `stale_rounds` rounds in a row without a shorter geometric bottleneck
@@ -120,6 +125,50 @@ pub struct WfsEstimate {
 /// The bottleneck system with its parameters: variables z1 (n), z2 (n), λ (k), μ (k);
 /// parameters a (k), b (k), c (n), e (n).
 fn bottleneck_system(f: &[Poly]) -> PolySystem {
+    let (polys, nv, np) = bottleneck_polys(f);
+    PolySystem::from_polys(&polys, nv, np)
+}
+
+/// The bottleneck system homogenised in its variables with a new last variable h (the
+/// parameters stay coefficients), plus the chart `chart`·(x, h) = 1: nv + 1 equations in
+/// nv + 1 variables, the same parameters. Paths that leave every bounded set as the
+/// parameters reach the real target end with h → 0 and are classified at infinity, instead of
+/// failing the endgame in affine coordinates (which cost a detour each).
+fn projective_bottleneck_system(f: &[Poly], chart: &[C64]) -> PolySystem {
+    let (polys, nv, np) = bottleneck_polys(f);
+    let mut sys = PolySystem::new(nv + 1, np);
+    for p in &polys {
+        let d = p
+            .terms()
+            .map(|(e, _)| e[..nv].iter().sum::<u32>())
+            .max()
+            .unwrap_or(0);
+        let terms: Vec<(C64, Vec<u32>)> = p
+            .terms()
+            .map(|(e, c)| {
+                let mut e2 = e[..nv].to_vec();
+                e2.push(d - e[..nv].iter().sum::<u32>());
+                e2.extend_from_slice(&e[nv..]);
+                (C64::new(c, 0.0), e2)
+            })
+            .collect();
+        sys.push_terms(&terms);
+    }
+    sys.push_linear(chart, C64::new(-1.0, 0.0));
+    sys
+}
+
+/// `x` (affine) in the chart of [`projective_bottleneck_system`].
+fn to_chart(x: &[C64], chart: &[C64]) -> Vec<C64> {
+    let mut y = x.to_vec();
+    y.push(C64::new(1.0, 0.0));
+    let s: C64 = chart.iter().zip(&y).map(|(a, v)| a * v).sum();
+    y.iter().map(|v| v / s).collect()
+}
+
+/// The bottleneck polynomials in nv + np variables (variables first), nv and np.
+#[allow(clippy::needless_range_loop)]
+fn bottleneck_polys(f: &[Poly]) -> (Vec<Poly>, usize, usize) {
     let n = f[0].n_vars();
     let k = f.len();
     let nv = 2 * n + 2 * k;
@@ -151,7 +200,7 @@ fn bottleneck_system(f: &[Poly]) -> PolySystem {
         }
         polys.push(&e - &var(nv + 2 * k + n + i));
     }
-    PolySystem::from_polys(&polys, nv, np)
+    (polys, nv, np)
 }
 
 /// Estimates wfs(C) for a design (see the module docs); bottlenecks in the base frame.
@@ -225,6 +274,10 @@ fn wfs_rounds(
     )?;
 
     let target = vec![C64::default(); np];
+    // The target paths run in a random projective chart (see projective_bottleneck_system).
+    let chart: Vec<C64> = (0..=nv).map(|_| rng.complex_normal()).collect();
+    let projective = projective_bottleneck_system(&f, &chart);
+    let projective_coords = Coordinates::Projective(vec![(nv, (0..nv).collect())]);
     // The target paths mostly end on the diagonal, a positive-dimensional singular set: RK4
     // with full Newton is faster there than the Padé tracker (as on cyclic-7's paths to
     // infinity), and a Padé failure would be tracked twice (its RK4 fallback). Measured on
@@ -290,15 +343,16 @@ fn wfs_rounds(
         // set. Bottlenecks are isolated (nonsingular) solutions, reached without a long
         // endgame, so the target tracking uses a short one; what still fails after the
         // detours is counted in `target_failures`.
+        let fresh_in_chart: Vec<Vec<C64>> = fresh.iter().map(|x| to_chart(x, &chart)).collect();
         let direct = crate::nag::ParameterHomotopy {
-            system: &system,
+            system: &projective,
             p_start: p0.clone(),
             p_target: target.clone(),
         };
         let mut res = track_paths(
             &direct,
-            fresh,
-            &Coordinates::Affine,
+            &fresh_in_chart,
+            &projective_coords,
             &target_solve,
             Parallelism::Rayon,
         );
@@ -308,10 +362,10 @@ fn wfs_rounds(
             .filter(|&i| matches!(res.paths[i].status, crate::nag::PathStatus::Failed(_)))
             .collect();
         if !failed.is_empty() {
-            let starts: Vec<Vec<C64>> = failed.iter().map(|&i| fresh[i].clone()).collect();
+            let starts: Vec<Vec<C64>> = failed.iter().map(|&i| fresh_in_chart[i].clone()).collect();
             let again = track_parameter_paths_with_detours(
-                &system,
-                &Coordinates::Affine,
+                &projective,
+                &projective_coords,
                 &p0,
                 &target,
                 &starts,
@@ -417,6 +471,40 @@ fn wfs_rounds(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The projective system vanishes at the chart image of every solution of the affine one
+    /// (same parameters), and its homogenising coordinate is what makes the point finite.
+    #[test]
+    fn the_projective_system_has_the_affine_solutions_in_its_chart() {
+        let design = Design::builtin("case1").unwrap();
+        let f: Vec<Poly> = design.system().f.to_vec();
+        let affine = bottleneck_system(&f);
+        let (nv, np) = (affine.n_vars(), affine.n_params());
+        let mut rng = Rng::new(7);
+        let x0: Vec<C64> = (0..nv).map(|_| rng.complex_normal()).collect();
+        let mut ws = affine.workspace();
+        let mut p0 = vec![C64::default(); nv];
+        affine.evaluate_values(&x0, &vec![C64::default(); np], &mut ws, &mut p0);
+        let chart: Vec<C64> = (0..=nv).map(|_| rng.complex_normal()).collect();
+        let proj = projective_bottleneck_system(&f, &chart);
+        assert_eq!((proj.n_vars(), proj.n_params()), (nv + 1, np));
+        let y = to_chart(&x0, &chart);
+        let mut v = vec![C64::default(); nv + 1];
+        let mut wsp = proj.workspace();
+        proj.evaluate_values(&y, &p0, &mut wsp, &mut v);
+        let scale = x0.iter().map(|c| c.norm()).fold(1.0, f64::max);
+        let worst = v.iter().map(|c| c.norm()).fold(0.0, f64::max);
+        assert!(worst < 1e-10 * scale.powi(3), "residual {worst}");
+        let back = Coordinates::Projective(vec![(nv, (0..nv).collect())])
+            .dehomogenize(&y, 1e-8)
+            .expect("finite");
+        let err = back
+            .iter()
+            .zip(&x0)
+            .map(|(a, b)| (a - b).norm())
+            .fold(0.0, f64::max);
+        assert!(err < 1e-12 * scale, "dehomogenised {err}");
+    }
 
     #[test]
     fn two_nearly_touching_curves_have_the_gap_as_bottleneck() {
