@@ -46,6 +46,28 @@ fn harness<'a>(app: FivebarApp) -> Harness<'a, FivebarApp> {
         )
 }
 
+/// Press the primary button at `from`, move to `to` in `steps` equal steps (one frame each),
+/// release there.
+fn drag(h: &mut Harness<'_, FivebarApp>, from: egui::Pos2, to: egui::Pos2, steps: usize) {
+    h.hover_at(from);
+    h.run_steps(1);
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: Default::default(),
+    };
+    h.event(button(from, true));
+    h.run_steps(1);
+    for k in 1..=steps {
+        let t = k as f32 / steps as f32;
+        h.event(egui::Event::PointerMoved(from + (to - from) * t));
+        h.run_steps(1);
+    }
+    h.event(button(to, false));
+    h.run_steps(2);
+}
+
 fn show_picture(h: &mut Harness<'_, FivebarApp>) {
     // The picture is drawn on the harness's own device in the frame that finds it stale.
     h.run_steps(2);
@@ -268,27 +290,7 @@ fn dragging_the_start_stops_at_the_output_singularity() {
     // The plot's top-right corner: outside the workspace, so out of every mode's reach.
     let corner = ws.from_px([ws.rect.x + ws.rect.w - 4.0, ws.rect.y + 4.0]);
     let to = to_screen(corner);
-    h.hover_at(from);
-    h.run_steps(1);
-    h.event(egui::Event::PointerButton {
-        pos: from,
-        button: egui::PointerButton::Primary,
-        pressed: true,
-        modifiers: Default::default(),
-    });
-    h.run_steps(1);
-    for k in 1..=30 {
-        let t = k as f32 / 30.0;
-        h.event(egui::Event::PointerMoved(from + (to - from) * t));
-        h.run_steps(1);
-    }
-    h.event(egui::Event::PointerButton {
-        pos: to,
-        button: egui::PointerButton::Primary,
-        pressed: false,
-        modifiers: Default::default(),
-    });
-    h.run_steps(2);
+    drag(&mut h, from, to, 30);
     let img = h.render().expect("render the window");
     if let Err(e) = common::snapshot::check_snapshot("app_drag_stopped", "kittest-wgpu", &img) {
         panic!("{e}");
@@ -342,29 +344,7 @@ fn turning_the_view_writes_cameras_only_and_the_png_export_matches_the_screen() 
     let m = h.state().layout().manifold.expect("manifold view");
     let from = egui::pos2(rect.min.x + m.x + 0.5 * m.w, rect.min.y + m.y + 0.5 * m.h);
     let yaw0 = h.state().scene_orbit().yaw_rad;
-    h.hover_at(from);
-    h.run_steps(1);
-    h.event(egui::Event::PointerButton {
-        pos: from,
-        button: egui::PointerButton::Primary,
-        pressed: true,
-        modifiers: Default::default(),
-    });
-    h.run_steps(1);
-    for k in 1..=8 {
-        h.event(egui::Event::PointerMoved(
-            from + egui::vec2(10.0 * k as f32, 0.0),
-        ));
-        h.run_steps(1);
-    }
-    let to = from + egui::vec2(80.0, 0.0);
-    h.event(egui::Event::PointerButton {
-        pos: to,
-        button: egui::PointerButton::Primary,
-        pressed: false,
-        modifiers: Default::default(),
-    });
-    h.run_steps(2);
+    drag(&mut h, from, from + egui::vec2(80.0, 0.0), 8);
     let (frames1, counts1) = h.state().gpu_stats().unwrap();
     let yaw1 = h.state().scene_orbit().yaw_rad;
     // 80 points at 0.01 rad per point, to the left (the drag's x is negated); the drag
