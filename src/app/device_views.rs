@@ -43,11 +43,11 @@ pub struct DeviceViews {
     frames_drawn: u64,
 }
 
-/// Data key of a scene version at a frame size (splat radii scale with the panel size).
+/// Data key of a scene version at a frame size (splat radii scale with the panel size): one
+/// key per pair, as the frame edges are below 2¹⁴ (larger frames are refused by the upload).
 fn data_key(scene_version: u64, size: [u32; 2]) -> u64 {
-    scene_version
-        .wrapping_mul(0x9E37_79B9_7F4A_7C15)
-        .wrapping_add(((size[0] as u64) << 32) | size[1] as u64)
+    const _: () = assert!(crate::render::renderer::MAX_FRAME_EDGE < 1 << 14);
+    (scene_version << 28) | (u64::from(size[0] & 0x3FFF) << 14) | u64::from(size[1] & 0x3FFF)
 }
 
 impl DeviceViews {

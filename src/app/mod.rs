@@ -366,8 +366,7 @@ pub fn install_fonts(ctx: &egui::Context) {
 
 impl eframe::App for FivebarApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
-        let render_state = frame.wgpu_render_state().cloned();
-        self.frame(ui, render_state.as_ref());
+        self.frame(ui, frame.wgpu_render_state());
     }
 }
 

@@ -5,7 +5,6 @@
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 
-use crate::render::views::compose;
 use crate::render::{Gpu, Renderer, Scene, View};
 
 /// What the export thread can be asked to do.
@@ -59,9 +58,7 @@ fn run_job(renderer: &mut Renderer, job: RenderJob) -> Result<String, String> {
         .map(|rep| format!("GIF: wrote {} ({} frames)", path.display(), rep.frames))
         .map_err(|e| format!("GIF: {e}")),
         RenderJob::Png { scene, path, size } => {
-            let (canvas, _) = compose(&scene, View::All, size[0], size[1], renderer.atlas());
-            renderer
-                .render_image(&canvas)
+            crate::render::export::render_view(renderer, &scene, View::All, size[0], size[1])
                 .and_then(|img| crate::render::export::save_png(&img, &path))
                 .map(|()| format!("PNG: wrote {}", path.display()))
                 .map_err(|e| format!("PNG: {e}"))

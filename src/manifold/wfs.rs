@@ -120,8 +120,6 @@ pub struct WfsEstimate {
     pub setup_ms: f64,
 }
 
-// Index loops over the equations read best as index loops.
-#[allow(clippy::needless_range_loop)]
 /// The bottleneck system with its parameters: variables z1 (n), z2 (n), λ (k), μ (k);
 /// parameters a (k), b (k), c (n), e (n).
 fn bottleneck_system(f: &[Poly]) -> PolySystem {
@@ -167,6 +165,7 @@ fn to_chart(x: &[C64], chart: &[C64]) -> Vec<C64> {
 }
 
 /// The bottleneck polynomials in nv + np variables (variables first), nv and np.
+// Index loops over the equations read best as index loops.
 #[allow(clippy::needless_range_loop)]
 fn bottleneck_polys(f: &[Poly]) -> (Vec<Poly>, usize, usize) {
     let n = f[0].n_vars();

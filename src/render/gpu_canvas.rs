@@ -12,7 +12,7 @@
 //!
 //! [`Renderer::upload`]: super::Renderer::upload
 
-use super::canvas::{Batch, Canvas, OverlayVertex, Rect, Segment, Splat};
+use super::canvas::{Batch, Canvas, Rect, Segment, Splat};
 
 /// One draw of a panel: a range of instances of the splat or the line pipeline.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -218,10 +218,12 @@ impl GpuCanvas {
         } else {
             self.counts.chrome_only += 1;
         }
-        let overlay = |v: &[OverlayVertex]| -> Vec<u8> { bytemuck::cast_slice(v).to_vec() };
-        let (ub, ob) = (overlay(&canvas.under), overlay(&canvas.over));
-        self.under.write(device, queue, &ub);
-        self.over.write(device, queue, &ob);
+        let (ub, ob): (&[u8], &[u8]) = (
+            bytemuck::cast_slice(&canvas.under),
+            bytemuck::cast_slice(&canvas.over),
+        );
+        self.under.write(device, queue, ub);
+        self.over.write(device, queue, ob);
         bytes += (ub.len() + ob.len()) as u64;
         let panels_regrown = self
             .panel_uniforms
