@@ -30,6 +30,11 @@ pub struct BuildArgs {
     /// ambient space between sheets of C), for comparison (docs/roadmap.md).
     #[arg(long)]
     pub paper_edges: bool,
+    /// The paper's early stop of the bottleneck search for W (4 rounds without a shorter
+    /// geometric bottleneck) instead of waiting for monodromy to saturate, for comparison
+    /// (docs/manifold.md: on Case 2 it once stopped at W = 0.41956 instead of 0.23840).
+    #[arg(long)]
+    pub paper_wfs_stop: bool,
     /// Cache directory: the wfs estimate W (when ε is derived from it) and the roadmap, which
     /// `plan`, `render` and `demo` then load.
     #[arg(long, default_value = ".fivebar-cache")]
@@ -45,6 +50,7 @@ pub fn run(args: &BuildArgs, json: bool) -> Result<()> {
         threshold,
         general_sampler,
         paper_edges,
+        paper_wfs_stop,
         cache,
     } = args.clone();
     build(
@@ -54,6 +60,7 @@ pub fn run(args: &BuildArgs, json: bool) -> Result<()> {
         threshold,
         general_sampler,
         paper_edges,
+        paper_wfs_stop,
         &cache,
         json,
     )
@@ -67,6 +74,7 @@ fn build(
     threshold: Option<f64>,
     general_sampler: bool,
     paper_edges: bool,
+    paper_wfs_stop: bool,
     cache_dir: &Path,
     json: bool,
 ) -> Result<()> {
@@ -77,6 +85,11 @@ fn build(
         threshold,
         general_sampler,
         follow_c: !paper_edges,
+        wfs_stop: if paper_wfs_stop {
+            fivebar::manifold::wfs::WfsStop::PAPER
+        } else {
+            fivebar::manifold::wfs::WfsStop::SATURATED
+        },
         ..BuildOptions::default()
     };
     let wfs = match eps {

@@ -24,8 +24,13 @@
 //! paths → 15, target stage 140 s → 71 s on a slow day, the same W; docs/benchmarks.md). Real end points with
 //! z1 ≠ z2 are bottlenecks; each is tested for being geometric by the exact distance from its
 //! midpoint to C (the end-point distance solver of [`crate::nag::critical`], applied to C).
-//! **Early stop**: after `stale_rounds` rounds in a row without a shorter geometric bottleneck
-//! (or when monodromy saturates, or after `max_rounds`), the shortest so far is the estimate.
+//! **Stop** ([`WfsStop`]): by default when monodromy saturates (two rounds in a row whose loop
+//! over every known generic solution found no new one), or after `max_rounds`; the shortest
+//! geometric bottleneck so far is the estimate. The paper's early stop (rounds without a
+//! shorter bottleneck) is [`WfsStop::PAPER`], for comparison: it once stopped Case 2 after 776
+//! of 3693 generic solutions with W = 0.41956 instead of 0.23840. Saturation is evidence, not
+//! a certificate: on the two-ellipse test curve monodromy saturates with 88 of the 140 generic
+//! solutions a total-degree homotopy finds (yet every real bottleneck; docs/manifold.md).
 
 use serde::{Deserialize, Serialize};
 
@@ -45,11 +50,55 @@ pub const TARGET_ENDGAME_ROUNDS: usize = 6;
 use crate::nag::{C64, Coordinates, Parallelism, PolySystem, Rng, SolveOptions};
 use crate::poly::Poly;
 
+/// When the bottleneck search stops.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WfsStop {
+    /// When monodromy saturates: this many rounds in a row in which a loop over *every* known
+    /// generic solution found no new one (the default). All real bottlenecks are then the
+    /// real end points of a complete generic fibre, up to the paths lost on the way.
+    Saturated {
+        /// Rounds in a row without a new generic solution.
+        stale_rounds: usize,
+    },
+    /// The paper's early stop: this many rounds in a row without a shorter geometric
+    /// bottleneck. Kept for comparison: on Case 2 it stopped after 776 of ≥ 3666 generic
+    /// solutions with W = 0.41956 where the complete search gives 0.23840 (docs/manifold.md).
+    NoShorterBottleneck {
+        /// Rounds in a row without a shorter geometric bottleneck.
+        stale_rounds: usize,
+    },
+}
+
+impl WfsStop {
+    /// The default: monodromy saturated over two rounds.
+    pub const SATURATED: Self = Self::Saturated { stale_rounds: 2 };
+    /// The paper's early stop with the patience used before (4 rounds).
+    pub const PAPER: Self = Self::NoShorterBottleneck { stale_rounds: 4 };
+
+    /// The rounds in a row it waits for (0 is taken as 1).
+    pub fn stale_rounds(&self) -> usize {
+        match *self {
+            Self::Saturated { stale_rounds } | Self::NoShorterBottleneck { stale_rounds } => {
+                stale_rounds.max(1)
+            }
+        }
+    }
+
+    /// A number for cache keys: distinct for every rule and patience.
+    pub fn key(&self) -> f64 {
+        match *self {
+            Self::Saturated { stale_rounds } => stale_rounds as f64,
+            Self::NoShorterBottleneck { stale_rounds } => -(stale_rounds as f64),
+        }
+    }
+}
+
 /// Settings of the bottleneck search.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct WfsOptions {
-    /// Stop after this many rounds in a row without a shorter geometric bottleneck.
-    pub stale_rounds: usize,
+    /// When to stop (before `max_rounds`).
+    pub stop: WfsStop,
     /// Most monodromy rounds.
     pub max_rounds: usize,
     /// Seed of every random choice.
@@ -63,8 +112,8 @@ pub struct WfsOptions {
 impl Default for WfsOptions {
     fn default() -> Self {
         Self {
-            stale_rounds: 4,
-            max_rounds: 30,
+            stop: WfsStop::SATURATED,
+            max_rounds: 40,
             seed: 1,
             parallelism: Parallelism::Rayon,
         }
@@ -310,7 +359,9 @@ fn wfs_rounds(
     };
     let ms = |t: std::time::Instant| t.elapsed().as_secs_f64() * 1e3;
     let mut pairs: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
-    let mut stale = 0;
+    // Rounds in a row without a shorter geometric bottleneck, and without a new generic
+    // solution.
+    let (mut stale, mut unchanged) = (0, 0);
     let mono = MonodromyOptions {
         max_loops: 1,
         max_stale_loops: 1,
@@ -448,17 +499,18 @@ fn wfs_rounds(
             }
         }
         est.geometric_test_ms += ms(clock);
-        if improved {
-            stale = 0;
-        } else {
-            stale += 1;
-        }
+        stale = if improved { 0 } else { stale + 1 };
+        unchanged = if grew { 0 } else { unchanged + 1 };
         progress(&est);
-        if !grew {
+        let patience = options.stop.stale_rounds();
+        if unchanged >= patience {
             est.stop = "monodromy_saturated".into();
             break;
         }
-        if stale >= options.stale_rounds && est.shortest.is_some() {
+        if matches!(options.stop, WfsStop::NoShorterBottleneck { .. })
+            && stale >= patience
+            && est.shortest.is_some()
+        {
             est.stop = "no_shorter_bottleneck".into();
             break;
         }
@@ -533,5 +585,63 @@ mod tests {
         );
         let b = est.shortest.unwrap();
         assert!((b.z1[0] + 1.0).abs() < 1e-8 && b.z1[1].abs() < 1e-8);
+    }
+
+    /// Every real bottleneck of the two-ellipse curve above is found by the saturated search:
+    /// as many pairs as a total-degree homotopy of the real bottleneck system itself (all
+    /// shifts zero; 2¹⁰ = 1024 paths, which reach every isolated solution). Its failed paths
+    /// are endgames on the diagonal z1 = z2, a surface of singular solutions where the loop
+    /// cannot close; a bottleneck is nonsingular, so it is not among them.
+    ///
+    /// Saturation is not completeness: here monodromy saturates with 88 generic solutions
+    /// where a total-degree homotopy at random real shifts finds 140 (docs/manifold.md); the
+    /// ones it misses do not end at real bottlenecks on this curve.
+    #[test]
+    fn the_saturated_search_finds_every_real_bottleneck() {
+        let (h, c) = (0.1, 0.05);
+        let x = Poly::var(3, 0);
+        let y = Poly::var(3, 1);
+        let z = Poly::var(3, 2);
+        let plane = &Poly::constant(3, h) + &x.scale(c);
+        let f = vec![
+            &(&(&x * &x) + &(&y * &y).scale(0.25)) - &Poly::constant(3, 1.0),
+            &(&z * &z) - &(&plane * &plane),
+        ];
+        let est = estimate_wfs_of(&f, 2.0, &WfsOptions::default(), &mut |_| {}).unwrap();
+        assert_eq!(est.stop, "monodromy_saturated", "{est:?}");
+        assert!(
+            (est.w.expect("a bottleneck") - (h - c)).abs() < 1e-8,
+            "{est:?}"
+        );
+        let f_scaled: Vec<Poly> = f.iter().map(|p| p.scale(1.0 / p.max_abs_coeff())).collect();
+        let (polys, _nv, np) = bottleneck_polys(&f_scaled);
+        let target: Vec<Poly> = polys
+            .iter()
+            .map(|p| p.specialize_tail(&vec![0.0; np]))
+            .collect();
+        let td = crate::nag::solve_total_degree(
+            &target,
+            5,
+            &SolveOptions::default(),
+            Parallelism::Rayon,
+        );
+        let counts = td.counts();
+        let solve = SolveOptions::default();
+        let off_diagonal = td
+            .paths
+            .iter()
+            .filter(|p| p.is_nonsingular() && p.is_real(solve.real_tol))
+            .filter(|p| {
+                let x = p.solution.as_ref().expect("finite");
+                (0..3)
+                    .map(|i| (x[i] - x[3 + i]).norm_sqr())
+                    .sum::<f64>()
+                    .sqrt()
+                    > 2e-6
+            })
+            .count();
+        assert!(off_diagonal > 0, "{counts:?}");
+        // Each unordered pair is two ordered solutions (z1, z2) and (z2, z1).
+        assert_eq!(2 * est.real_bottlenecks, off_diagonal, "{counts:?}");
     }
 }

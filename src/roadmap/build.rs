@@ -8,7 +8,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::manifold::sample::epsilon_sample;
-use crate::manifold::wfs::{WfsEstimate, WfsOptions, estimate_wfs};
+use crate::manifold::wfs::{WfsEstimate, WfsOptions, WfsStop, estimate_wfs};
 use crate::model::Design;
 use crate::nag::Parallelism;
 
@@ -115,6 +115,9 @@ pub struct BuildOptions {
     /// is the paper's plain radius graph, for comparison: its chords can join sheets of C
     /// through ambient space and merge input modes.
     pub follow_c: bool,
+    /// When the bottleneck search for W stops ([`WfsStop::SATURATED`] by default;
+    /// [`WfsStop::PAPER`] is the paper's early stop, for comparison).
+    pub wfs_stop: WfsStop,
     /// Threads the build may use ([`Parallelism::install`] around every stage). Not part of
     /// the cache key: the roadmap is the same on any number of threads (tested).
     #[serde(skip)]
@@ -132,6 +135,7 @@ impl Default for BuildOptions {
             accel_spacing: DEFAULT_ACCEL_SPACING,
             general_sampler: false,
             follow_c: true,
+            wfs_stop: WfsStop::SATURATED,
             parallelism: Parallelism::Rayon,
         }
     }
@@ -331,6 +335,7 @@ pub fn estimate_design_wfs(
         design,
         &WfsOptions {
             seed: options.seed,
+            stop: options.wfs_stop,
             parallelism: options.parallelism,
             ..WfsOptions::default()
         },

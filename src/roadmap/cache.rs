@@ -433,7 +433,7 @@ pub enum Provenance {
 }
 
 /// Version of the wfs files; bump when the bottleneck search changes what it finds.
-pub const WFS_VERSION: u32 = 2;
+pub const WFS_VERSION: u32 = 3;
 
 /// The wfs estimate of `design` (with the build's seed) from `cache_dir`, or searched and
 /// saved there (`DESIGN-KEY.wfs.json`, keyed by the design's dimensions, the seed, the search
@@ -445,13 +445,16 @@ pub fn load_or_estimate_wfs(
     cache_dir: &Path,
     progress: &mut (dyn FnMut(&str) + Send),
 ) -> Result<crate::manifold::wfs::WfsEstimate, super::build::BuildError> {
-    let w = crate::manifold::wfs::WfsOptions::default();
+    let w = crate::manifold::wfs::WfsOptions {
+        stop: options.wfs_stop,
+        ..crate::manifold::wfs::WfsOptions::default()
+    };
     let key = cache_key(
         design,
         &[
             f64::from(WFS_VERSION),
             options.seed as f64,
-            w.stale_rounds as f64,
+            w.stop.key(),
             w.max_rounds as f64,
         ],
     );
@@ -495,6 +498,8 @@ pub fn roadmap_file(
             options.accel_spacing,
             f64::from(u8::from(options.general_sampler)),
             f64::from(u8::from(options.follow_c)),
+            // ε is derived from W, which depends on the bottleneck search's stop rule.
+            options.wfs_stop.key(),
         ],
     );
     let path = cache_dir.join(format!(
