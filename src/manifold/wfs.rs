@@ -587,6 +587,39 @@ mod tests {
         assert!((b.z1[0] + 1.0).abs() < 1e-8 && b.z1[1].abs() < 1e-8);
     }
 
+    /// The paper's early stop ends the search on the same curve before monodromy saturates,
+    /// with fewer generic solutions (and here the same W); the rules have distinct cache keys.
+    #[test]
+    fn the_paper_stop_ends_before_saturation() {
+        let (h, c) = (0.1, 0.05);
+        let x = Poly::var(3, 0);
+        let y = Poly::var(3, 1);
+        let z = Poly::var(3, 2);
+        let plane = &Poly::constant(3, h) + &x.scale(c);
+        let f = vec![
+            &(&(&x * &x) + &(&y * &y).scale(0.25)) - &Poly::constant(3, 1.0),
+            &(&z * &z) - &(&plane * &plane),
+        ];
+        let run = |stop| {
+            let options = WfsOptions {
+                stop,
+                ..WfsOptions::default()
+            };
+            estimate_wfs_of(&f, 2.0, &options, &mut |_| {}).unwrap()
+        };
+        let (paper, saturated) = (run(WfsStop::PAPER), run(WfsStop::SATURATED));
+        assert_eq!(paper.stop, "no_shorter_bottleneck", "{paper:?}");
+        assert_eq!(saturated.stop, "monodromy_saturated", "{saturated:?}");
+        assert!(paper.generic_solutions < saturated.generic_solutions);
+        assert!(paper.rounds < saturated.rounds);
+        assert_eq!(paper.w, saturated.w);
+        assert_ne!(WfsStop::PAPER.key(), WfsStop::SATURATED.key());
+        assert_ne!(
+            WfsStop::Saturated { stale_rounds: 4 }.key(),
+            WfsStop::PAPER.key()
+        );
+    }
+
     /// Every real bottleneck of the two-ellipse curve above is found by the saturated search:
     /// as many pairs as a total-degree homotopy of the real bottleneck system itself (all
     /// shifts zero; 2¹⁰ = 1024 paths, which reach every isolated solution). Its failed paths
