@@ -56,13 +56,16 @@ impl Lu {
                 }
             }
             let inv = C64::new(1.0, 0.0) / self.lu[k * n + k];
-            for i in k + 1..n {
-                let m = self.lu[i * n + k] * inv;
-                self.lu[i * n + k] = m;
+            // Rows as slices (pivot row above, the updated rows below): no bounds checks in
+            // the innermost loop.
+            let (upper, lower) = self.lu.split_at_mut((k + 1) * n);
+            let pivot_row = &upper[k * n + k + 1..(k + 1) * n];
+            for row in lower.chunks_exact_mut(n) {
+                let m = row[k] * inv;
+                row[k] = m;
                 if m != C64::new(0.0, 0.0) {
-                    for j in k + 1..n {
-                        let u = self.lu[k * n + j];
-                        self.lu[i * n + j] -= m * u;
+                    for (x, u) in row[k + 1..].iter_mut().zip(pivot_row) {
+                        *x -= m * u;
                     }
                 }
             }
@@ -77,17 +80,16 @@ impl Lu {
             b.swap(k, self.piv[k]);
         }
         for i in 1..n {
-            let mut s = b[i];
-            for j in 0..i {
-                s -= self.lu[i * n + j] * b[j];
-            }
+            let row = &self.lu[i * n..i * n + i];
+            let s = row.iter().zip(&b[..i]).fold(b[i], |s, (l, x)| s - l * x);
             b[i] = s;
         }
         for i in (0..n).rev() {
-            let mut s = b[i];
-            for j in i + 1..n {
-                s -= self.lu[i * n + j] * b[j];
-            }
+            let row = &self.lu[i * n + i + 1..(i + 1) * n];
+            let s = row
+                .iter()
+                .zip(&b[i + 1..])
+                .fold(b[i], |s, (u, x)| s - u * x);
             b[i] = s / self.lu[i * n + i];
         }
     }

@@ -11,6 +11,7 @@
 //! - [`endgame`]: the Cauchy endgame for singular end points.
 //! - [`solve`]: batches (sequential or rayon, identical results), end-point classification,
 //!   total-degree start systems.
+//! - [`point_set`]: near-duplicate queries on sets of points (monodromy, path clashes).
 //! - [`parallelism`]: [`Parallelism`], the thread setting every parallel entry point of the
 //!   library takes (here and in `manifold`, `roadmap`), and the pools it installs.
 //!
@@ -28,6 +29,7 @@ pub mod monodromy;
 pub mod multihom;
 pub mod pade;
 pub mod parallelism;
+pub mod point_set;
 pub mod rng;
 pub mod solve;
 pub mod system;

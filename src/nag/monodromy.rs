@@ -6,7 +6,7 @@
 //! new (the count is then a lower bound, reported as such), or after `max_loops`.
 
 use super::C64;
-use super::linalg::{dist_inf, norm_inf};
+use super::point_set::PointSet;
 use super::rng::Rng;
 use super::solve::{Coordinates, Parallelism, SolveOptions, track_parameter_paths};
 use super::system::PolySystem;
@@ -63,12 +63,6 @@ pub struct MonodromyResult {
     pub stop: MonodromyStop,
 }
 
-fn is_new(known: &[Vec<C64>], x: &[C64], tol: f64) -> bool {
-    !known
-        .iter()
-        .any(|k| dist_inf(k, x) <= tol * (1.0 + norm_inf(x)))
-}
-
 fn random_params(n: usize, rng: &mut Rng) -> Vec<C64> {
     (0..n).map(|_| rng.complex_normal()).collect()
 }
@@ -84,11 +78,9 @@ pub fn monodromy_solve(
     par: Parallelism,
 ) -> MonodromyResult {
     let tol = options.solve.same_point_tol;
-    let mut solutions: Vec<Vec<C64>> = Vec::new();
+    let mut solutions = PointSet::new();
     for s in seeds {
-        if is_new(&solutions, &s, tol) {
-            solutions.push(s);
-        }
+        solutions.insert(s, tol);
     }
     let mut result = MonodromyResult {
         params: p0.clone(),
@@ -104,7 +96,7 @@ pub fn monodromy_solve(
         result.loops += 1;
         let p1 = random_params(p0.len(), rng);
         let p2 = random_params(p0.len(), rng);
-        let mut current = solutions.clone();
+        let mut current = solutions.points().to_vec();
         for (a, b) in [(&p0, &p1), (&p1, &p2), (&p2, &p0)] {
             let r = track_parameter_paths(system, coords, a, b, &current, &options.solve, par);
             result.paths_tracked += current.len();
@@ -113,9 +105,7 @@ pub fn monodromy_solve(
         }
         let before = solutions.len();
         for s in current {
-            if is_new(&solutions, &s, tol) {
-                solutions.push(s);
-            }
+            solutions.insert(s, tol);
         }
         if solutions.len() == before {
             stale += 1;
@@ -130,6 +120,6 @@ pub fn monodromy_solve(
     if reached(solutions.len()) {
         result.stop = MonodromyStop::TargetReached;
     }
-    result.solutions = solutions;
+    result.solutions = solutions.into_points();
     result
 }

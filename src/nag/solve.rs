@@ -34,7 +34,7 @@ use crate::poly::Poly;
 use super::C64;
 use super::endgame::{CauchyOptions, EndgameFailure, cauchy_endgame};
 use super::homotopy::{Homotopy, StartSystem, StraightLineHomotopy};
-use super::linalg::{dist_inf, norm_inf};
+use super::linalg::norm_inf;
 use super::rng::Rng;
 use super::system::PolySystem;
 use super::tracker::{NewtonReport, PredictorKind, TrackFailure, Tracker, TrackerOptions};
@@ -547,19 +547,25 @@ pub fn track_paths<H: Homotopy>(
 
 /// Indices of nonsingular end points that coincide with another one.
 fn clashing_paths(paths: &[PathResult], tol: f64) -> Vec<usize> {
+    // The pairs (i, j), j < i, with ‖x_i − x_j‖∞ ≤ tol · (1 + ‖x_i‖∞), found through the
+    // window search of a PointSet instead of a scan over every earlier end point.
     let mut out = Vec::new();
+    let mut earlier = super::point_set::PointSet::new();
+    let mut index_of: Vec<usize> = Vec::new();
     for (i, a) in paths.iter().enumerate() {
         if !a.is_nonsingular() {
             continue;
         }
-        for b in &paths[..i] {
-            if b.is_nonsingular()
-                && dist_inf(&a.endpoint, &b.endpoint) <= tol * (1.0 + norm_inf(&a.endpoint))
-            {
-                out.push(i);
-                out.push(b.index);
-            }
+        let mut hit = false;
+        for j in earlier.near(&a.endpoint, tol) {
+            out.push(index_of[j]);
+            hit = true;
         }
+        if hit {
+            out.push(i);
+        }
+        earlier.push(a.endpoint.clone());
+        index_of.push(a.index);
     }
     out.sort_unstable();
     out.dedup();
