@@ -326,10 +326,11 @@ fn wfs_rounds(
     let chart: Vec<C64> = (0..=nv).map(|_| rng.complex_normal()).collect();
     let projective = projective_bottleneck_system(&f, &chart);
     let projective_coords = Coordinates::Projective(vec![(nv, (0..nv).collect())]);
-    // The target paths mostly end on the diagonal, a positive-dimensional singular set: RK4
-    // with full Newton is faster there than the Padé tracker (as on cyclic-7's paths to
-    // infinity), and a Padé failure would be tracked twice (its RK4 fallback). Measured on
-    // Case 1: target stage 37.8 s with Padé, 28.4 s with RK4 (docs/benchmarks.md).
+    // RK4 with full Newton for the target paths: in affine coordinates they were faster than
+    // Padé (37.8 s against 28.4 s on Case 1), in the projective chart about the same (74.1 s
+    // against 71.0 s on a slow day; docs/benchmarks.md). Where the paths end (Case 2, 3693
+    // paths, session 8): 2113 nonsingular (complex and real bottlenecks), 1495 at infinity,
+    // 57 singular (the diagonal and other singular points), 28 failed; ~20 steps each.
     let target_solve = SolveOptions {
         tracker: solve.tracker.as_rk4(),
         cauchy: crate::nag::endgame::CauchyOptions {
@@ -388,11 +389,11 @@ fn wfs_rounds(
         est.generic_solutions = known.len();
         // New solutions to the real target.
         let fresh = &known[tracked..];
-        // Most of these paths end on the diagonal z1 = z2, a surface of singular solutions at
-        // the target: the Cauchy endgame cannot close a loop around a positive-dimensional
-        // set. Bottlenecks are isolated (nonsingular) solutions, reached without a long
-        // endgame, so the target tracking uses a short one; what still fails after the
-        // detours is counted in `target_failures`.
+        // Some of these paths end on the diagonal z1 = z2, a surface of singular solutions at
+        // the target, where the Cauchy endgame cannot close a loop around a
+        // positive-dimensional set. Bottlenecks are isolated (nonsingular) solutions, reached
+        // without a long endgame, so the target tracking uses a short one; what still fails
+        // after the detours is counted in `target_failures`.
         let fresh_in_chart: Vec<Vec<C64>> = fresh.iter().map(|x| to_chart(x, &chart)).collect();
         let direct = crate::nag::ParameterHomotopy {
             system: &projective,
