@@ -22,10 +22,11 @@ cells = [
 ]
 print("| " + " | ".join(cells) + " |")
 PY
-# W from `fivebar sample DESIGN --json` (docs/manifold.md): Case 1 0.24713, Case 2 0.41956.
+# W from `fivebar sample DESIGN --json` (docs/manifold.md): Case 1 0.24713, Case 2 0.23840
+# (saturated search, session 8; 0.41956 before, from a search that stopped too early).
 echo '| design | ε | T | nodes | edges | in / out / io (roadmap) | exact in / out / io | matched mode for mode | exact outside the kerf in / io | build time |'
 echo '|---|---|---|---|---|---|---|---|---|---|'
-for row in "case1 0.12356" "case1 0.06178" "case1 0.025" "case2 0.20978" "case2 0.10489" "case2 0.024"; do
+for row in "case1 0.12356" "case1 0.06178" "case1 0.025" "case2 0.11920" "case2 0.05960" "case2 0.024"; do
   set -- $row
   for t in 0.131 r; do
     targ=()
