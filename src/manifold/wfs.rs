@@ -13,7 +13,8 @@
 //! shrinks ε further.
 //!
 //! Computation: the system is given generic complex parameters (F(z1) = a, F(z2) = b, and
-//! the two normal conditions shifted by c and e), so that the diagonal z1 = z2 (a surface of
+//! the two normal conditions shifted by c and e; generic among the symmetric ones a = b,
+//! c = −e, see the swap σ below), so that the diagonal z1 = z2 (a surface of
 //! singular solutions at a = b = c = e = 0) disappears; its generic solutions are populated by
 //! monodromy from one random solution, round by round, and after every round the new ones are
 //! tracked by parameter homotopy to the real target (all shifts zero). That tracking runs in a
@@ -28,15 +29,25 @@
 //! over every known generic solution found no new one), or after `max_rounds`; the shortest
 //! geometric bottleneck so far is the estimate. The paper's early stop (rounds without a
 //! shorter bottleneck) is [`WfsStop::PAPER`], for comparison: it once stopped Case 2 after 776
-//! of 3693 generic solutions with W = 0.41956 instead of 0.23840. Saturation is evidence, not
-//! a certificate: on the two-ellipse test curve monodromy saturates with 88 of the 140 generic
+//! of 3694 generic solutions with W = 0.41956 instead of 0.23840. Saturation is evidence, not
+//! a certificate: on the two-ellipse test curve monodromy saturates with 70 of the 140 generic
 //! solutions a total-degree homotopy finds (yet every real bottleneck; docs/manifold.md).
+//!
+//! **The swap σ(z1, z2, λ, μ) = (z2, z1, −μ, −λ)** maps solutions at shifts (a, b, c, e) to
+//! solutions at (b, a, −e, −c). The search starts from a σ-fixed point (z1 = z2, μ = −λ), so
+//! its base parameters are symmetric and the fibre there is closed under σ: every solution
+//! monodromy finds brings its swap for free, and only one of each pair is tracked to the
+//! (symmetric) real target, since σ maps the straight segment between two symmetric
+//! parameter points to itself and so one path to the other (same bottleneck, ends swapped).
+//! Case 1 and Case 2: 3694 generic solutions = 1823 pairs + 48 fixed points, 1871 target paths
+//! instead of 3694, 12–13 rounds instead of 18.
 
 use serde::{Deserialize, Serialize};
 
 use crate::model::Design;
 use crate::nag::critical::{DistanceKind, DistanceSolver};
 use crate::nag::monodromy::{MonodromyOptions, monodromy_solve};
+use crate::nag::point_set::PointSet;
 use crate::nag::solve::{track_parameter_paths_with_detours, track_paths};
 
 /// Detours tried per failed path to the real target (one finds fewer bottlenecks on Case 2:
@@ -153,6 +164,10 @@ pub struct WfsEstimate {
     pub rounds: usize,
     /// Paths tracked to the real target.
     pub target_paths: usize,
+    /// Generic solutions not tracked to the target because their swap σ(x) was (the same
+    /// bottleneck, ends exchanged).
+    #[serde(default)]
+    pub target_paths_skipped_by_swap: usize,
     /// Of those, failed (after the retries).
     pub target_failures: usize,
     /// Monodromy path segments that did not end nonsingular.
@@ -167,6 +182,20 @@ pub struct WfsEstimate {
     pub geometric_test_ms: f64,
     /// Time setting up the distance solver of C for those tests, milliseconds.
     pub setup_ms: f64,
+}
+
+/// The swap σ(z1, z2, λ, μ) = (z2, z1, −μ, −λ) (n coordinates, k equations): it maps a
+/// solution at parameters (a, b, c, e) to one at (b, a, −e, −c), so at symmetric parameters
+/// (a = b, c = −e, the start and the real target) it permutes the solutions.
+fn swap(x: &[C64], n: usize, k: usize) -> Vec<C64> {
+    let (z1, rest) = x.split_at(n);
+    let (z2, rest) = rest.split_at(n);
+    let (lambda, mu) = rest.split_at(k);
+    let mut y = z2.to_vec();
+    y.extend_from_slice(z1);
+    y.extend(mu.iter().map(|m| -m));
+    y.extend(lambda.iter().map(|l| -l));
+    y
 }
 
 /// The bottleneck system with its parameters: variables z1 (n), z2 (n), λ (k), μ (k);
@@ -303,8 +332,19 @@ fn wfs_rounds(
     let (nv, np) = (system.n_vars(), system.n_params());
     let solve = SolveOptions::default();
     let mut rng = Rng::new(options.seed);
-    // One random solution: parameters are what the equations leave over at a random x.
-    let x0: Vec<C64> = (0..nv).map(|_| rng.complex_normal()).collect();
+    // One random solution: parameters are what the equations leave over at a random x. It is
+    // a fixed point of the swap σ (z1 = z2, μ = −λ), so its parameters are symmetric
+    // (a = b, c = −e) and the whole fibre is closed under σ (see `swap`).
+    let k = f.len();
+    let x0: Vec<C64> = {
+        let z: Vec<C64> = (0..n).map(|_| rng.complex_normal()).collect();
+        let lambda: Vec<C64> = (0..k).map(|_| rng.complex_normal()).collect();
+        let mut x = z.clone();
+        x.extend_from_slice(&z);
+        x.extend_from_slice(&lambda);
+        x.extend(lambda.iter().map(|l| -l));
+        x
+    };
     let mut ws = system.workspace();
     let mut v = vec![C64::default(); nv];
     system.evaluate_values(&x0, &vec![C64::default(); np], &mut ws, &mut v);
@@ -341,7 +381,8 @@ fn wfs_rounds(
         ..solve
     };
     let mut known: Vec<Vec<C64>> = vec![x0];
-    let mut tracked = 0usize; // known[..tracked] already tracked to the target
+    let mut tracked = 0usize; // known[..tracked] already tracked to the target, or their swaps
+    let mut to_target = PointSet::new(); // the ones that were
     let mut est = WfsEstimate {
         w: None,
         shortest: None,
@@ -350,6 +391,7 @@ fn wfs_rounds(
         generic_solutions: 1,
         rounds: 0,
         target_paths: 0,
+        target_paths_skipped_by_swap: 0,
         target_failures: 0,
         monodromy_lost: 0,
         stop: "max_rounds".into(),
@@ -384,11 +426,34 @@ fn wfs_rounds(
         est.monodromy_lost += r.paths_lost;
         est.monodromy_ms += ms(clock);
         let clock = std::time::Instant::now();
-        let grew = r.solutions.len() > known.len();
-        known = r.solutions;
+        // The fibre is closed under σ: every new solution's swap is one too, for free.
+        let mut all = PointSet::new();
+        for x in r.solutions {
+            all.insert(x, solve.same_point_tol);
+        }
+        for i in known.len().min(all.len())..all.len() {
+            let partner = swap(&all.points()[i], n, k);
+            all.insert(partner, solve.same_point_tol);
+        }
+        let grew = all.len() > known.len();
+        known = all.into_points();
         est.generic_solutions = known.len();
-        // New solutions to the real target.
-        let fresh = &known[tracked..];
+        // New solutions to the real target, one of each σ pair: the segment from p0 to the
+        // target (both symmetric) is mapped to itself by σ, so σ(x)'s path is σ of x's path
+        // and ends at the same bottleneck with its ends swapped.
+        let fresh: Vec<Vec<C64>> = known[tracked..]
+            .iter()
+            .filter(|x| {
+                let new_pair = to_target.is_new(&swap(x, n, k), solve.same_point_tol);
+                if new_pair {
+                    to_target.push(x.to_vec());
+                } else {
+                    est.target_paths_skipped_by_swap += 1;
+                }
+                new_pair
+            })
+            .cloned()
+            .collect();
         // Some of these paths end on the diagonal z1 = z2, a surface of singular solutions at
         // the target, where the Cauchy endgame cannot close a loop around a
         // positive-dimensional set. Bottlenecks are isolated (nonsingular) solutions, reached
@@ -588,8 +653,9 @@ mod tests {
         assert!((b.z1[0] + 1.0).abs() < 1e-8 && b.z1[1].abs() < 1e-8);
     }
 
-    /// The paper's early stop ends the search on the same curve before monodromy saturates,
-    /// with fewer generic solutions (and here the same W); the rules have distinct cache keys.
+    /// The paper's early stop ends the search on the same curve in fewer rounds than the wait
+    /// for saturation (here with as many generic solutions and the same W); the rules have
+    /// distinct cache keys.
     #[test]
     fn the_paper_stop_ends_before_saturation() {
         let (h, c) = (0.1, 0.05);
@@ -611,7 +677,7 @@ mod tests {
         let (paper, saturated) = (run(WfsStop::PAPER), run(WfsStop::SATURATED));
         assert_eq!(paper.stop, "no_shorter_bottleneck", "{paper:?}");
         assert_eq!(saturated.stop, "monodromy_saturated", "{saturated:?}");
-        assert!(paper.generic_solutions < saturated.generic_solutions);
+        assert!(paper.generic_solutions <= saturated.generic_solutions);
         assert!(paper.rounds < saturated.rounds);
         assert_eq!(paper.w, saturated.w);
         assert_ne!(WfsStop::PAPER.key(), WfsStop::SATURATED.key());
@@ -627,7 +693,7 @@ mod tests {
     /// are endgames on the diagonal z1 = z2, a surface of singular solutions where the loop
     /// cannot close; a bottleneck is nonsingular, so it is not among them.
     ///
-    /// Saturation is not completeness: here monodromy saturates with 88 generic solutions
+    /// Saturation is not completeness: here monodromy saturates with 70 generic solutions
     /// where a total-degree homotopy at random real shifts finds 140 (docs/manifold.md); the
     /// ones it misses do not end at real bottlenecks on this curve.
     #[test]
