@@ -623,14 +623,14 @@ mod tests {
         assert!(err < 1e-12 * scale, "dehomogenised {err}");
     }
 
-    #[test]
-    fn two_nearly_touching_curves_have_the_gap_as_bottleneck() {
-        // C = {x² + y²/4 = 1, z² = (h + c x)²} ⊂ ℝ³: an elliptic cylinder cut by the planes
-        // z = ±(h + c x), two ellipses whose vertical gap 2(h + c x) is smallest at x = −1.
-        // There the tangents are (0, 1, 0) on both, so the vertical segment from
-        // (−1, 0, −(h − c)) to (−1, 0, h − c) is a geometric bottleneck (its midpoint is at
-        // distance h − c from both curves and farther from every other point), the shortest
-        // one: W = h − c by construction. (No continuous symmetry, so bottlenecks are isolated.)
+    /// C = {x² + y²/4 = 1, z² = (h + c x)²} ⊂ ℝ³ with h = 0.1, c = 0.05: an elliptic cylinder
+    /// cut by the planes z = ±(h + c x), two ellipses whose vertical gap 2(h + c x) is smallest
+    /// at x = −1. There the tangents are (0, 1, 0) on both, so the vertical segment from
+    /// (−1, 0, −(h − c)) to (−1, 0, h − c) is a geometric bottleneck (its midpoint is at
+    /// distance h − c from both curves and farther from every other point), the shortest one:
+    /// W = h − c by construction. (No continuous symmetry, so bottlenecks are isolated.)
+    /// Returns the equations and h − c.
+    fn two_ellipses() -> (Vec<Poly>, f64) {
         let (h, c) = (0.1, 0.05);
         let x = Poly::var(3, 0);
         let y = Poly::var(3, 1);
@@ -640,15 +640,17 @@ mod tests {
             &(&(&x * &x) + &(&y * &y).scale(0.25)) - &Poly::constant(3, 1.0),
             &(&z * &z) - &(&plane * &plane),
         ];
+        (f, h - c)
+    }
+
+    #[test]
+    fn two_nearly_touching_curves_have_the_gap_as_bottleneck() {
+        let (f, gap) = two_ellipses();
         let est = estimate_wfs_of(&f, 2.0, &WfsOptions::default(), &mut |_| {}).unwrap();
         let w = est
             .w
             .unwrap_or_else(|| panic!("no geometric bottleneck: {est:?}"));
-        assert!(
-            (w - (h - c)).abs() < 1e-8,
-            "W = {w}, expected {}: {est:?}",
-            h - c
-        );
+        assert!((w - gap).abs() < 1e-8, "W = {w}, expected {gap}: {est:?}");
         let b = est.shortest.unwrap();
         assert!((b.z1[0] + 1.0).abs() < 1e-8 && b.z1[1].abs() < 1e-8);
     }
@@ -658,15 +660,7 @@ mod tests {
     /// distinct cache keys.
     #[test]
     fn the_paper_stop_ends_before_saturation() {
-        let (h, c) = (0.1, 0.05);
-        let x = Poly::var(3, 0);
-        let y = Poly::var(3, 1);
-        let z = Poly::var(3, 2);
-        let plane = &Poly::constant(3, h) + &x.scale(c);
-        let f = vec![
-            &(&(&x * &x) + &(&y * &y).scale(0.25)) - &Poly::constant(3, 1.0),
-            &(&z * &z) - &(&plane * &plane),
-        ];
+        let (f, gap) = two_ellipses();
         let run = |stop| {
             let options = WfsOptions {
                 stop,
@@ -680,6 +674,7 @@ mod tests {
         assert!(paper.generic_solutions <= saturated.generic_solutions);
         assert!(paper.rounds < saturated.rounds);
         assert_eq!(paper.w, saturated.w);
+        assert!((paper.w.expect("a bottleneck") - gap).abs() < 1e-8);
         assert_ne!(WfsStop::PAPER.key(), WfsStop::SATURATED.key());
         assert_ne!(
             WfsStop::Saturated { stale_rounds: 4 }.key(),
@@ -698,21 +693,10 @@ mod tests {
     /// ones it misses do not end at real bottlenecks on this curve.
     #[test]
     fn the_saturated_search_finds_every_real_bottleneck() {
-        let (h, c) = (0.1, 0.05);
-        let x = Poly::var(3, 0);
-        let y = Poly::var(3, 1);
-        let z = Poly::var(3, 2);
-        let plane = &Poly::constant(3, h) + &x.scale(c);
-        let f = vec![
-            &(&(&x * &x) + &(&y * &y).scale(0.25)) - &Poly::constant(3, 1.0),
-            &(&z * &z) - &(&plane * &plane),
-        ];
+        let (f, gap) = two_ellipses();
         let est = estimate_wfs_of(&f, 2.0, &WfsOptions::default(), &mut |_| {}).unwrap();
         assert_eq!(est.stop, "monodromy_saturated", "{est:?}");
-        assert!(
-            (est.w.expect("a bottleneck") - (h - c)).abs() < 1e-8,
-            "{est:?}"
-        );
+        assert!((est.w.expect("a bottleneck") - gap).abs() < 1e-8, "{est:?}");
         let f_scaled: Vec<Poly> = f.iter().map(|p| p.scale(1.0 / p.max_abs_coeff())).collect();
         let (polys, _nv, np) = bottleneck_polys(&f_scaled);
         let target: Vec<Poly> = polys
