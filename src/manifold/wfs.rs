@@ -25,8 +25,8 @@
 //! paths → 15, target stage 140 s → 71 s on a slow day, the same W; docs/benchmarks.md). Real end points with
 //! z1 ≠ z2 are bottlenecks; each is tested for being geometric by the exact distance from its
 //! midpoint to C (the end-point distance solver of [`crate::nag::critical`], applied to C).
-//! **Stop** ([`WfsStop`]): by default when monodromy saturates (two rounds in a row whose loop
-//! over every known generic solution found no new one), or after `max_rounds`; the shortest
+//! **Stop** ([`WfsStop`]): by default when monodromy saturates (eight rounds in a row whose
+//! loop over every known generic solution found no new one), or after `max_rounds`; the shortest
 //! geometric bottleneck so far is the estimate. The paper's early stop (rounds without a
 //! shorter bottleneck) is [`WfsStop::PAPER`], for comparison: it once stopped Case 2 after 776
 //! of 3694 generic solutions with W = 0.41956 instead of 0.23840. Saturation is evidence, not
@@ -40,7 +40,8 @@
 //! (symmetric) real target, since σ maps the straight segment between two symmetric
 //! parameter points to itself and so one path to the other (same bottleneck, ends swapped).
 //! Case 1 and Case 2: 3694 generic solutions = 1823 pairs + 48 fixed points, 1871 target paths
-//! instead of 3694, 12–13 rounds instead of 18.
+//! instead of 3694, 12–13 rounds instead of 18 (both with two stale rounds; 18–19 with the
+//! default eight).
 
 use serde::{Deserialize, Serialize};
 
@@ -82,8 +83,11 @@ pub enum WfsStop {
 }
 
 impl WfsStop {
-    /// The default: monodromy saturated over two rounds.
-    pub const SATURATED: Self = Self::Saturated { stale_rounds: 2 };
+    /// The default: monodromy saturated over eight rounds. Fewer are not enough: on the
+    /// two-ellipse test curve monodromy stalls for several rounds on sets of 48–96 of its 140
+    /// generic solutions, and with 2 (or 4) stale rounds 3 (2) of 8 seeds stopped with 6 of its
+    /// 10 real bottlenecks; with 8 every seed found all 10 (docs/manifold.md).
+    pub const SATURATED: Self = Self::Saturated { stale_rounds: 8 };
     /// The paper's early stop with the patience used before (4 rounds).
     pub const PAPER: Self = Self::NoShorterBottleneck { stale_rounds: 4 };
 
@@ -124,7 +128,7 @@ impl Default for WfsOptions {
     fn default() -> Self {
         Self {
             stop: WfsStop::SATURATED,
-            max_rounds: 40,
+            max_rounds: 60,
             seed: 1,
             parallelism: Parallelism::Rayon,
         }
@@ -680,6 +684,29 @@ mod tests {
             WfsStop::Saturated { stale_rounds: 4 }.key(),
             WfsStop::PAPER.key()
         );
+    }
+
+    /// With the default patience every seed finds all 10 real bottlenecks of the test curve,
+    /// including the seeds that stopped with 6 of them after 2 or 4 stale rounds.
+    #[test]
+    fn the_default_patience_finds_every_real_bottleneck_for_several_seeds() {
+        let (f, gap) = two_ellipses();
+        for seed in [3, 6, 8] {
+            let options = WfsOptions {
+                seed,
+                ..WfsOptions::default()
+            };
+            let est = estimate_wfs_of(&f, 2.0, &options, &mut |_| {}).unwrap();
+            assert_eq!(est.stop, "monodromy_saturated", "seed {seed}: {est:?}");
+            assert_eq!(est.real_bottlenecks, 10, "seed {seed}: {est:?}");
+            assert!((est.w.expect("a bottleneck") - gap).abs() < 1e-8);
+            let impatient = WfsOptions {
+                stop: WfsStop::Saturated { stale_rounds: 2 },
+                ..options
+            };
+            let early = estimate_wfs_of(&f, 2.0, &impatient, &mut |_| {}).unwrap();
+            assert!(early.real_bottlenecks < 10, "seed {seed}: {early:?}");
+        }
     }
 
     /// Every real bottleneck of the two-ellipse curve above is found by the saturated search:
