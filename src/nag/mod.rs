@@ -3,6 +3,7 @@
 //! General: it knows polynomial systems (built from [`crate::poly::Poly`]), not five-bars.
 //!
 //! - [`system`]: compiled systems with parameters, allocation-free evaluation.
+//! - [`compiled`]: the expanded-monomial evaluator `system` uses for low-degree terms.
 //! - [`homotopy`]: straight-line (γ-trick) and parameter homotopies, t from 1 to 0.
 //! - [`tracker`]: predictor (Padé (2,1) by default, RK4 as a reference), Newton corrector, step
 //!   control.
@@ -21,6 +22,7 @@
 // Index loops over small dense vectors and matrices read best as index loops.
 #![allow(clippy::needless_range_loop)]
 
+pub mod compiled;
 pub mod critical;
 pub mod endgame;
 pub mod homotopy;

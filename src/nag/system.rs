@@ -16,6 +16,7 @@
 use crate::poly::Poly;
 
 use super::C64;
+use super::compiled::ExpandedTerms;
 
 /// Highest order of the truncated power series [`Series`].
 pub const MAX_SERIES_ORDER: usize = 4;
@@ -69,6 +70,9 @@ pub struct PolySystem {
     power_offset: Vec<usize>,
     power_len: usize,
     degrees: Vec<u32>,
+    /// The same terms in expanded form, while every term's total degree is at most
+    /// [`super::compiled::MAX_DEGREE`] (the fast path of every evaluation).
+    expanded: Option<Box<ExpandedTerms>>,
 }
 
 /// Scratch space for [`PolySystem::evaluate`]; make one per thread with
@@ -78,6 +82,11 @@ pub struct EvalWorkspace {
     powers: Vec<C64>,
     prefix: Vec<C64>,
     series_powers: Vec<Series>,
+    /// Variables then parameters (the expanded evaluator's inputs).
+    inputs: Vec<C64>,
+    /// ∂f_eq/∂input, one row of n_vars + n_params per equation.
+    derivs: Vec<C64>,
+    series_inputs: Vec<Series>,
 }
 
 /// a·b truncated to N coefficients (unrolled for each N).
@@ -105,7 +114,22 @@ impl PolySystem {
             power_offset: Vec::new(),
             power_len: 0,
             degrees: Vec::new(),
+            expanded: Some(Box::new(ExpandedTerms::new(n_vars + n_params))),
         }
+    }
+
+    /// The same system without its expanded form: every evaluation takes the general
+    /// power-table path (to test the two against each other, and to benchmark them).
+    pub fn general_only(&self) -> Self {
+        Self {
+            expanded: None,
+            ..self.clone()
+        }
+    }
+
+    /// Whether evaluation takes the expanded-monomial path ([`super::compiled`]).
+    pub fn is_expanded(&self) -> bool {
+        self.expanded.is_some()
     }
 
     /// The system whose equations are `polys`, each a polynomial in `n_vars + n_params`
@@ -171,6 +195,13 @@ impl PolySystem {
                 }
             }
             degree = degree.max(d);
+            let eq = self.equations.len();
+            let fs = &self.factors[start as usize..];
+            if let Some(x) = &mut self.expanded
+                && !x.push(eq, *coeff, fs.iter().map(|f| (f.input, f.exp)))
+            {
+                self.expanded = None;
+            }
             self.terms.push(Term {
                 coeff: *coeff,
                 start,
@@ -224,7 +255,15 @@ impl PolySystem {
             powers: vec![C64::new(0.0, 0.0); self.power_len],
             prefix: vec![C64::new(0.0, 0.0); max_factors + 1],
             series_powers: vec![SERIES_ZERO; self.power_len],
+            inputs: vec![C64::new(0.0, 0.0); self.n_vars + self.n_params],
+            derivs: vec![C64::new(0.0, 0.0); self.equations.len() * (self.n_vars + self.n_params)],
+            series_inputs: vec![SERIES_ZERO; self.n_vars + self.n_params],
         }
+    }
+
+    fn fill_inputs(&self, x: &[C64], p: &[C64], ws: &mut EvalWorkspace) {
+        ws.inputs[..self.n_vars].copy_from_slice(x);
+        ws.inputs[self.n_vars..].copy_from_slice(p);
     }
 
     fn fill_powers(&self, x: &[C64], p: &[C64], ws: &mut EvalWorkspace) {
@@ -278,6 +317,12 @@ impl PolySystem {
         debug_assert!(N <= MAX_SERIES_ORDER + 1 && TOP <= N);
         debug_assert_eq!(x.len(), self.n_vars);
         debug_assert_eq!(p.len(), self.n_params);
+        if let Some(expanded) = &self.expanded {
+            ws.series_inputs[..self.n_vars].copy_from_slice(x);
+            ws.series_inputs[self.n_vars..].copy_from_slice(p);
+            expanded.series_top::<N, TOP>(&ws.series_inputs, out);
+            return;
+        }
         let zero = C64::new(0.0, 0.0);
         let head = |u: &Series| -> [C64; N] {
             let mut h = [zero; N];
@@ -348,6 +393,11 @@ impl PolySystem {
         ws: &mut EvalWorkspace,
         values: &mut [C64],
     ) {
+        if let Some(expanded) = &self.expanded {
+            self.fill_inputs(x, p, ws);
+            expanded.evaluate_values(&ws.inputs, &mut values[..self.equations.len()]);
+            return;
+        }
         self.fill_powers(x, p, ws);
         for (eq, &(a, b)) in self.equations.iter().enumerate() {
             let mut sum = C64::new(0.0, 0.0);
@@ -377,9 +427,23 @@ impl PolySystem {
     ) {
         debug_assert_eq!(x.len(), self.n_vars);
         debug_assert_eq!(p.len(), self.n_params);
-        self.fill_powers(x, p, ws);
         let n = self.n_vars;
         let zero = C64::new(0.0, 0.0);
+        if let Some(expanded) = &self.expanded {
+            let m = self.equations.len();
+            let stride = n + self.n_params;
+            self.fill_inputs(x, p, ws);
+            expanded.evaluate(&ws.inputs, &mut values[..m], &mut ws.derivs);
+            for (eq, row) in ws.derivs.chunks_exact(stride).enumerate() {
+                jac_x[eq * n..(eq + 1) * n].copy_from_slice(&row[..n]);
+                dvalues_dp[eq] = match dp {
+                    Some(dp) => row[n..].iter().zip(dp).map(|(d, v)| d * v).sum(),
+                    None => zero,
+                };
+            }
+            return;
+        }
+        self.fill_powers(x, p, ws);
         jac_x[..self.equations.len() * n].fill(zero);
         for (eq, &(a, b)) in self.equations.iter().enumerate() {
             let mut sum = zero;
@@ -448,6 +512,99 @@ mod tests {
         sys.evaluate_values(&x, &p, &mut ws, &mut v2);
         assert_eq!(v2[0], v[0]);
         assert_eq!(sys.degrees(), &[3]);
+    }
+
+    /// A random system of 3 equations in (x0, x1, x2; p0, p1) with terms of total degree up
+    /// to `max_degree` (variables and parameters together), exponents up to 3.
+    fn random_system(rng: &mut crate::nag::Rng, max_degree: u32) -> PolySystem {
+        let mut sys = PolySystem::new(3, 2);
+        for _ in 0..3 {
+            let mut terms = Vec::new();
+            while terms.len() < 9 {
+                let e: Vec<u32> = (0..5).map(|_| (rng.uniform() * 4.0) as u32).collect();
+                if e.iter().sum::<u32>() <= max_degree {
+                    terms.push((rng.complex_normal(), e));
+                }
+            }
+            terms.push((rng.complex_normal(), vec![0; 5]));
+            sys.push_terms(&terms);
+        }
+        sys
+    }
+
+    #[test]
+    fn the_expanded_evaluator_agrees_with_the_general_one() {
+        let mut rng = crate::nag::Rng::new(17);
+        for _ in 0..20 {
+            let sys = random_system(&mut rng, 4);
+            assert!(sys.is_expanded());
+            let general = sys.general_only();
+            assert!(!general.is_expanded());
+            let (mut ws, mut wg) = (sys.workspace(), general.workspace());
+            let x: Vec<C64> = (0..3).map(|_| rng.complex_normal()).collect();
+            let p: Vec<C64> = (0..2).map(|_| rng.complex_normal()).collect();
+            let dp: Vec<C64> = (0..2).map(|_| rng.complex_normal()).collect();
+            let close = |a: &[C64], b: &[C64]| {
+                let scale = 1.0 + b.iter().map(|v| v.norm()).fold(0.0, f64::max);
+                a.iter()
+                    .zip(b)
+                    .all(|(u, v)| (u - v).norm() <= 1e-13 * scale)
+            };
+            let mut out = [[C64::default(); 3]; 2];
+            let mut jac = [[C64::default(); 9]; 2];
+            let mut dv = [[C64::default(); 3]; 2];
+            for (k, (s, w)) in [(&sys, &mut ws), (&general, &mut wg)]
+                .into_iter()
+                .enumerate()
+            {
+                s.evaluate(&x, &p, Some(&dp), w, &mut out[k], &mut jac[k], &mut dv[k]);
+            }
+            assert!(close(&out[0], &out[1]) && close(&jac[0], &jac[1]) && close(&dv[0], &dv[1]));
+            let mut vals = [[C64::default(); 3]; 2];
+            sys.evaluate_values(&x, &p, &mut ws, &mut vals[0]);
+            general.evaluate_values(&x, &p, &mut wg, &mut vals[1]);
+            assert!(close(&vals[0], &vals[1]) && close(&vals[0], &out[0]));
+            // Series: every order, one and two top coefficients.
+            let series = |n: usize, rng: &mut crate::nag::Rng| -> Vec<Series> {
+                (0..n)
+                    .map(|_| {
+                        let mut s = SERIES_ZERO;
+                        for c in s.iter_mut() {
+                            *c = rng.complex_normal();
+                        }
+                        s
+                    })
+                    .collect()
+            };
+            let (xs, ps) = (series(3, &mut rng), series(2, &mut rng));
+            for order in 1..=MAX_SERIES_ORDER {
+                let mut top1 = [[[C64::default(); 1]; 3]; 2];
+                sys.evaluate_series_coeffs::<1>(order, &xs, &ps, &mut ws, &mut top1[0]);
+                general.evaluate_series_coeffs::<1>(order, &xs, &ps, &mut wg, &mut top1[1]);
+                let mut top2 = [[[C64::default(); 2]; 3]; 2];
+                sys.evaluate_series_coeffs::<2>(order, &xs, &ps, &mut ws, &mut top2[0]);
+                general.evaluate_series_coeffs::<2>(order, &xs, &ps, &mut wg, &mut top2[1]);
+                assert!(
+                    close(top1[0].as_flattened(), top1[1].as_flattened()),
+                    "order {order}"
+                );
+                assert!(
+                    close(top2[0].as_flattened(), top2[1].as_flattened()),
+                    "order {order}"
+                );
+                // The top of the two-coefficient call is the one-coefficient call.
+                for eq in 0..3 {
+                    assert!(
+                        (top2[0][eq][1] - top1[0][eq][0]).norm()
+                            <= 1e-13 * (1.0 + top1[0][eq][0].norm())
+                    );
+                }
+            }
+        }
+        // A term of degree 5 sends the whole system to the general path.
+        let mut sys = PolySystem::new(1, 0);
+        sys.push_terms(&[(C64::new(1.0, 0.0), vec![5])]);
+        assert!(!sys.is_expanded());
     }
 
     #[test]
