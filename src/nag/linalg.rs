@@ -14,6 +14,9 @@ pub struct Lu {
     n: usize,
     lu: Vec<C64>,
     piv: Vec<usize>,
+    /// 1/u_kk: the back substitution multiplies (a complex division on its critical path
+    /// costs several times a multiplication).
+    inv_diag: Vec<C64>,
     norm_inf: f64,
 }
 
@@ -24,17 +27,22 @@ impl Lu {
             n,
             lu: vec![C64::new(0.0, 0.0); n * n],
             piv: vec![0; n],
+            inv_diag: vec![C64::new(0.0, 0.0); n],
             norm_inf: 0.0,
         }
     }
 
     /// Factors `a` (row-major). Returns `false` if a pivot is exactly zero or not finite.
     pub fn factor(&mut self, a: &[C64]) -> bool {
-        let n = self.n;
-        self.lu.copy_from_slice(&a[..n * n]);
         // ‖A‖∞ is needed only by `condition_inf`: computed there from the stored rows'
         // norms, set here lazily (NaN = not yet known).
         self.norm_inf = f64::NAN;
+        self.factor_n(a, self.n)
+    }
+
+    #[inline(always)]
+    fn factor_n(&mut self, a: &[C64], n: usize) -> bool {
+        self.lu.copy_from_slice(&a[..n * n]);
         for k in 0..n {
             // pivot: largest |a_ik| (1-norm of the complex entry, cheaper than the modulus)
             let mut p = k;
@@ -56,6 +64,7 @@ impl Lu {
                 }
             }
             let inv = C64::new(1.0, 0.0) / self.lu[k * n + k];
+            self.inv_diag[k] = inv;
             // Rows as slices (pivot row above, the updated rows below): no bounds checks in
             // the innermost loop.
             let (upper, lower) = self.lu.split_at_mut((k + 1) * n);
@@ -75,22 +84,22 @@ impl Lu {
 
     /// Solves A x = b in place (after a successful [`Self::factor`]).
     pub fn solve(&self, b: &mut [C64]) {
-        let n = self.n;
+        self.solve_n(b, self.n)
+    }
+
+    #[inline(always)]
+    fn solve_n(&self, b: &mut [C64], n: usize) {
+        let b = &mut b[..n];
         for k in 0..n {
             b.swap(k, self.piv[k]);
         }
         for i in 1..n {
-            let row = &self.lu[i * n..i * n + i];
-            let s = row.iter().zip(&b[..i]).fold(b[i], |s, (l, x)| s - l * x);
-            b[i] = s;
+            let s = dot(&self.lu[i * n..i * n + i], &b[..i]);
+            b[i] -= s;
         }
         for i in (0..n).rev() {
-            let row = &self.lu[i * n + i + 1..(i + 1) * n];
-            let s = row
-                .iter()
-                .zip(&b[i + 1..])
-                .fold(b[i], |s, (u, x)| s - u * x);
-            b[i] = s / self.lu[i * n + i];
+            let s = dot(&self.lu[i * n + i + 1..(i + 1) * n], &b[i + 1..]);
+            b[i] = (b[i] - s) * self.inv_diag[i];
         }
     }
 
@@ -125,6 +134,84 @@ impl Lu {
         }
         self.norm_inf * row_sums.into_iter().fold(0.0, f64::max)
     }
+
+    /// κ∞(R A D) with D = diag(`col_scale`) and R scaling each row of A D to unit ∞-norm, for
+    /// the matrix A these factors belong to (`a`, unfactored, row-major): since
+    /// (R A D)⁻¹ = D⁻¹ A⁻¹ R⁻¹, the factors of A serve, and no second factorisation is
+    /// needed (n solves for the explicit inverse, as [`Self::condition_inf`]). ∞ if a row of
+    /// A D is zero.
+    pub fn scaled_condition_inf(&self, a: &[C64], col_scale: &[f64]) -> f64 {
+        let n = self.n;
+        // ‖R A D‖∞ and the row maxima m_r (R = diag(1/m_r)).
+        let mut row_max = [0.0f64; 32];
+        let mut heap_max = Vec::new();
+        let row_max: &mut [f64] = if n <= 32 {
+            &mut row_max[..n]
+        } else {
+            heap_max.resize(n, 0.0);
+            &mut heap_max
+        };
+        let mut norm = 0.0f64;
+        for (r, m) in row_max.iter_mut().enumerate() {
+            let (mut max, mut sum) = (0.0f64, 0.0);
+            for (v, d) in a[r * n..(r + 1) * n].iter().zip(col_scale) {
+                let e = abs(v) * d;
+                max = max.max(e);
+                sum += e;
+            }
+            if max <= 0.0 || !max.is_finite() {
+                return f64::INFINITY;
+            }
+            *m = max;
+            norm = norm.max(sum / max);
+        }
+        // ‖D⁻¹ A⁻¹ R⁻¹‖∞: column j of A⁻¹ times m_j, row i divided by d_i.
+        let (mut sums_stack, mut col_stack) = ([0.0f64; 32], [C64::new(0.0, 0.0); 32]);
+        let (mut sums_heap, mut col_heap) = (Vec::new(), Vec::new());
+        let (sums, col): (&mut [f64], &mut [C64]) = if n <= 32 {
+            (&mut sums_stack[..n], &mut col_stack[..n])
+        } else {
+            sums_heap.resize(n, 0.0);
+            col_heap.resize(n, C64::new(0.0, 0.0));
+            (&mut sums_heap, &mut col_heap)
+        };
+        for j in 0..n {
+            col.fill(C64::new(0.0, 0.0));
+            col[j] = C64::new(1.0, 0.0);
+            self.solve(col);
+            for (s, v) in sums.iter_mut().zip(col.iter()) {
+                *s += abs(v) * row_max[j];
+            }
+        }
+        let inv_norm = sums
+            .iter()
+            .zip(col_scale)
+            .map(|(s, d)| s / d)
+            .fold(0.0, f64::max);
+        norm * inv_norm
+    }
+}
+
+/// Σ a_i b_i (equal lengths), in four independent partial sums: a single running
+/// sum makes every multiply-add wait for the previous one, and the triangular solves of the
+/// small systems here are bound by that latency, not by arithmetic.
+#[inline(always)]
+fn dot(a: &[C64], b: &[C64]) -> C64 {
+    debug_assert_eq!(a.len(), b.len());
+    let zero = C64::new(0.0, 0.0);
+    let mut acc = [zero; 4];
+    let (a4, a_rest) = a.as_chunks::<4>();
+    let (b4, b_rest) = b.as_chunks::<4>();
+    for (x, y) in a4.iter().zip(b4) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (x, y) in a_rest.iter().zip(b_rest) {
+        s += x * y;
+    }
+    s
 }
 
 /// |z| as sqrt(re² + im²) (see the module docs).
@@ -189,5 +276,33 @@ mod tests {
             C64::new(4.0, 0.0),
         ];
         assert!(!lu.factor(&singular));
+    }
+
+    #[test]
+    fn scaled_condition_from_the_factors_equals_that_of_the_scaled_matrix() {
+        let mut rng = crate::nag::Rng::new(5);
+        let n = 7;
+        let a: Vec<C64> = (0..n * n).map(|_| rng.complex_normal()).collect();
+        let d: Vec<f64> = (0..n).map(|i| 1.0 + 3.0 * i as f64).collect();
+        let mut m = a.clone();
+        for r in 0..n {
+            let row = &mut m[r * n..(r + 1) * n];
+            for (v, dj) in row.iter_mut().zip(&d) {
+                *v *= *dj;
+            }
+            let max = row.iter().map(abs).fold(0.0, f64::max);
+            for v in row.iter_mut() {
+                *v /= max;
+            }
+        }
+        let mut lu = Lu::new(n);
+        assert!(lu.factor_with_norm(&m));
+        let direct = lu.condition_inf();
+        assert!(lu.factor(&a));
+        let reused = lu.scaled_condition_inf(&a, &d);
+        assert!(
+            (reused - direct).abs() <= 1e-10 * direct,
+            "{reused} vs {direct}"
+        );
     }
 }
