@@ -293,6 +293,7 @@ pub fn track_path<H: Homotopy>(
     let mut steps = 0;
     let mut rejected = 0;
     let one = C64::new(1.0, 0.0);
+    let zero = C64::new(0.0, 0.0);
     let te = C64::new(options.endgame_start, 0.0);
     let fail = |x: Vec<C64>, f: PathFailure, steps, rejected| PathResult {
         index,
@@ -308,41 +309,43 @@ pub fn track_path<H: Homotopy>(
         rejected_steps: rejected,
         retracked: false,
     };
-    match tracker.track(&mut x, one, te) {
-        Ok(s) => {
-            steps += s.accepted;
-            rejected += s.rejected;
-        }
-        Err(e) => return fail(x, PathFailure::Track(e), steps, rejected),
+    // One pass from 1 to 0 that records the point at the start of the endgame zone on the
+    // way (the endgame, if needed, starts there).
+    let mut x_endgame = vec![zero; x.len()];
+    let through = tracker.track_through(&mut x, one, te, zero, &mut x_endgame);
+    steps += through.stats.accepted;
+    rejected += through.stats.rejected;
+    if !through.reached_mid {
+        let e = through.result.expect_err("the end is past the checkpoint");
+        return fail(x, PathFailure::Track(e), steps, rejected);
     }
-    let x_endgame = x.clone();
-    let zero = C64::new(0.0, 0.0);
-    // Fast path: track straight to 0 and refine; most end points are nonsingular.
-    let direct = tracker.track(&mut x, te, zero);
-    if let Ok(s) = direct {
-        steps += s.accepted;
-        rejected += s.rejected;
-        let report = tracker.newton(&mut x, zero, options.refine_iters, options.refine_tol);
-        if converged(&report, options) {
-            let solution = coords.dehomogenize(&x, options.at_infinity_tol);
-            return PathResult {
-                index,
-                status: if solution.is_some() {
-                    PathStatus::Nonsingular
-                } else {
-                    PathStatus::AtInfinity
-                },
-                endpoint: x,
-                solution,
-                condition: report.condition,
-                residual: report.residual,
-                steps,
-                rejected_steps: rejected,
-                retracked: false,
-            };
+    // Fast path: tracked straight to 0, refine; most end points are nonsingular.
+    match through.result {
+        Ok(()) => {
+            let report = tracker.newton(&mut x, zero, options.refine_iters, options.refine_tol);
+            if converged(&report, options) {
+                let solution = coords.dehomogenize(&x, options.at_infinity_tol);
+                return PathResult {
+                    index,
+                    status: if solution.is_some() {
+                        PathStatus::Nonsingular
+                    } else {
+                        PathStatus::AtInfinity
+                    },
+                    endpoint: x,
+                    solution,
+                    condition: report.condition,
+                    residual: report.residual,
+                    steps,
+                    rejected_steps: rejected,
+                    retracked: false,
+                };
+            }
         }
-    } else if let Err(TrackFailure::Diverged { .. }) = direct {
-        return fail(x, PathFailure::Track(direct.unwrap_err()), steps, rejected);
+        Err(e @ TrackFailure::Diverged { .. }) => {
+            return fail(x, PathFailure::Track(e), steps, rejected);
+        }
+        Err(_) => {}
     }
     // In a projective chart, a path to infinity has x_h(t) ~ t^v with v > 0: estimate v.
     if infinity_valuation(tracker, &x_endgame, coords, options).is_some() {

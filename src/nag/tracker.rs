@@ -39,7 +39,7 @@
 
 use super::C64;
 use super::homotopy::{Homotopy, HomotopyWorkspace};
-use super::linalg::{Lu, dist_inf, norm_inf};
+use super::linalg::{Lu, abs, dist_inf, norm_inf};
 use super::pade::PadePredictor;
 
 /// Largest step of the RK4 tracker, in units of |t| (module docs).
@@ -164,6 +164,17 @@ pub struct SegmentStats {
     pub rejected: usize,
 }
 
+/// Outcome of [`Tracker::track_through`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ThroughOutcome {
+    /// Whether the end was reached, or why not.
+    pub result: Result<(), TrackFailure>,
+    /// Whether the point at the checkpoint was recorded.
+    pub reached_mid: bool,
+    /// Steps over the whole way (up to the failure).
+    pub stats: SegmentStats,
+}
+
 /// Outcome of Newton's method at fixed t.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NewtonReport {
@@ -269,6 +280,8 @@ pub struct Tracker<'h, H: Homotopy> {
     pade: PadePredictor,
     /// Size of the last Newton update of the last accepted point.
     point_accuracy: f64,
+    /// Counts of the current (or last) Padé segment, kept for failures.
+    last_stats: SegmentStats,
 }
 
 impl<'h, H: Homotopy> Tracker<'h, H> {
@@ -293,6 +306,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
             delta: z(),
             pade: PadePredictor::new(n),
             point_accuracy: 0.0,
+            last_stats: SegmentStats::default(),
         }
     }
 
@@ -305,8 +319,63 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
     /// the point at t1 (to the tracking tolerance; refine with [`Self::newton`]).
     pub fn track(&mut self, x: &mut [C64], t0: C64, t1: C64) -> Result<SegmentStats, TrackFailure> {
         match self.options.predictor {
-            PredictorKind::Pade => self.track_pade(x, t0, t1),
+            PredictorKind::Pade => self.track_pade(x, t0, t1, None).0,
             PredictorKind::Rk4 => self.track_rk4(x, t0, t1),
+        }
+    }
+
+    /// Tracks `x` from t0 to t1 like [`Self::track`], landing exactly on `t_mid` (a point of
+    /// the segment) on the way and copying the point there into `x_mid`. The Padé tracker
+    /// goes on from t_mid with its step size, predictor and accuracy (no second start-up:
+    /// Newton at the start and a small first step), which two calls of [`Self::track`] would
+    /// redo; RK4 makes the two calls. `reached_mid` says whether `x_mid` was set.
+    pub fn track_through(
+        &mut self,
+        x: &mut [C64],
+        t0: C64,
+        t_mid: C64,
+        t1: C64,
+        x_mid: &mut [C64],
+    ) -> ThroughOutcome {
+        match self.options.predictor {
+            PredictorKind::Pade => {
+                let span = t1 - t0;
+                let s_mid = ((t_mid - t0) * span.conj()).re / span.norm_sqr();
+                debug_assert!(
+                    (t0 + span * s_mid - t_mid).norm() <= 1e-12 * (1.0 + t_mid.norm()),
+                    "t_mid must lie on the segment"
+                );
+                let (result, reached) = self.track_pade(x, t0, t1, Some((s_mid, x_mid)));
+                ThroughOutcome {
+                    stats: match result {
+                        Ok(s) => s,
+                        Err(_) => self.last_stats,
+                    },
+                    result: result.map(|_| ()),
+                    reached_mid: reached,
+                }
+            }
+            PredictorKind::Rk4 => {
+                let first = self.track_rk4(x, t0, t_mid);
+                let Ok(a) = first else {
+                    return ThroughOutcome {
+                        result: first.map(|_| ()),
+                        reached_mid: false,
+                        stats: SegmentStats::default(),
+                    };
+                };
+                x_mid.copy_from_slice(x);
+                let second = self.track_rk4(x, t_mid, t1);
+                let b = second.unwrap_or_default();
+                ThroughOutcome {
+                    result: second.map(|_| ()),
+                    reached_mid: true,
+                    stats: SegmentStats {
+                        accepted: a.accepted + b.accepted,
+                        rejected: a.rejected + b.rejected,
+                    },
+                }
+            }
         }
     }
 
@@ -324,15 +393,36 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
         })
     }
 
-    /// The Padé tracker (module docs).
+    /// The Padé tracker (module docs), with an optional checkpoint (s in (0, 1) and the
+    /// buffer for the point there; see [`Self::track_through`]). Returns whether the
+    /// checkpoint was reached; the counts so far are also left in `last_stats`.
     fn track_pade(
         &mut self,
         x: &mut [C64],
         t0: C64,
         t1: C64,
+        mut checkpoint: Option<(f64, &mut [C64])>,
+    ) -> (Result<SegmentStats, TrackFailure>, bool) {
+        let mut reached = false;
+        self.last_stats = SegmentStats::default();
+        let result = self.track_pade_inner(x, t0, t1, &mut checkpoint, &mut reached);
+        (result, reached)
+    }
+
+    fn track_pade_inner(
+        &mut self,
+        x: &mut [C64],
+        t0: C64,
+        t1: C64,
+        checkpoint: &mut Option<(f64, &mut [C64])>,
+        reached: &mut bool,
     ) -> Result<SegmentStats, TrackFailure> {
         let o = self.options;
         let Some((span, max_ds, min_ds)) = self.segment(t0, t1) else {
+            if let Some((_, x_mid)) = checkpoint.take() {
+                x_mid.copy_from_slice(x);
+                *reached = true;
+            }
             return Ok(SegmentStats::default());
         };
         let len = span.norm();
@@ -367,16 +457,31 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
         {
             return Err(TrackFailure::SingularJacobian { t: t0 });
         }
+        if checkpoint.as_ref().is_some_and(|(s_mid, _)| *s_mid <= 0.0)
+            && let Some((_, x_mid)) = checkpoint.take()
+        {
+            x_mid.copy_from_slice(x);
+            *reached = true;
+        }
         let mut s = 0.0f64;
         let mut ds = (0.25 * self.pade.trust_region())
             .min(o.initial_step / len)
             .min(max_ds);
         let mut last_failed = false;
         while s < 1.0 {
+            self.last_stats = stats;
             if stats.accepted + stats.rejected >= o.max_steps {
                 return Err(TrackFailure::MaxSteps { t: t0 + span * s });
             }
             ds = ds.min(1.0 - s);
+            // Land on the checkpoint exactly (its s, not s + ds rounded).
+            let to_mid = checkpoint
+                .as_ref()
+                .map(|(s_mid, _)| *s_mid)
+                .filter(|s_mid| s + ds >= *s_mid);
+            if let Some(s_mid) = to_mid {
+                ds = s_mid - s;
+            }
             let t_new = t0 + span * (s + ds);
             self.pade.predict(ds, &mut self.x_new);
             let moved = dist_inf(&self.x_new, x);
@@ -384,7 +489,15 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                 Some((first, theta)) => {
                     x.copy_from_slice(&self.x_new);
                     s += ds;
+                    if let Some(s_mid) = to_mid {
+                        s = s_mid;
+                        if let Some((_, x_mid)) = checkpoint.take() {
+                            x_mid.copy_from_slice(x);
+                            *reached = true;
+                        }
+                    }
                     stats.accepted += 1;
+                    self.last_stats = stats;
                     if norm_inf(x) > o.divergence_bound {
                         return Err(TrackFailure::Diverged { t: t0 + span * s });
                     }
@@ -423,6 +536,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                 }
                 None => {
                     stats.rejected += 1;
+                    self.last_stats = stats;
                     last_failed = true;
                     ds *= 0.5;
                     if ds < min_ds {
@@ -677,9 +791,39 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                 break;
             }
         }
-        self.scratch.eval(self.homotopy, x, t);
+        // κ from the last factorisation (of ∂H/∂x at the last iterate but one: the last
+        // update is at most the tolerance, far below what changes an order of magnitude);
+        // only the residual needs the final point.
+        let condition = if report.iters == 0 {
+            self.scratch.eval(self.homotopy, x, t);
+            if self.scratch.lu.factor(&self.scratch.jac) {
+                self.scaled_condition_here(x)
+            } else {
+                f64::INFINITY
+            }
+        } else {
+            self.scaled_condition_here(x)
+        };
+        self.scratch.ws_values(self.homotopy, x, t);
         report.residual = norm_inf(&self.scratch.h);
-        report.condition = scaled_condition(&self.scratch.jac, x, &mut self.scratch.lu);
+        report.condition = condition;
         report
+    }
+
+    /// κ∞(R J D) with D = diag(max(1, |x_j|)) from the factors in scratch (see
+    /// [`scaled_condition`]).
+    fn scaled_condition_here(&self, x: &[C64]) -> f64 {
+        let mut d = [1.0f64; 32];
+        let mut heap = Vec::new();
+        let d: &mut [f64] = if x.len() <= 32 {
+            &mut d[..x.len()]
+        } else {
+            heap.resize(x.len(), 1.0);
+            &mut heap
+        };
+        for (dj, xj) in d.iter_mut().zip(x) {
+            *dj = abs(xj).max(1.0);
+        }
+        self.scratch.lu.scaled_condition_inf(&self.scratch.jac, d)
     }
 }
