@@ -63,8 +63,8 @@ pub enum CriticalError {
     },
 }
 
-/// The chart of end-point distance systems built by [`DistanceSolver::new`].
-pub const DEFAULT_ENDPOINT_CHART: DistanceChart = DistanceChart::Affine;
+/// The chart [`DistanceSolver::new`] tracks targets in (end points and lines alike).
+pub const DEFAULT_CHART: DistanceChart = DistanceChart::Affine;
 
 /// A distance problem with its generic solutions, ready for parameter homotopies.
 #[derive(Clone, Debug)]
@@ -310,8 +310,8 @@ fn seed_pair(eqs: &[Poly], kind: DistanceKind, w: Vec<C64>, rng: &mut Rng) -> (V
 
 impl DistanceSolver {
     /// Sets up the problem for V = {eqs = 0} ⊂ ℝⁿ and solves it at generic parameters by
-    /// monodromy (stopping at `expected_count` if given, else at saturation), in the default
-    /// chart [`DEFAULT_ENDPOINT_CHART`] for end points and the projective chart for lines.
+    /// monodromy (stopping at `expected_count` if given, else at saturation), tracking
+    /// targets in [`DEFAULT_CHART`].
     pub fn new(
         eqs: &[Poly],
         kind: DistanceKind,
@@ -320,21 +320,21 @@ impl DistanceSolver {
         options: &SolveOptions,
         par: Parallelism,
     ) -> Result<Self, CriticalError> {
-        let chart = match kind {
-            DistanceKind::Endpoint => DEFAULT_ENDPOINT_CHART,
-            DistanceKind::Line => DistanceChart::Projective,
-        };
-        Self::with_chart(eqs, kind, chart, expected_count, seed, options, par)
+        Self::with_chart(eqs, kind, DEFAULT_CHART, expected_count, seed, options, par)
     }
 
     /// [`Self::new`] in the given chart. The projective chart keeps paths bounded when
     /// multipliers (or s) grow large on the way to a target; the affine one saves the two
     /// homogenising unknowns and chart equations (13 → 11 unknowns for the five-bar's end
-    /// points), and is the default for end points because their paths stay bounded there
+    /// points, 14 → 12 for lines), and is the default because the paths stay bounded there
     /// (measured: `fivebar bench nag` tracks 10 000 random configurations of both built-in
     /// designs, and `tests/nag_fivebar.rs` 40 of each of three random designs, with 24 finite
-    /// solutions every time and no failure; a path that does not end nonsingular is re-tracked
-    /// in the projective chart anyway).
+    /// solutions every time and no failure); a path that does not end nonsingular is
+    /// re-tracked in the projective chart (marked `retracked`). For lines the affine chart
+    /// was measured against the projective one on 2000 random Case 1 segments: the same
+    /// interior minimum distance to 4e-15 on every segment, fewer segments short of 36 finite
+    /// critical points (7 against 19: the projective chart's valuation test calls some very
+    /// large finite solutions infinite), 1.6× the paths per second (`docs/nag.md`).
     #[allow(clippy::too_many_arguments)]
     pub fn with_chart(
         eqs: &[Poly],
