@@ -431,9 +431,11 @@ fn wfs_rounds(
         est.monodromy_ms += ms(clock);
         let clock = std::time::Instant::now();
         // The fibre is closed under σ: every new solution's swap is one too, for free.
+        // (monodromy's solutions are distinct already: its own new-solution test used the
+        // same tolerance, so they go in without a second test.)
         let mut all = PointSet::new();
         for x in r.solutions {
-            all.insert(x, solve.same_point_tol);
+            all.push(x);
         }
         for i in known.len().min(all.len())..all.len() {
             let partner = swap(&all.points()[i], n, k);
