@@ -337,8 +337,8 @@ fn distance_solves_are_identical_sequential_and_parallel() {
 
 #[test]
 fn random_designs_have_24_and_36_finite_solutions_at_every_sampled_target() {
-    // Property test of the tracker (Padé predictor, affine end-point chart, projective line
-    // chart): every sampled configuration of a random design has 24 finite critical points,
+    // Property test of the tracker (Padé predictor, affine charts with the projective
+    // re-track): every sampled configuration of a random design has 24 finite critical points,
     // every sampled segment 36, and no path fails.
     let mut rng = Rng::new(2026);
     let mut designs = 0;

@@ -8,6 +8,11 @@
 //! for a direction dp in parameter space, the derivative Σ_j ∂f/∂p_j · dp_j, using a
 //! precomputed table of powers and per-term prefix/suffix products: no allocation in the loop.
 //!
+//! While every term has total degree ≤ [`super::compiled::MAX_DEGREE`] (variables and
+//! parameters together) the system also keeps its terms in expanded form, and every
+//! evaluation below goes through that faster path ([`super::compiled`]); the power tables
+//! serve the rest (e.g. cyclic-n), and [`PolySystem::general_only`] forces them for tests.
+//!
 //! [`PolySystem::evaluate_series_coeffs`] evaluates the system on truncated power series
 //! (Taylor mode): given x(s) and p(s) as series in s, it returns the top coefficients (up to
 //! order K ≤ [`MAX_SERIES_ORDER`]) of f(x(s); p(s)). The tracker's predictor reads the path's

@@ -243,29 +243,6 @@ impl Scratch {
     }
 }
 
-/// κ∞(R J D) with D = diag(max(1, |x_j|)) and R scaling each row of J D to unit ∞-norm.
-pub fn scaled_condition(jac: &[C64], x: &[C64], lu: &mut Lu) -> f64 {
-    let n = x.len();
-    let mut m = jac[..n * n].to_vec();
-    for r in 0..n {
-        let row = &mut m[r * n..(r + 1) * n];
-        for (v, xj) in row.iter_mut().zip(x) {
-            *v *= xj.norm().max(1.0);
-        }
-        let norm = row.iter().map(|v| v.norm()).fold(0.0, f64::max);
-        if norm > 0.0 {
-            for v in row.iter_mut() {
-                *v /= norm;
-            }
-        }
-    }
-    if lu.factor_with_norm(&m) {
-        lu.condition_inf()
-    } else {
-        f64::INFINITY
-    }
-}
-
 /// A tracker bound to one homotopy, with its own scratch space (one per thread).
 pub struct Tracker<'h, H: Homotopy> {
     homotopy: &'h H,
@@ -810,8 +787,8 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
         report
     }
 
-    /// κ∞(R J D) with D = diag(max(1, |x_j|)) from the factors in scratch (see
-    /// [`scaled_condition`]).
+    /// κ∞(R J D) with D = diag(max(1, |x_j|)) and R scaling each row of J D to unit
+    /// ∞-norm, from the factors of J in scratch ([`Lu::scaled_condition_inf`]).
     fn scaled_condition_here(&self, x: &[C64]) -> f64 {
         let mut d = [1.0f64; 32];
         let mut heap = Vec::new();
