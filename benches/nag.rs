@@ -3,10 +3,33 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fivebar::model::Design;
+use fivebar::nag::linalg::Lu;
 use fivebar::nag::systems::katsura;
-use fivebar::nag::{Parallelism, SolveOptions, solve_total_degree};
+use fivebar::nag::{C64, Parallelism, Rng, SolveOptions, solve_total_degree};
 use fivebar::roadmap::clearance::ClearanceSolver;
 use std::hint::black_box;
+
+/// LU factorisation and solve at the sizes the tracker meets: 11 (end points), 12 (lines),
+/// 20 (the bottleneck system of the W search).
+fn bench_lu(c: &mut Criterion) {
+    let mut rng = Rng::new(3);
+    for n in [11, 12, 20] {
+        let a: Vec<C64> = (0..n * n).map(|_| rng.complex_normal()).collect();
+        let rhs: Vec<C64> = (0..n).map(|_| rng.complex_normal()).collect();
+        let mut lu = Lu::new(n);
+        c.bench_function(&format!("lu_factor_n{n}"), |b| {
+            b.iter(|| lu.factor(black_box(&a)))
+        });
+        assert!(lu.factor(&a));
+        let mut x = rhs.clone();
+        c.bench_function(&format!("lu_solve_n{n}"), |b| {
+            b.iter(|| {
+                x.copy_from_slice(&rhs);
+                lu.solve(black_box(&mut x))
+            })
+        });
+    }
+}
 
 fn bench(c: &mut Criterion) {
     let k6 = katsura(6);
@@ -35,6 +58,6 @@ fn bench(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = bench
+    targets = bench_lu, bench
 }
 criterion_main!(benches);
