@@ -309,6 +309,19 @@ pub fn track_path<H: Homotopy>(
         rejected_steps: rejected,
         retracked: false,
     };
+    // A finite end point (or one found at infinity by its chart), refined by `report`.
+    let finished =
+        |status, endpoint, solution, report: &NewtonReport, steps, rejected| PathResult {
+            index,
+            status,
+            endpoint,
+            solution,
+            condition: report.condition,
+            residual: report.residual,
+            steps,
+            rejected_steps: rejected,
+            retracked: false,
+        };
     // One pass from 1 to 0 that records the point at the start of the endgame zone on the
     // way (the endgame, if needed, starts there).
     let mut x_endgame = vec![zero; x.len()];
@@ -325,21 +338,12 @@ pub fn track_path<H: Homotopy>(
             let report = tracker.newton(&mut x, zero, options.refine_iters, options.refine_tol);
             if converged(&report, options) {
                 let solution = coords.dehomogenize(&x, options.at_infinity_tol);
-                return PathResult {
-                    index,
-                    status: if solution.is_some() {
-                        PathStatus::Nonsingular
-                    } else {
-                        PathStatus::AtInfinity
-                    },
-                    endpoint: x,
-                    solution,
-                    condition: report.condition,
-                    residual: report.residual,
-                    steps,
-                    rejected_steps: rejected,
-                    retracked: false,
+                let status = if solution.is_some() {
+                    PathStatus::Nonsingular
+                } else {
+                    PathStatus::AtInfinity
                 };
+                return finished(status, x, solution, &report, steps, rejected);
             }
         }
         Err(e @ TrackFailure::Diverged { .. }) => {
@@ -384,17 +388,7 @@ pub fn track_path<H: Homotopy>(
                 }
             };
             let solution = coords.dehomogenize(&xe, options.at_infinity_tol);
-            PathResult {
-                index,
-                status,
-                endpoint: xe,
-                solution,
-                condition: report.condition,
-                residual: report.residual,
-                steps,
-                rejected_steps: rejected,
-                retracked: false,
-            }
+            finished(status, xe, solution, &report, steps, rejected)
         }
         Err(e) => fail(x, PathFailure::Endgame(e), steps, rejected),
     }
