@@ -13,7 +13,7 @@
 //! the general evaluator. The two give the same values to rounding (tested in `system.rs`).
 
 use super::C64;
-use super::system::Series;
+use super::system::{Series, series_mul_n};
 
 /// Highest total degree of a term the expanded form takes.
 pub const MAX_DEGREE: usize = 4;
@@ -190,18 +190,6 @@ fn accumulate_values<const D: usize>(terms: &[Monomial<D>], v: &[C64], values: &
     }
 }
 
-/// a·b truncated to N coefficients.
-#[inline(always)]
-fn mul_n<const N: usize>(a: &[C64; N], b: &[C64]) -> [C64; N] {
-    let mut c = [C64::new(0.0, 0.0); N];
-    for i in 0..N {
-        for j in 0..N - i {
-            c[i + j] += a[i] * b[j];
-        }
-    }
-    c
-}
-
 #[inline(always)]
 fn series_accumulate<const D: usize, const N: usize, const TOP: usize>(
     terms: &[Monomial<D>],
@@ -212,7 +200,7 @@ fn series_accumulate<const D: usize, const N: usize, const TOP: usize>(
         let mut prod = [C64::new(0.0, 0.0); N];
         prod.copy_from_slice(&s[t.inputs[0] as usize][..N]);
         for k in 1..D - 1 {
-            prod = mul_n(&prod, &s[t.inputs[k] as usize]);
+            prod = series_mul_n(&prod, &s[t.inputs[k] as usize]);
         }
         // Only the top coefficients of the last product are needed.
         let last = &s[t.inputs[D - 1] as usize];

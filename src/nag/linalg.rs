@@ -1,5 +1,5 @@
-//! Small dense complex linear algebra: LU with partial pivoting into reusable buffers, and an
-//! ∞-norm condition number.
+//! Small dense complex linear algebra: LU with partial pivoting into reusable buffers, and the
+//! (row- and column-scaled) ∞-norm condition number from the factors.
 //!
 //! Moduli in the hot loops are `sqrt(re² + im²)` ([`abs`]), not `hypot`: libm's `hypot`
 //! guards against overflow at |z| ~ 1e154 at several times the cost, and the tracker's
@@ -17,7 +17,6 @@ pub struct Lu {
     /// 1/u_kk: the back substitution multiplies (a complex division on its critical path
     /// costs several times a multiplication).
     inv_diag: Vec<C64>,
-    norm_inf: f64,
 }
 
 impl Lu {
@@ -28,20 +27,12 @@ impl Lu {
             lu: vec![C64::new(0.0, 0.0); n * n],
             piv: vec![0; n],
             inv_diag: vec![C64::new(0.0, 0.0); n],
-            norm_inf: 0.0,
         }
     }
 
     /// Factors `a` (row-major). Returns `false` if a pivot is exactly zero or not finite.
     pub fn factor(&mut self, a: &[C64]) -> bool {
-        // ‖A‖∞ is needed only by `condition_inf`: computed there from the stored rows'
-        // norms, set here lazily (NaN = not yet known).
-        self.norm_inf = f64::NAN;
-        self.factor_n(a, self.n)
-    }
-
-    #[inline(always)]
-    fn factor_n(&mut self, a: &[C64], n: usize) -> bool {
+        let n = self.n;
         self.lu.copy_from_slice(&a[..n * n]);
         for k in 0..n {
             // pivot: largest |a_ik| (1-norm of the complex entry, cheaper than the modulus)
@@ -84,11 +75,7 @@ impl Lu {
 
     /// Solves A x = b in place (after a successful [`Self::factor`]).
     pub fn solve(&self, b: &mut [C64]) {
-        self.solve_n(b, self.n)
-    }
-
-    #[inline(always)]
-    fn solve_n(&self, b: &mut [C64], n: usize) {
+        let n = self.n;
         let b = &mut b[..n];
         for k in 0..n {
             b.swap(k, self.piv[k]);
@@ -103,54 +90,16 @@ impl Lu {
         }
     }
 
-    /// Factors `a` and records ‖a‖∞ for [`Self::condition_inf`].
-    pub fn factor_with_norm(&mut self, a: &[C64]) -> bool {
-        let n = self.n;
-        let norm = (0..n)
-            .map(|r| a[r * n..(r + 1) * n].iter().map(abs).sum::<f64>())
-            .fold(0.0, f64::max);
-        let ok = self.factor(a);
-        self.norm_inf = norm;
-        ok
-    }
-
-    /// κ∞(A) = ‖A‖∞ ‖A⁻¹‖∞, computed from the explicit inverse (n solves; for end points,
-    /// not for the tracking loop). Needs a factorisation by [`Self::factor_with_norm`].
-    pub fn condition_inf(&self) -> f64 {
-        assert!(
-            !self.norm_inf.is_nan(),
-            "condition_inf needs factor_with_norm"
-        );
-        let n = self.n;
-        let mut row_sums = vec![0.0; n];
-        let mut col = vec![C64::new(0.0, 0.0); n];
-        for j in 0..n {
-            col.fill(C64::new(0.0, 0.0));
-            col[j] = C64::new(1.0, 0.0);
-            self.solve(&mut col);
-            for (s, v) in row_sums.iter_mut().zip(&col) {
-                *s += abs(v);
-            }
-        }
-        self.norm_inf * row_sums.into_iter().fold(0.0, f64::max)
-    }
-
     /// κ∞(R A D) with D = diag(`col_scale`) and R scaling each row of A D to unit ∞-norm, for
     /// the matrix A these factors belong to (`a`, unfactored, row-major): since
     /// (R A D)⁻¹ = D⁻¹ A⁻¹ R⁻¹, the factors of A serve, and no second factorisation is
-    /// needed (n solves for the explicit inverse, as [`Self::condition_inf`]). ∞ if a row of
-    /// A D is zero.
+    /// needed (n solves for the explicit inverse; for end points, not for the tracking loop).
+    /// ∞ if a row of A D is zero. With unit `col_scale` and rows of unit ∞-norm this is
+    /// κ∞(A) itself.
     pub fn scaled_condition_inf(&self, a: &[C64], col_scale: &[f64]) -> f64 {
         let n = self.n;
         // ‖R A D‖∞ and the row maxima m_r (R = diag(1/m_r)).
-        let mut row_max = [0.0f64; 32];
-        let mut heap_max = Vec::new();
-        let row_max: &mut [f64] = if n <= 32 {
-            &mut row_max[..n]
-        } else {
-            heap_max.resize(n, 0.0);
-            &mut heap_max
-        };
+        let mut row_max = vec![0.0f64; n];
         let mut norm = 0.0f64;
         for (r, m) in row_max.iter_mut().enumerate() {
             let (mut max, mut sum) = (0.0f64, 0.0);
@@ -166,20 +115,13 @@ impl Lu {
             norm = norm.max(sum / max);
         }
         // ‖D⁻¹ A⁻¹ R⁻¹‖∞: column j of A⁻¹ times m_j, row i divided by d_i.
-        let (mut sums_stack, mut col_stack) = ([0.0f64; 32], [C64::new(0.0, 0.0); 32]);
-        let (mut sums_heap, mut col_heap) = (Vec::new(), Vec::new());
-        let (sums, col): (&mut [f64], &mut [C64]) = if n <= 32 {
-            (&mut sums_stack[..n], &mut col_stack[..n])
-        } else {
-            sums_heap.resize(n, 0.0);
-            col_heap.resize(n, C64::new(0.0, 0.0));
-            (&mut sums_heap, &mut col_heap)
-        };
+        let mut sums = vec![0.0f64; n];
+        let mut col = vec![C64::new(0.0, 0.0); n];
         for j in 0..n {
             col.fill(C64::new(0.0, 0.0));
             col[j] = C64::new(1.0, 0.0);
-            self.solve(col);
-            for (s, v) in sums.iter_mut().zip(col.iter()) {
+            self.solve(&mut col);
+            for (s, v) in sums.iter_mut().zip(&col) {
                 *s += abs(v) * row_max[j];
             }
         }
@@ -261,12 +203,12 @@ mod tests {
             C64::new(3.0, 0.0),
         ];
         let mut lu = Lu::new(2);
-        assert!(lu.factor_with_norm(&a));
+        assert!(lu.factor(&a));
         let x = [C64::new(1.0, -1.0), C64::new(0.5, 2.0)];
         let mut b = [a[0] * x[0] + a[1] * x[1], a[2] * x[0] + a[3] * x[1]];
         lu.solve(&mut b);
         assert!(dist_inf(&b, &x) < 1e-15);
-        assert!(lu.condition_inf() >= 1.0);
+        assert!(lu.scaled_condition_inf(&a, &[1.0, 1.0]) >= 1.0);
         assert!(norm_inf(&[C64::new(1.0, 0.0), C64::new(f64::NAN, 0.0)]).is_nan());
         assert!((norm_inf(&[C64::new(3.0, 4.0), C64::new(-1.0, 0.0)]) - 5.0).abs() < 1e-15);
         let singular = [
@@ -295,9 +237,21 @@ mod tests {
                 *v /= max;
             }
         }
+        // κ∞(M) = ‖M‖∞ ‖M⁻¹‖∞ of the scaled matrix itself, from its explicit inverse.
         let mut lu = Lu::new(n);
-        assert!(lu.factor_with_norm(&m));
-        let direct = lu.condition_inf();
+        assert!(lu.factor(&m));
+        let row_norm = |v: &[C64], r: usize| v[r * n..(r + 1) * n].iter().map(abs).sum::<f64>();
+        let m_norm = (0..n).map(|r| row_norm(&m, r)).fold(0.0, f64::max);
+        let mut inverse = vec![C64::new(0.0, 0.0); n * n];
+        for j in 0..n {
+            let mut col = vec![C64::new(0.0, 0.0); n];
+            col[j] = C64::new(1.0, 0.0);
+            lu.solve(&mut col);
+            for i in 0..n {
+                inverse[i * n + j] = col[i];
+            }
+        }
+        let direct = m_norm * (0..n).map(|r| row_norm(&inverse, r)).fold(0.0, f64::max);
         assert!(lu.factor(&a));
         let reused = lu.scaled_condition_inf(&a, &d);
         assert!(

@@ -94,9 +94,10 @@ pub struct EvalWorkspace {
     series_inputs: Vec<Series>,
 }
 
-/// a·b truncated to N coefficients (unrolled for each N).
+/// a·b truncated to N coefficients (unrolled for each N; `b` is read up to its N-th
+/// coefficient, so a whole [`Series`] serves).
 #[inline(always)]
-fn series_mul_n<const N: usize>(a: &[C64; N], b: &[C64; N]) -> [C64; N] {
+pub(super) fn series_mul_n<const N: usize>(a: &[C64; N], b: &[C64]) -> [C64; N] {
     let mut c = [C64::new(0.0, 0.0); N];
     for i in 0..N {
         for j in 0..N - i {

@@ -31,7 +31,7 @@
 //! for RK4; the Padé tracker is allowed 0.25 — its trust region does the limiting); at most 3
 //! Newton iterations per step after the first.
 //!
-//! Why one file (679 lines): the predictor, the corrector and the step control share one
+//! Why one file (782 lines): the predictor, the corrector and the step control share one
 //! step's state (the LU factors the corrector made and the next predictor reuses, the
 //! contraction θ that sizes the next step, the Padé trust region); split apart, that state
 //! would have to be passed around or made public, and the one-factorisation-per-step
@@ -243,6 +243,14 @@ impl Scratch {
     }
 }
 
+/// Copies `x` into the checkpoint's buffer and takes the checkpoint (see
+/// [`Tracker::track_through`]); nothing if there is none.
+fn record_checkpoint(checkpoint: &mut Option<(f64, &mut [C64])>, x: &[C64]) {
+    if let Some((_, x_mid)) = checkpoint.take() {
+        x_mid.copy_from_slice(x);
+    }
+}
+
 /// A tracker bound to one homotopy, with its own scratch space (one per thread).
 pub struct Tracker<'h, H: Homotopy> {
     homotopy: &'h H,
@@ -296,7 +304,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
     /// the point at t1 (to the tracking tolerance; refine with [`Self::newton`]).
     pub fn track(&mut self, x: &mut [C64], t0: C64, t1: C64) -> Result<SegmentStats, TrackFailure> {
         match self.options.predictor {
-            PredictorKind::Pade => self.track_pade(x, t0, t1, None).0,
+            PredictorKind::Pade => self.track_pade(x, t0, t1, &mut None),
             PredictorKind::Rk4 => self.track_rk4(x, t0, t1),
         }
     }
@@ -322,14 +330,13 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                     (t0 + span * s_mid - t_mid).norm() <= 1e-12 * (1.0 + t_mid.norm()),
                     "t_mid must lie on the segment"
                 );
-                let (result, reached) = self.track_pade(x, t0, t1, Some((s_mid, x_mid)));
+                let mut checkpoint = Some((s_mid, x_mid));
+                let result = self.track_pade(x, t0, t1, &mut checkpoint);
                 ThroughOutcome {
-                    stats: match result {
-                        Ok(s) => s,
-                        Err(_) => self.last_stats,
-                    },
                     result: result.map(|_| ()),
-                    reached_mid: reached,
+                    // The checkpoint is taken where its point is recorded.
+                    reached_mid: checkpoint.is_none(),
+                    stats: self.last_stats,
                 }
             }
             PredictorKind::Rk4 => {
@@ -371,35 +378,20 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
     }
 
     /// The Padé tracker (module docs), with an optional checkpoint (s in (0, 1) and the
-    /// buffer for the point there; see [`Self::track_through`]). Returns whether the
-    /// checkpoint was reached; the counts so far are also left in `last_stats`.
+    /// buffer for the point there; see [`Self::track_through`]), which is taken (set to
+    /// `None`) when its point is recorded. The counts so far are kept in `last_stats`, also
+    /// on failure.
     fn track_pade(
         &mut self,
         x: &mut [C64],
         t0: C64,
         t1: C64,
-        mut checkpoint: Option<(f64, &mut [C64])>,
-    ) -> (Result<SegmentStats, TrackFailure>, bool) {
-        let mut reached = false;
-        self.last_stats = SegmentStats::default();
-        let result = self.track_pade_inner(x, t0, t1, &mut checkpoint, &mut reached);
-        (result, reached)
-    }
-
-    fn track_pade_inner(
-        &mut self,
-        x: &mut [C64],
-        t0: C64,
-        t1: C64,
         checkpoint: &mut Option<(f64, &mut [C64])>,
-        reached: &mut bool,
     ) -> Result<SegmentStats, TrackFailure> {
+        self.last_stats = SegmentStats::default();
         let o = self.options;
         let Some((span, max_ds, min_ds)) = self.segment(t0, t1) else {
-            if let Some((_, x_mid)) = checkpoint.take() {
-                x_mid.copy_from_slice(x);
-                *reached = true;
-            }
+            record_checkpoint(checkpoint, x);
             return Ok(SegmentStats::default());
         };
         let len = span.norm();
@@ -434,11 +426,8 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
         {
             return Err(TrackFailure::SingularJacobian { t: t0 });
         }
-        if checkpoint.as_ref().is_some_and(|(s_mid, _)| *s_mid <= 0.0)
-            && let Some((_, x_mid)) = checkpoint.take()
-        {
-            x_mid.copy_from_slice(x);
-            *reached = true;
+        if checkpoint.as_ref().is_some_and(|(s_mid, _)| *s_mid <= 0.0) {
+            record_checkpoint(checkpoint, x);
         }
         let mut s = 0.0f64;
         let mut ds = (0.25 * self.pade.trust_region())
@@ -468,10 +457,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                     s += ds;
                     if let Some(s_mid) = to_mid {
                         s = s_mid;
-                        if let Some((_, x_mid)) = checkpoint.take() {
-                            x_mid.copy_from_slice(x);
-                            *reached = true;
-                        }
+                        record_checkpoint(checkpoint, x);
                     }
                     stats.accepted += 1;
                     self.last_stats = stats;
@@ -790,17 +776,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
     /// κ∞(R J D) with D = diag(max(1, |x_j|)) and R scaling each row of J D to unit
     /// ∞-norm, from the factors of J in scratch ([`Lu::scaled_condition_inf`]).
     fn scaled_condition_here(&self, x: &[C64]) -> f64 {
-        let mut d = [1.0f64; 32];
-        let mut heap = Vec::new();
-        let d: &mut [f64] = if x.len() <= 32 {
-            &mut d[..x.len()]
-        } else {
-            heap.resize(x.len(), 1.0);
-            &mut heap
-        };
-        for (dj, xj) in d.iter_mut().zip(x) {
-            *dj = abs(xj).max(1.0);
-        }
-        self.scratch.lu.scaled_condition_inf(&self.scratch.jac, d)
+        let d: Vec<f64> = x.iter().map(|xj| abs(xj).max(1.0)).collect();
+        self.scratch.lu.scaled_condition_inf(&self.scratch.jac, &d)
     }
 }
