@@ -1,5 +1,6 @@
-//! Small dense complex linear algebra: LU with partial pivoting into reusable buffers, and the
-//! (row- and column-scaled) ∞-norm condition number from the factors.
+//! Small dense complex linear algebra: LU with partial pivoting into reusable buffers (its row
+//! update in AVX2 + FMA on x86-64-v3 builds), and the (row- and column-scaled) ∞-norm
+//! condition number from the factors.
 //!
 //! Moduli in the hot loops are `sqrt(re² + im²)` ([`abs`]), not `hypot`: libm's `hypot`
 //! guards against overflow at |z| ~ 1e154 at several times the cost, and the tracker's
@@ -64,9 +65,7 @@ impl Lu {
                 let m = row[k] * inv;
                 row[k] = m;
                 if m != C64::new(0.0, 0.0) {
-                    for (x, u) in row[k + 1..].iter_mut().zip(pivot_row) {
-                        *x -= m * u;
-                    }
+                    sub_scaled(&mut row[k + 1..], m, pivot_row);
                 }
             }
         }
@@ -131,6 +130,72 @@ impl Lu {
             .map(|(s, d)| s / d)
             .fold(0.0, f64::max);
         norm * inv_norm
+    }
+}
+
+/// x_j −= m · u_j (equal lengths): the row update of the factorisation.
+#[inline(always)]
+fn sub_scaled(x: &mut [C64], m: C64, u: &[C64]) {
+    #[cfg(all(
+        target_arch = "x86_64",
+        target_feature = "avx2",
+        target_feature = "fma"
+    ))]
+    // SAFETY: the target features are enabled at compile time.
+    unsafe {
+        simd::sub_scaled(x, m, u)
+    }
+    #[cfg(not(all(
+        target_arch = "x86_64",
+        target_feature = "avx2",
+        target_feature = "fma"
+    )))]
+    for (x, u) in x.iter_mut().zip(u) {
+        *x -= m * u;
+    }
+}
+
+/// The AVX2 + FMA row update for x86-64-v3 builds: two complex numbers per 256-bit register
+/// (re, im interleaved as in `C64`), each complex product in two fused multiply-adds (the
+/// compiler vectorises the portable loop without FMA; criterion: the n = 20 factorisation
+/// 3.1–3.9 µs → 2.0–2.7 µs, n = 11 0.67–0.80 → 0.50–0.58 µs, alternated runs). It rounds
+/// differently from the portable loop (fused), equally accurately; a test compares the two on
+/// random data. Tried and not kept: the same treatment of the triangular solves' dot
+/// products, and factors kept by columns so that the solves become such updates too (both
+/// no faster: at these lengths the solves are bound by their dependency chain).
+#[cfg(all(
+    target_arch = "x86_64",
+    target_feature = "avx2",
+    target_feature = "fma"
+))]
+mod simd {
+    use super::C64;
+    use std::arch::x86_64::*;
+
+    /// x_j −= m · u_j. Per pair: y = x − m_re·u, then y + (m_im, −m_im)·(u_im, u_re).
+    #[inline(always)]
+    pub(super) unsafe fn sub_scaled(x: &mut [C64], m: C64, u: &[C64]) {
+        let n = x.len().min(u.len());
+        let xp = x.as_mut_ptr() as *mut f64;
+        let up = u.as_ptr() as *const f64;
+        // SAFETY (whole body): j + 2 ≤ n keeps every 4-double load and store inside both
+        // slices; C64 is two f64 (re, im), unaligned loads.
+        unsafe {
+            let mre = _mm256_set1_pd(m.re);
+            let malt = _mm256_setr_pd(m.im, -m.im, m.im, -m.im);
+            let mut j = 0;
+            while j + 2 <= n {
+                let uv = _mm256_loadu_pd(up.add(2 * j));
+                let us = _mm256_permute_pd::<0b0101>(uv);
+                let xv = _mm256_loadu_pd(xp.add(2 * j));
+                let y = _mm256_fnmadd_pd(mre, uv, xv);
+                _mm256_storeu_pd(xp.add(2 * j), _mm256_fmadd_pd(malt, us, y));
+                j += 2;
+            }
+            if j < n {
+                x[j] -= m * u[j];
+            }
+        }
     }
 }
 
@@ -218,6 +283,29 @@ mod tests {
             C64::new(4.0, 0.0),
         ];
         assert!(!lu.factor(&singular));
+    }
+
+    /// The row update agrees with the plain complex arithmetic to rounding, for every length
+    /// 0..=23 (odd lengths exercise the tail).
+    #[test]
+    fn the_row_update_agrees_with_plain_complex_arithmetic() {
+        let mut rng = crate::nag::Rng::new(11);
+        for n in 0..=23 {
+            let a: Vec<C64> = (0..n).map(|_| rng.complex_normal()).collect();
+            let b: Vec<C64> = (0..n).map(|_| rng.complex_normal()).collect();
+            let m = rng.complex_normal();
+            let mut x = a.clone();
+            sub_scaled(&mut x, m, &b);
+            for j in 0..n {
+                let want = a[j] - m * b[j];
+                let size = abs(&a[j]) + abs(&m) * abs(&b[j]);
+                // each side within a few units of rounding (ε/2) of the exact value
+                assert!(
+                    abs(&(x[j] - want)) <= 4.0 * f64::EPSILON * size,
+                    "n = {n}, j = {j}"
+                );
+            }
+        }
     }
 
     #[test]
