@@ -59,6 +59,11 @@ pub const TARGET_DETOURS: usize = crate::nag::solve::MAX_DETOURS;
 pub const TARGET_MAX_WINDING: usize = 4;
 /// Most endgame radii on the paths to the real target.
 pub const TARGET_ENDGAME_ROUNDS: usize = 6;
+/// Radii given up when no loop closes, on the paths to the real target: one, since a path to
+/// an isolated bottleneck can pass a branch point of other paths inside |t| = 0.1 (Case 2,
+/// 2026-12-18: 17 failed target paths after detours → 0, the target stage 3.9 s → 2.8 s
+/// because fewer paths need detours, the same 84 / 16 bottlenecks and W; Case 1 16 → 4).
+pub const TARGET_OPEN_LOOP_RETRIES: usize = 1;
 use crate::nag::{C64, Coordinates, Parallelism, PolySystem, Rng, SolveOptions};
 use crate::poly::Poly;
 
@@ -380,6 +385,7 @@ fn wfs_rounds(
         cauchy: crate::nag::endgame::CauchyOptions {
             max_winding: TARGET_MAX_WINDING,
             max_rounds: TARGET_ENDGAME_ROUNDS,
+            open_loop_retries: TARGET_OPEN_LOOP_RETRIES,
             ..solve.cauchy
         },
         ..solve

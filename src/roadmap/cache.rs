@@ -433,7 +433,7 @@ pub enum Provenance {
 }
 
 /// Version of the wfs files; bump when the bottleneck search changes what it finds.
-pub const WFS_VERSION: u32 = 4;
+pub const WFS_VERSION: u32 = 5;
 
 /// The wfs estimate of `design` (with the build's seed) from `cache_dir`, or searched and
 /// saved there (`DESIGN-KEY.wfs.json`, keyed by the design's dimensions, the seed, the search
