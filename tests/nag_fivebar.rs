@@ -381,3 +381,26 @@ fn random_designs_have_24_and_36_finite_solutions_at_every_sampled_target() {
         );
     }
 }
+
+/// A Case 2 segment (found by `fivebar bench nag`'s targets) whose line system has two very
+/// large finite critical points (|x| ~ 4e3 in the affine chart, condition ~2e8): the affine
+/// track ends them as winding-1 endgame estimates, and the projective re-track called both at
+/// infinity, so the segment had 34 finite critical points. The affine verdict is kept where
+/// the chart's is worse: 36.
+#[test]
+fn large_finite_critical_points_of_a_segment_are_kept() {
+    use fivebar::roadmap::clearance::ClearanceSolver;
+    let d = Design::builtin("case2").unwrap();
+    let solver = ClearanceSolver::new(&d, 1, &SolveOptions::default()).unwrap();
+    let (phi, psi) = (-1.235011, -1.278532);
+    let a = d.forward_kinematics(phi, psi).unwrap()[0].config;
+    let b = d.forward_kinematics(phi + 0.03, psi - 0.02).unwrap()[0].config;
+    let frame = d.frame();
+    let (seg, _) = solver.line_solver().solve_segment(
+        &frame.z_to_canonical(&a.z),
+        &frame.z_to_canonical(&b.z),
+        Parallelism::Sequential,
+    );
+    assert_eq!(seg.counts.failed, 0, "{:?}", seg.counts);
+    assert_eq!(seg.counts.finite, 36, "{:?}", seg.counts);
+}

@@ -23,6 +23,7 @@ use super::homotopy::ParameterHomotopy;
 use super::monodromy::{MonodromyOptions, MonodromyResult, monodromy_solve};
 use super::multihom::multidegrees;
 use super::rng::Rng;
+use super::solve::PathStatus;
 use super::solve::{
     Coordinates, Parallelism, PathCounts, SolveOptions, SolveResult, solve_total_degree,
     track_parameter_paths, track_paths,
@@ -330,7 +331,9 @@ impl DistanceSolver {
     /// (measured: `fivebar bench nag` tracks 10 000 random configurations of both built-in
     /// designs, and `tests/nag_fivebar.rs` 40 of each of three random designs, with 24 finite
     /// solutions every time and no failure); a path that does not end nonsingular is
-    /// re-tracked in the projective chart (marked `retracked`). For lines the affine chart
+    /// re-tracked in the projective chart (marked `retracked`), whose result replaces the
+    /// affine one unless the affine end point was finite and the chart's is not (large finite
+    /// solutions, |x| ~ 10³–10⁴, that the chart can call infinite). For lines the affine chart
     /// was measured against the projective one on 2000 random Case 1 segments: the same
     /// interior minimum distance to 4e-15 on every segment, fewer segments short of 36 finite
     /// critical points (7 against 19: the projective chart's valuation test calls some very
@@ -475,9 +478,20 @@ impl DistanceSolver {
                         .map(|&i| self.generic.solutions[i].clone())
                         .collect();
                     for (&i, mut p) in redo.iter().zip(projective(&starts).paths) {
-                        p.index = i;
-                        p.retracked = true;
-                        result.paths[i] = p;
+                        // The chart's verdict replaces the affine one unless it is worse: a
+                        // finite affine end point (typically a converged winding-1 endgame at
+                        // |x| ~ 1e4 whose Newton refinement stalled at ε·κ) stays when the
+                        // chart calls the path at infinity or failed; the chart's valuation
+                        // test can take such a large finite point for one at infinity
+                        // (docs/nag.md).
+                        let finite = |s: &PathStatus| {
+                            matches!(s, PathStatus::Nonsingular | PathStatus::Singular { .. })
+                        };
+                        if finite(&p.status) || !finite(&result.paths[i].status) {
+                            p.index = i;
+                            result.paths[i] = p;
+                        }
+                        result.paths[i].retracked = true;
                     }
                 }
                 result
@@ -491,7 +505,7 @@ impl DistanceSolver {
             // a point of V, so its distance bounds the minimum from above and may be it.
             let finite = matches!(
                 p.status,
-                crate::nag::PathStatus::Nonsingular | crate::nag::PathStatus::Singular { .. }
+                PathStatus::Nonsingular | PathStatus::Singular { .. }
             );
             if !finite || !p.is_real(self.options.real_tol) {
                 continue;
