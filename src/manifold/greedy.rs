@@ -2,45 +2,20 @@
 //! within the radius ρ. Every streamed point then lies within ρ of the result, and kept points
 //! are more than ρ apart.
 //!
-//! Look-ups go through a hash grid on (x, y, cos φ) with cells of size ρ (a 6-D ball of radius
-//! ρ projects into the 27 neighbouring cells), keyed by the cell index packed into a u64 and
-//! hashed multiplicatively; the kept points that answered the last queries are asked first,
-//! since the points of a chart cover arrive in grid order.
+//! Look-ups go through a dense grid on (x, y, cos φ) over a box the caller gives, with cells of
+//! side at least ρ (a 6-D ball of radius ρ projects into the 27 neighbouring cells); each cell
+//! holds the head of a linked list through the kept points in it. Points outside the box are
+//! clamped into its border cells, which only makes those cells fuller: the distance test is
+//! exact, so the box affects speed, never the result. (A hash map of cells, the first version,
+//! gave the same samples ~25 % slower: 27 look-ups per kept point.) The kept points that
+//! answered the last queries are asked first, since the points of a chart cover arrive in grid
+//! order.
 
-use std::collections::HashMap;
+/// No point (an empty cell, the end of a cell's list, an empty slot of the ring).
+const NONE: u32 = u32::MAX;
 
-/// A multiplicative hash for the subsampler's integer cell keys (std's SipHash is built to
-/// resist adversarial keys, which these are not, and costs most of the greedy step).
-#[derive(Default, Clone, Copy)]
-pub struct CellHasher(u64);
-
-impl std::hash::Hasher for CellHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for b in bytes {
-            self.write_u64(u64::from(*b));
-        }
-    }
-    fn write_u64(&mut self, v: u64) {
-        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-    fn write_i64(&mut self, v: i64) {
-        self.write_u64(v as u64);
-    }
-    fn write_usize(&mut self, v: usize) {
-        self.write_u64(v as u64);
-    }
-}
-
-type CellMap = HashMap<u64, Vec<u32>, std::hash::BuildHasherDefault<CellHasher>>;
-
-/// Packs a cell index (21 bits per coordinate, two's complement) into one hash key.
-fn cell_key(c: [i64; 3]) -> u64 {
-    let m = (1u64 << 21) - 1;
-    ((c[0] as u64) & m) | (((c[1] as u64) & m) << 21) | (((c[2] as u64) & m) << 42)
-}
+/// Most cells of the grid (4 bytes each): a box that would need more gets larger cells.
+const MAX_CELLS: f64 = (1u64 << 24) as f64;
 
 /// Size of the subsampler's ring of recent answers.
 const RECENT: usize = 16;
@@ -48,7 +23,14 @@ const RECENT: usize = 16;
 /// Streams points, keeping each unless a kept point lies within `radius`.
 pub struct GreedySubsampler {
     radius: f64,
-    cells: CellMap,
+    /// The grid: lower corner of the box in (x, y, cos φ), 1 / cell side, cells per axis.
+    lo: [f64; 3],
+    inv_cell: f64,
+    dims: [usize; 3],
+    /// Per cell, the last kept point in it.
+    head: Vec<u32>,
+    /// Per kept point, the kept point before it in its cell.
+    next: Vec<u32>,
     kept: Vec<[f64; 6]>,
     /// The kept points that answered the last queries (a ring): points arrive in grid order,
     /// so one of them usually answers the next query too, without a look-up.
@@ -81,19 +63,36 @@ const OFFSETS: [[i64; 3]; 27] = {
 };
 
 impl GreedySubsampler {
-    /// An empty subsampler.
-    pub fn new(radius: f64) -> Self {
+    /// An empty subsampler for points whose (x, y, cos φ) lie mostly in the box `lo`..`hi`
+    /// (others are still handled exactly, only more slowly).
+    pub fn new(radius: f64, lo: [f64; 3], hi: [f64; 3]) -> Self {
+        let extent: [f64; 3] = std::array::from_fn(|i| (hi[i] - lo[i]).max(radius));
+        let volume: f64 = extent.iter().product();
+        let cell = radius.max((volume / MAX_CELLS).cbrt());
+        let dims: [usize; 3] = std::array::from_fn(|i| ((extent[i] / cell).ceil() as usize).max(1));
         Self {
             radius,
-            cells: CellMap::default(),
+            lo,
+            inv_cell: 1.0 / cell,
+            dims,
+            head: vec![NONE; dims.iter().product()],
+            next: Vec::new(),
             kept: Vec::new(),
-            recent: std::cell::Cell::new([u32::MAX; RECENT]),
+            recent: std::cell::Cell::new([NONE; RECENT]),
             recent_next: std::cell::Cell::new(0),
         }
     }
 
-    fn cell(&self, z: &[f64; 6]) -> [i64; 3] {
-        [0, 1, 2].map(|i| (z[i] / self.radius).floor() as i64)
+    /// The cell of `z`, clamped into the grid.
+    fn cell(&self, z: &[f64; 6]) -> [usize; 3] {
+        std::array::from_fn(|i| {
+            let c = ((z[i] - self.lo[i]) * self.inv_cell).floor();
+            c.clamp(0.0, (self.dims[i] - 1) as f64) as usize
+        })
+    }
+
+    fn index(&self, c: [usize; 3]) -> usize {
+        (c[0] * self.dims[1] + c[1]) * self.dims[2] + c[2]
     }
 
     /// Whether a kept point lies within `r` ≤ the subsampling radius of `z`.
@@ -105,22 +104,32 @@ impl GreedySubsampler {
             p.iter().zip(z).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() <= r2
         };
         let recent = self.recent.get();
-        if recent.iter().any(|&k| k != u32::MAX && near(k)) {
+        if recent.iter().any(|&k| k != NONE && near(k)) {
             return true;
         }
         let c = self.cell(z);
         for o in &OFFSETS {
-            if let Some(v) = self
-                .cells
-                .get(&cell_key([c[0] + o[0], c[1] + o[1], c[2] + o[2]]))
-                && let Some(&k) = v.iter().find(|&&k| near(k))
-            {
-                let mut ring = recent;
-                let slot = self.recent_next.get();
-                ring[slot] = k;
-                self.recent.set(ring);
-                self.recent_next.set((slot + 1) % RECENT);
-                return true;
+            let mut n = [0usize; 3];
+            let mut inside = true;
+            for i in 0..3 {
+                let v = c[i] as i64 + o[i];
+                inside &= v >= 0 && v < self.dims[i] as i64;
+                n[i] = v.max(0) as usize;
+            }
+            if !inside {
+                continue;
+            }
+            let mut k = self.head[self.index(n)];
+            while k != NONE {
+                if near(k) {
+                    let mut ring = recent;
+                    let slot = self.recent_next.get();
+                    ring[slot] = k;
+                    self.recent.set(ring);
+                    self.recent_next.set((slot + 1) % RECENT);
+                    return true;
+                }
+                k = self.next[k as usize];
             }
         }
         false
@@ -131,11 +140,10 @@ impl GreedySubsampler {
         if self.has_within(&z, self.radius) {
             return false;
         }
-        let c = self.cell(&z);
-        self.cells
-            .entry(cell_key(c))
-            .or_default()
-            .push(self.kept.len() as u32);
+        let cell = self.index(self.cell(&z));
+        let k = self.kept.len() as u32;
+        self.next.push(self.head[cell]);
+        self.head[cell] = k;
         self.kept.push(z);
         true
     }
@@ -158,5 +166,46 @@ impl GreedySubsampler {
     /// The kept points.
     pub fn into_points(self) -> Vec<[f64; 6]> {
         self.kept
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The grid keeps exactly the points a brute-force greedy pass keeps, also for points
+    /// outside the box (clamped into its border cells) and for a box too small for one cell
+    /// per radius.
+    #[test]
+    fn keeps_what_a_brute_force_greedy_keeps() {
+        let mut rng = crate::nag::Rng::new(3);
+        let points: Vec<[f64; 6]> = (0..3000)
+            .map(|_| {
+                // spread in (x, y, cos φ), nearly flat in the rest: most points are rejected
+                std::array::from_fn(|i| (if i < 3 { 3.0 } else { 0.1 }) * (rng.uniform() - 0.5))
+            })
+            .collect();
+        let radius = 0.4;
+        let mut brute: Vec<[f64; 6]> = Vec::new();
+        for z in &points {
+            let near = brute.iter().any(|p| {
+                p.iter().zip(z).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() <= radius * radius
+            });
+            if !near {
+                brute.push(*z);
+            }
+        }
+        assert!(brute.len() > 100 && brute.len() < 2000, "{}", brute.len());
+        for (lo, hi) in [
+            ([-1.0; 3], [1.0; 3]),
+            ([0.0; 3], [0.1; 3]),
+            ([-2.0; 3], [2.0; 3]),
+        ] {
+            let mut g = GreedySubsampler::new(radius, lo, hi);
+            for z in &points {
+                g.offer(*z);
+            }
+            assert_eq!(g.into_points(), brute, "box {lo:?}..{hi:?}");
+        }
     }
 }

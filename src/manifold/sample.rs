@@ -439,7 +439,10 @@ pub fn epsilon_sample_with(
         });
     }
     let mut sink = GreedySink {
-        greedy: GreedySubsampler::new(rho),
+        greedy: {
+            let ((x0, x1), (y0, y1)) = workspace_box(design);
+            GreedySubsampler::new(rho, [x0, y0, -1.0], [x1, y1, 1.0])
+        },
         offered: 0,
     };
     let counts = fine_cover_into(design, delta, fine, &mut sink);

@@ -214,7 +214,17 @@ fn slice_pairs(
         slices += targets.len();
         progress(done + 1, pairs.len());
     }
-    let mut greedy = GreedySubsampler::new(epsilon / 2.0);
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for z in &fine {
+        for i in 0..3 {
+            lo[i] = lo[i].min(z[i]);
+            hi[i] = hi[i].max(z[i]);
+        }
+    }
+    if fine.is_empty() {
+        (lo, hi) = ([0.0; 3], [0.0; 3]);
+    }
+    let mut greedy = GreedySubsampler::new(epsilon / 2.0, lo, hi);
     for z in &fine {
         greedy.offer(*z);
     }
