@@ -514,11 +514,7 @@ fn wfs_rounds(
         // New real pairs off the diagonal, each once.
         let mut fresh_pairs: Vec<(Vec<f64>, Vec<f64>, f64)> = Vec::new();
         for p in &res.paths {
-            let finite = matches!(
-                p.status,
-                crate::nag::PathStatus::Nonsingular | crate::nag::PathStatus::Singular { .. }
-            );
-            if !finite || !p.is_real(solve.real_tol) {
+            if !p.status.is_finite() || !p.is_real(solve.real_tol) {
                 continue;
             }
             let x = p.solution.as_ref().expect("finite");

@@ -23,7 +23,6 @@ use super::homotopy::ParameterHomotopy;
 use super::monodromy::{MonodromyOptions, MonodromyResult, monodromy_solve};
 use super::multihom::multidegrees;
 use super::rng::Rng;
-use super::solve::PathStatus;
 use super::solve::{
     Coordinates, Parallelism, PathCounts, SolveOptions, SolveResult, solve_total_degree,
     track_parameter_paths, track_paths,
@@ -484,10 +483,7 @@ impl DistanceSolver {
                         // chart calls the path at infinity or failed; the chart's valuation
                         // test can take such a large finite point for one at infinity
                         // (docs/nag.md).
-                        let finite = |s: &PathStatus| {
-                            matches!(s, PathStatus::Nonsingular | PathStatus::Singular { .. })
-                        };
-                        if finite(&p.status) || !finite(&result.paths[i].status) {
+                        if p.status.is_finite() || !result.paths[i].status.is_finite() {
                             p.index = i;
                             result.paths[i] = p;
                         }
@@ -503,11 +499,7 @@ impl DistanceSolver {
         for p in &result.paths {
             // Finite end points, singular (ill-conditioned) ones included: a real one is still
             // a point of V, so its distance bounds the minimum from above and may be it.
-            let finite = matches!(
-                p.status,
-                PathStatus::Nonsingular | PathStatus::Singular { .. }
-            );
-            if !finite || !p.is_real(self.options.real_tol) {
+            if !p.status.is_finite() || !p.is_real(self.options.real_tol) {
                 continue;
             }
             let Some(x) = p.solution.as_ref() else {

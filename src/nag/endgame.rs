@@ -94,12 +94,11 @@ pub fn cauchy_endgame<H: Homotopy>(
     let mut previous: Option<Vec<C64>> = None;
     let mut last_change = f64::INFINITY;
     let mut retries = 0;
-    for _round in 0..options.max_rounds {
+    'rounds: for _round in 0..options.max_rounds {
         let start = x.to_vec();
         let mut sum = vec![C64::default(); n];
         let mut count = 0usize;
         let mut winding = 0;
-        let mut closed = true;
         loop {
             for k in 0..m {
                 let a = C64::from_polar(r, std::f64::consts::TAU * k as f64 / m as f64);
@@ -120,20 +119,16 @@ pub fn cauchy_endgame<H: Homotopy>(
                     return Err(EndgameFailure::LoopNotClosed);
                 }
                 retries += 1;
-                closed = false;
-                break;
+                // Back to the start of this radius, then inwards to the next one.
+                x.copy_from_slice(&start);
+                previous = None;
+                let r_next = r * options.radius_ratio;
+                tracker
+                    .track(x, C64::new(r, 0.0), C64::new(r_next, 0.0))
+                    .map_err(EndgameFailure::Track)?;
+                r = r_next;
+                continue 'rounds;
             }
-        }
-        if !closed {
-            // Back to the start of this radius, then inwards to the next one.
-            x.copy_from_slice(&start);
-            previous = None;
-            let r_next = r * options.radius_ratio;
-            tracker
-                .track(x, C64::new(r, 0.0), C64::new(r_next, 0.0))
-                .map_err(EndgameFailure::Track)?;
-            r = r_next;
-            continue;
         }
         let estimate: Vec<C64> = sum.iter().map(|s| s / count as f64).collect();
         if let Some(prev) = &previous {

@@ -155,6 +155,13 @@ pub enum PathStatus {
     Failed(PathFailure),
 }
 
+impl PathStatus {
+    /// Whether the path ended at a finite point (nonsingular or singular).
+    pub fn is_finite(&self) -> bool {
+        matches!(self, Self::Nonsingular | Self::Singular { .. })
+    }
+}
+
 /// One tracked path.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PathResult {
