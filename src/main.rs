@@ -80,6 +80,9 @@ enum Command {
     /// Print the distance-to-I system at one point (end-point critical points, Lagrange form)
     /// as a Bertini input file, for comparisons with other solvers.
     ExportDistanceSystem(cli::export_distance_system::ExportDistanceSystemArgs),
+    /// The size of the generic fibre of the bottleneck system (W's monodromy) by a complete
+    /// multihomogeneous homotopy: tens of minutes.
+    BottleneckCount(cli::bottleneck_count::BottleneckCountArgs),
     /// Benchmarks.
     Bench(cli::bench::BenchArgs),
 }
@@ -150,6 +153,7 @@ fn run(cli: Cli) -> Result<()> {
         #[cfg(feature = "gui")]
         Command::Tour(args) => cli::tour::run(&args, json),
         Command::Topology(args) => cli::topology::run(&args, json),
+        Command::BottleneckCount(args) => cli::bottleneck_count::run(&args, json),
         Command::ExportDistanceSystem(args) => cli::export_distance_system::run(&args, json),
     }
 }

@@ -33,8 +33,12 @@ pub struct BuildArgs {
     /// The paper's early stop of the bottleneck search for W (4 rounds without a shorter
     /// geometric bottleneck) instead of waiting for monodromy to saturate, for comparison
     /// (docs/manifold.md: on Case 2 it once stopped at W = 0.41956 instead of 0.23840).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "saturated_wfs_stop")]
     pub paper_wfs_stop: bool,
+    /// Wait for monodromy to saturate (eight rounds without a new generic solution) instead of
+    /// stopping when the bottleneck fibre has its certified size, for comparison.
+    #[arg(long)]
+    pub saturated_wfs_stop: bool,
     /// Cache directory: the wfs estimate W (when ε is derived from it) and the roadmap, which
     /// `plan`, `render` and `demo` then load.
     #[arg(long, default_value = ".fivebar-cache")]
@@ -51,8 +55,16 @@ pub fn run(args: &BuildArgs, json: bool) -> Result<()> {
         general_sampler,
         paper_edges,
         paper_wfs_stop,
+        saturated_wfs_stop,
         cache,
     } = args.clone();
+    let wfs_stop = if paper_wfs_stop {
+        fivebar::manifold::wfs::WfsStop::PAPER
+    } else if saturated_wfs_stop {
+        fivebar::manifold::wfs::WfsStop::SATURATED
+    } else {
+        fivebar::manifold::wfs::WfsStop::FIVEBAR
+    };
     build(
         &load_design(&design)?,
         eps,
@@ -60,7 +72,7 @@ pub fn run(args: &BuildArgs, json: bool) -> Result<()> {
         threshold,
         general_sampler,
         paper_edges,
-        paper_wfs_stop,
+        wfs_stop,
         &cache,
         json,
     )
@@ -74,7 +86,7 @@ fn build(
     threshold: Option<f64>,
     general_sampler: bool,
     paper_edges: bool,
-    paper_wfs_stop: bool,
+    wfs_stop: fivebar::manifold::wfs::WfsStop,
     cache_dir: &Path,
     json: bool,
 ) -> Result<()> {
@@ -85,11 +97,7 @@ fn build(
         threshold,
         general_sampler,
         follow_c: !paper_edges,
-        wfs_stop: if paper_wfs_stop {
-            fivebar::manifold::wfs::WfsStop::PAPER
-        } else {
-            fivebar::manifold::wfs::WfsStop::SATURATED
-        },
+        wfs_stop,
         ..BuildOptions::default()
     };
     let wfs = match eps {

@@ -5,6 +5,7 @@
 pub mod animate;
 pub mod args;
 pub mod bench;
+pub mod bottleneck_count;
 pub mod build;
 pub mod converge;
 pub mod curves;

@@ -33,6 +33,10 @@ pub struct SampleArgs {
     /// slices in rotated coordinates solved by parameter homotopies.
     #[arg(long, value_enum, default_value_t = SampleMethod::Charts)]
     pub method: SampleMethod,
+    /// Wait for monodromy to saturate (eight rounds without a new generic solution) instead of
+    /// stopping when the bottleneck fibre has its certified size, for comparison.
+    #[arg(long)]
+    pub saturated_wfs_stop: bool,
 }
 
 /// `sample --method`.
@@ -53,7 +57,13 @@ pub fn run(args: &SampleArgs, json: bool) -> Result<()> {
         out,
         check,
         method,
+        saturated_wfs_stop,
     } = args.clone();
+    let wfs_stop = if saturated_wfs_stop {
+        fivebar::manifold::wfs::WfsStop::SATURATED
+    } else {
+        fivebar::manifold::wfs::WfsStop::FIVEBAR
+    };
     sample(
         &load_design(&design)?,
         eps,
@@ -61,6 +71,7 @@ pub fn run(args: &SampleArgs, json: bool) -> Result<()> {
         out.as_deref(),
         check,
         method,
+        wfs_stop,
         json,
     )
 }
@@ -96,6 +107,7 @@ fn sample(
     out: Option<&Path>,
     check: bool,
     method: SampleMethod,
+    wfs_stop: fivebar::manifold::wfs::WfsStop,
     json: bool,
 ) -> Result<()> {
     use fivebar::manifold::sample::{check_set, coverage_radius, epsilon_sample};
@@ -108,7 +120,11 @@ fn sample(
         Some(e) => (e, None, None),
         None => {
             let t = std::time::Instant::now();
-            let est = estimate_wfs(design, &WfsOptions::default(), &mut |e| {
+            let options = WfsOptions {
+                stop: wfs_stop,
+                ..WfsOptions::default()
+            };
+            let est = estimate_wfs(design, &options, &mut |e| {
                 eprintln!(
                     "wfs: round {:>2}: {} generic solutions, {} real bottlenecks ({} geometric), shortest {}",
                     e.rounds,

@@ -25,13 +25,19 @@
 //! paths → 15, target stage 140 s → 71 s on a slow day, the same W; docs/benchmarks.md). Real end points with
 //! z1 ≠ z2 are bottlenecks; each is tested for being geometric by the exact distance from its
 //! midpoint to C (the end-point distance solver of [`crate::nag::critical`], applied to C).
-//! **Stop** ([`WfsStop`]): by default when monodromy saturates (eight rounds in a row whose
-//! loop over every known generic solution found no new one), or after `max_rounds`; the shortest
-//! geometric bottleneck so far is the estimate. The paper's early stop (rounds without a
-//! shorter bottleneck) is [`WfsStop::PAPER`], for comparison: it once stopped Case 2 after 776
-//! of 3694 generic solutions with W = 0.41956 instead of 0.23840. Saturation is evidence, not
-//! a certificate: on the two-ellipse test curve monodromy saturates with 70 of the 140 generic
-//! solutions a total-degree homotopy finds (yet every real bottleneck; docs/manifold.md).
+//! **Stop** ([`WfsStop`]): for five-bar designs ([`WfsStop::FIVEBAR`], the builds' default)
+//! as soon as monodromy has found [`FIVEBAR_BOTTLENECK_FIBRE`] generic solutions, the size of
+//! the generic fibre counted independently by a complete multihomogeneous homotopy
+//! ([`crate::manifold::bottleneck_count`]): no fibre of the family has more, so the fibre is
+//! then complete — a certificate, where waiting is only evidence. Without it (other
+//! systems, [`WfsOptions::default`], or a special design whose fibre is smaller), when
+//! monodromy saturates (eight rounds in a row whose loop over every known generic solution
+//! found no new one), or after `max_rounds`; the shortest geometric bottleneck so far is the
+//! estimate. Saturation is not completeness: on the two-ellipse test curve monodromy can
+//! saturate with 70 of the 140 generic solutions (yet every real bottleneck;
+//! docs/manifold.md). The paper's early stop (rounds without a shorter bottleneck) is
+//! [`WfsStop::PAPER`], for comparison: it once stopped Case 2 after 776 of 3694 generic
+//! solutions with W = 0.41956 instead of 0.23840.
 //!
 //! **The swap σ(z1, z2, λ, μ) = (z2, z1, −μ, −λ)** maps solutions at shifts (a, b, c, e) to
 //! solutions at (b, a, −e, −c). The search starts from a σ-fixed point (z1 = z2, μ = −λ), so
@@ -49,7 +55,7 @@ use crate::model::Design;
 use crate::nag::critical::{DistanceKind, DistanceSolver};
 use crate::nag::monodromy::{MonodromyOptions, monodromy_solve};
 use crate::nag::point_set::PointSet;
-use crate::nag::solve::{track_parameter_paths_with_detours, track_paths};
+use crate::nag::solve::track_paths;
 
 /// Detours tried per failed path to the real target (one finds fewer bottlenecks on Case 2:
 /// 41 real instead of 48, same W).
@@ -85,7 +91,24 @@ pub enum WfsStop {
         /// Rounds in a row without a shorter geometric bottleneck.
         stale_rounds: usize,
     },
+    /// As soon as monodromy has found `fibre_count` generic solutions, the certified size of
+    /// the fibre (`fivebar bottleneck-count`, [`crate::manifold::bottleneck_count`]): the
+    /// fibre is then complete, a certificate rather than evidence. A system with fewer (a
+    /// special design) never gets there and stops like [`WfsStop::Saturated`].
+    Complete {
+        /// The fibre's certified size.
+        fibre_count: usize,
+        /// Rounds in a row without a new generic solution, if the count is never reached.
+        stale_rounds: usize,
+    },
 }
+
+/// The size of the generic fibre of the five-bar's bottleneck system in the symmetric family
+/// (a = b, c = −e) of the W search, counted by a complete multihomogeneous homotopy:
+/// `fivebar --json bottleneck-count --random-design 1` (345 600 paths, 0 failed after
+/// re-tracks, no duplicate end point; 2026-12-18, docs/manifold.md). An upper bound for the
+/// fibre over the search's base point of every design.
+pub const FIVEBAR_BOTTLENECK_FIBRE: usize = 3694;
 
 impl WfsStop {
     /// The default: monodromy saturated over eight rounds. Fewer are not enough: on the
@@ -95,13 +118,19 @@ impl WfsStop {
     pub const SATURATED: Self = Self::Saturated { stale_rounds: 8 };
     /// The paper's early stop with the patience used before (4 rounds).
     pub const PAPER: Self = Self::NoShorterBottleneck { stale_rounds: 4 };
+    /// For five-bar designs (the default of builds): stop when the fibre is complete
+    /// ([`FIVEBAR_BOTTLENECK_FIBRE`]), else when saturated as [`WfsStop::SATURATED`].
+    pub const FIVEBAR: Self = Self::Complete {
+        fibre_count: FIVEBAR_BOTTLENECK_FIBRE,
+        stale_rounds: 8,
+    };
 
     /// The rounds in a row it waits for (0 is taken as 1).
     pub fn stale_rounds(&self) -> usize {
         match *self {
-            Self::Saturated { stale_rounds } | Self::NoShorterBottleneck { stale_rounds } => {
-                stale_rounds.max(1)
-            }
+            Self::Saturated { stale_rounds }
+            | Self::NoShorterBottleneck { stale_rounds }
+            | Self::Complete { stale_rounds, .. } => stale_rounds.max(1),
         }
     }
 
@@ -110,6 +139,10 @@ impl WfsStop {
         match *self {
             Self::Saturated { stale_rounds } => stale_rounds as f64,
             Self::NoShorterBottleneck { stale_rounds } => -(stale_rounds as f64),
+            Self::Complete {
+                fibre_count,
+                stale_rounds,
+            } => 1e6 + (fibre_count * 1000 + stale_rounds) as f64,
         }
     }
 }
@@ -181,6 +214,10 @@ pub struct WfsEstimate {
     pub target_failures: usize,
     /// Monodromy path segments that did not end nonsingular.
     pub monodromy_lost: usize,
+    /// Whether the generic fibre is known to be complete: monodromy found the certified
+    /// count of [`WfsStop::Complete`].
+    #[serde(default)]
+    pub fibre_complete: bool,
     /// Why the search stopped.
     pub stop: String,
     /// Time in monodromy rounds, milliseconds.
@@ -254,7 +291,7 @@ fn to_chart(x: &[C64], chart: &[C64]) -> Vec<C64> {
 /// The bottleneck polynomials in nv + np variables (variables first), nv and np.
 // Index loops over the equations read best as index loops.
 #[allow(clippy::needless_range_loop)]
-fn bottleneck_polys(f: &[Poly]) -> (Vec<Poly>, usize, usize) {
+pub(crate) fn bottleneck_polys(f: &[Poly]) -> (Vec<Poly>, usize, usize) {
     let n = f[0].n_vars();
     let k = f.len();
     let nv = 2 * n + 2 * k;
@@ -375,13 +412,16 @@ fn wfs_rounds(
     let chart: Vec<C64> = (0..=nv).map(|_| rng.complex_normal()).collect();
     let projective = projective_bottleneck_system(&f, &chart);
     let projective_coords = Coordinates::Projective(vec![(nv, (0..nv).collect())]);
-    // RK4 with full Newton for the target paths: in affine coordinates they were faster than
-    // Padé (37.8 s against 28.4 s on Case 1), in the projective chart about the same (74.1 s
-    // against 71.0 s on a slow day; docs/benchmarks.md). Where the paths end (Case 2, 3693
-    // paths, session 8): 2113 nonsingular (complex and real bottlenecks), 1495 at infinity,
-    // 57 singular (the diagonal and other singular points), 28 failed; ~20 steps each.
+    // The default Padé tracker for the target paths too: RK4 with full Newton had been faster
+    // for them (sessions 7–8: 28.4 s against 37.8 s in affine coordinates, about the same in
+    // the projective chart), but after the tracker work of issue 13 Padé takes Case 2's
+    // target stage from 5.4–7.7 s to 3.5–3.6 s and Case 1's from 8.8–9.2 s to 9.2–9.6 s (the
+    // same bottlenecks and W; two alternated runs each on a slow hour, 2026-12-18). Where
+    // the paths end (Case 2, 3693 paths, session 8): 2113 nonsingular (complex and real
+    // bottlenecks), 1495 at infinity, 57 singular (the diagonal and other singular points),
+    // 28 failed; ~20 steps each.
     let target_solve = SolveOptions {
-        tracker: solve.tracker.as_rk4(),
+        tracker: solve.tracker,
         cauchy: crate::nag::endgame::CauchyOptions {
             max_winding: TARGET_MAX_WINDING,
             max_rounds: TARGET_ENDGAME_ROUNDS,
@@ -404,6 +444,7 @@ fn wfs_rounds(
         target_paths_skipped_by_swap: 0,
         target_failures: 0,
         monodromy_lost: 0,
+        fibre_complete: false,
         stop: "max_rounds".into(),
         monodromy_ms: 0.0,
         target_ms: 0.0,
@@ -485,26 +526,19 @@ fn wfs_rounds(
             Parallelism::Rayon,
         );
         // Failed paths get the detours (through random complex parameters), still with the
-        // short endgame.
-        let failed: Vec<usize> = (0..res.paths.len())
-            .filter(|&i| matches!(res.paths[i].status, crate::nag::PathStatus::Failed(_)))
-            .collect();
-        if !failed.is_empty() {
-            let starts: Vec<Vec<C64>> = failed.iter().map(|&i| fresh_in_chart[i].clone()).collect();
-            let again = track_parameter_paths_with_detours(
-                &projective,
-                &projective_coords,
-                &p0,
-                &target,
-                &starts,
-                &target_solve,
-                Parallelism::Rayon,
-                TARGET_DETOURS,
-            );
-            for (&i, p) in failed.iter().zip(again.paths) {
-                res.paths[i] = crate::nag::PathResult { index: i, ..p };
-            }
-        }
+        // short endgame; the straight segment is not tracked again (it would fail the same
+        // way: Case 1 re-tracked ~170 failed paths for nothing, ~1 s).
+        crate::nag::solve::reroute_failed_paths(
+            &projective,
+            &projective_coords,
+            &p0,
+            &target,
+            &fresh_in_chart,
+            &mut res,
+            &target_solve,
+            Parallelism::Rayon,
+            TARGET_DETOURS,
+        );
         tracked = known.len();
         let counts = res.counts();
         est.target_paths += counts.paths;
@@ -577,6 +611,13 @@ fn wfs_rounds(
         unchanged = if grew { 0 } else { unchanged + 1 };
         progress(&est);
         let patience = options.stop.stale_rounds();
+        if let WfsStop::Complete { fibre_count, .. } = options.stop
+            && known.len() == fibre_count
+        {
+            est.fibre_complete = true;
+            est.stop = "fibre_complete".into();
+            break;
+        }
         if unchanged >= patience {
             est.stop = "monodromy_saturated".into();
             break;
@@ -688,6 +729,44 @@ mod tests {
             WfsStop::Saturated { stale_rounds: 4 }.key(),
             WfsStop::PAPER.key()
         );
+    }
+
+    /// With the fibre's certified size (140 on the test curve,
+    /// `bottleneck_count::tests`), a seed whose monodromy finds all of it stops there, rounds
+    /// before saturation, with the same bottlenecks and W; a seed that stalls below it (seed 1
+    /// at 70) is not called complete and stops by saturation.
+    #[test]
+    fn the_complete_stop_ends_when_the_certified_count_is_reached() {
+        let (f, gap) = two_ellipses();
+        let run = |seed, stop| {
+            let options = WfsOptions {
+                seed,
+                stop,
+                ..WfsOptions::default()
+            };
+            estimate_wfs_of(&f, 2.0, &options, &mut |_| {}).unwrap()
+        };
+        let complete = WfsStop::Complete {
+            fibre_count: 140,
+            stale_rounds: 8,
+        };
+        let (early, saturated) = (run(3, complete), run(3, WfsStop::SATURATED));
+        assert_eq!(saturated.generic_solutions, 140, "{saturated:?}");
+        assert_eq!(early.stop, "fibre_complete", "{early:?}");
+        assert!(early.fibre_complete && !saturated.fibre_complete);
+        assert!(
+            early.rounds + 8 <= saturated.rounds,
+            "{early:?} {saturated:?}"
+        );
+        assert_eq!(early.real_bottlenecks, saturated.real_bottlenecks);
+        assert_eq!(early.w, saturated.w);
+        assert!((early.w.expect("a bottleneck") - gap).abs() < 1e-8);
+        let stalled = run(1, complete);
+        assert!(stalled.generic_solutions < 140, "{stalled:?}");
+        assert_eq!(stalled.stop, "monodromy_saturated", "{stalled:?}");
+        assert!(!stalled.fibre_complete);
+        assert_ne!(complete.key(), WfsStop::SATURATED.key());
+        assert_ne!(WfsStop::FIVEBAR.key(), complete.key());
     }
 
     /// With the default patience every seed finds all 10 real bottlenecks of the test curve,

@@ -716,6 +716,38 @@ pub fn track_parameter_paths_with_detours(
         p_target: p_target.to_vec(),
     };
     let mut result = track_paths(&direct, starts, coords, options, par);
+    reroute_failed_paths(
+        system,
+        coords,
+        p_start,
+        p_target,
+        starts,
+        &mut result,
+        options,
+        par,
+        detours,
+    );
+    result
+}
+
+/// The detours of [`track_parameter_paths_with_detours`] for the paths of `result` (tracked
+/// from `starts`, in order, along the straight segment) that failed: each is replaced by its
+/// first detour that does not fail (marked `retracked`), or stays failed. For a caller that
+/// has tracked the straight segment itself: the direct track is deterministic, so repeating
+/// it would only fail again.
+#[allow(clippy::too_many_arguments)]
+pub fn reroute_failed_paths(
+    system: &PolySystem,
+    coords: &Coordinates,
+    p_start: &[C64],
+    p_target: &[C64],
+    starts: &[Vec<C64>],
+    result: &mut SolveResult,
+    options: &SolveOptions,
+    par: Parallelism,
+    detours: usize,
+) {
+    use super::homotopy::ParameterHomotopy;
     let failed: Vec<usize> = (0..result.paths.len())
         .filter(|&i| matches!(result.paths[i].status, PathStatus::Failed(_)))
         .collect();
@@ -772,5 +804,4 @@ pub fn track_parameter_paths_with_detours(
             result.paths[i] = p;
         }
     }
-    result
 }

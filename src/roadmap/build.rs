@@ -115,8 +115,9 @@ pub struct BuildOptions {
     /// is the paper's plain radius graph, for comparison: its chords can join sheets of C
     /// through ambient space and merge input modes.
     pub follow_c: bool,
-    /// When the bottleneck search for W stops ([`WfsStop::SATURATED`] by default;
-    /// [`WfsStop::PAPER`] is the paper's early stop, for comparison).
+    /// When the bottleneck search for W stops ([`WfsStop::FIVEBAR`] by default: when the
+    /// fibre is complete; [`WfsStop::SATURATED`], the wait for saturation, and
+    /// [`WfsStop::PAPER`], the paper's early stop, for comparison).
     pub wfs_stop: WfsStop,
     /// Threads the build may use ([`Parallelism::install`] around every stage). Not part of
     /// the cache key: the roadmap is the same on any number of threads (tested).
@@ -135,7 +136,7 @@ impl Default for BuildOptions {
             accel_spacing: DEFAULT_ACCEL_SPACING,
             general_sampler: false,
             follow_c: true,
-            wfs_stop: WfsStop::SATURATED,
+            wfs_stop: WfsStop::FIVEBAR,
             parallelism: Parallelism::Rayon,
         }
     }
