@@ -136,6 +136,29 @@ fn design_files_load_and_errors_are_plain() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `bottleneck-count` (a 40-minute homotopy) refuses bad input before it starts: no design,
+/// two designs, an unknown one, an unwritable design file.
+#[test]
+fn bottleneck_count_refuses_bad_input_at_once() {
+    let (ok, _, err) = fivebar(&["bottleneck-count"]);
+    assert!(!ok && err.contains("--random-design"), "{err}");
+    let (ok, _, err) = fivebar(&["bottleneck-count", "case1", "--random-design", "1"]);
+    assert!(!ok && err.contains("cannot be used with"), "{err}");
+    let (ok, _, err) = fivebar(&["bottleneck-count", "case7"]);
+    assert!(!ok && err.contains("built-in"), "{err}");
+    let (ok, _, err) = fivebar(&[
+        "bottleneck-count",
+        "--random-design",
+        "1",
+        "--write-design",
+        "/nonexistent/dir/random.toml",
+    ]);
+    assert!(
+        !ok && err.contains("writing /nonexistent/dir/random.toml"),
+        "{err}"
+    );
+}
+
 fn config_arg(design: &str, phi: f64, psi: f64) -> String {
     let v = json(&[
         "fk",

@@ -238,15 +238,7 @@ mod tests {
     /// paths) must agree, certified.
     #[test]
     fn the_count_of_the_two_ellipse_fibre_agrees_with_total_degree() {
-        let (h, c) = (0.1, 0.05);
-        let x = Poly::var(3, 0);
-        let y = Poly::var(3, 1);
-        let z = Poly::var(3, 2);
-        let plane = &Poly::constant(3, h) + &x.scale(c);
-        let f = vec![
-            &(&(&x * &x) + &(&y * &y).scale(0.25)) - &Poly::constant(3, 1.0),
-            &(&z * &z) - &(&plane * &plane),
-        ];
+        let (f, _) = crate::manifold::wfs::tests::two_ellipses();
         for symmetric in [true, false] {
             let options = FibreCountOptions {
                 symmetric,

@@ -635,7 +635,7 @@ fn wfs_rounds(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// The projective system vanishes at the chart image of every solution of the affine one
@@ -679,7 +679,7 @@ mod tests {
     /// distance h − c from both curves and farther from every other point), the shortest one:
     /// W = h − c by construction. (No continuous symmetry, so bottlenecks are isolated.)
     /// Returns the equations and h − c.
-    fn two_ellipses() -> (Vec<Poly>, f64) {
+    pub(crate) fn two_ellipses() -> (Vec<Poly>, f64) {
         let (h, c) = (0.1, 0.05);
         let x = Poly::var(3, 0);
         let y = Poly::var(3, 1);
