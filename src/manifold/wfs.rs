@@ -574,13 +574,16 @@ fn wfs_rounds(
             }
             fresh_pairs.push((z1, z2, length));
         }
-        // The midpoint tests, in parallel (each is an independent 24-path-class solve).
+        // The midpoint tests, in parallel, and each solve's paths in parallel too: a few
+        // midpoints are ~70× dearer than the rest (Case 1: six of 54 take 0.16–0.71 s, most of
+        // their 52 critical points singular, a degenerate distance function there), and one
+        // thread per midpoint left the other thread idle behind them.
         use rayon::prelude::*;
         let tested: Vec<Bottleneck> = fresh_pairs
             .into_par_iter()
             .map(|(z1, z2, length)| {
                 let mid: Vec<f64> = z1.iter().zip(&z2).map(|(a, b)| 0.5 * (a + b)).collect();
-                let crit = to_c.solve(&mid, Parallelism::Sequential);
+                let crit = to_c.solve(&mid, Parallelism::Rayon);
                 let clearance = crit
                     .min_distance(None)
                     .map_or(f64::INFINITY, |c| c.distance);
