@@ -162,6 +162,12 @@ impl Poly {
         out
     }
 
+    /// `self` divided by its largest absolute coefficient, so that it is 1 (how the homotopy
+    /// systems take their equations: rescaling an equation does not move its zeros).
+    pub fn normalized(&self) -> Self {
+        self.scale(1.0 / self.max_abs_coeff())
+    }
+
     /// `self^k` by repeated squaring.
     pub fn pow(&self, mut k: u32) -> Self {
         let mut base = self.clone();

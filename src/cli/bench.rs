@@ -177,7 +177,7 @@ pub fn run_compare() -> Result<Vec<BenchRow>> {
     let z = d.forward_kinematics(1.0, 2.0)?[0].config.z;
     let eqs: Vec<_> = fivebar::roadmap::clearance::input_singularity_equations(&d)
         .iter()
-        .map(|f| f.scale(1.0 / f.max_abs_coeff()))
+        .map(fivebar::poly::Poly::normalized)
         .collect();
     let polys = distance_polys(&eqs, DistanceKind::Endpoint, &d.frame().z_to_canonical(&z));
     rows.push(total_degree_row(

@@ -51,7 +51,7 @@ fn export_distance_system(design: &Design, point: &str) -> Result<DistanceSystem
     let c = design.frame().z_to_canonical(&p.z);
     let eqs: Vec<_> = fivebar::roadmap::clearance::input_singularity_equations(design)
         .iter()
-        .map(|f| f.scale(1.0 / f.max_abs_coeff()))
+        .map(fivebar::poly::Poly::normalized)
         .collect();
     let polys = distance_polys(&eqs, DistanceKind::Endpoint, &c);
     let names: Vec<String> = (0..6)

@@ -101,10 +101,7 @@ pub fn bottleneck_system_at_random_parameters(
     symmetric: bool,
     rng: &mut Rng,
 ) -> (Vec<Poly>, Vec<Vec<usize>>) {
-    let f: Vec<Poly> = f_in
-        .iter()
-        .map(|p| p.scale(1.0 / p.max_abs_coeff()))
-        .collect();
+    let f: Vec<Poly> = f_in.iter().map(Poly::normalized).collect();
     let (n, k) = (f[0].n_vars(), f.len());
     let (polys, nv, np) = super::wfs::bottleneck_polys(&f);
     let mut parameters: Vec<f64> = (0..np).map(|_| rng.normal()).collect();
@@ -173,7 +170,7 @@ fn count_on_pool(
         for p in r.paths {
             statuses[c * CHUNK + p.index] = Some((p.status, p.solution));
         }
-        let done = (c * CHUNK + chunk.len()).min(total);
+        let done = c * CHUNK + chunk.len();
         if !progress(done, total) {
             return Err(FibreCountError::Cancelled { done, total });
         }

@@ -1,7 +1,8 @@
 //! The manifold layer: the weak-feature-size estimate W of C from geometric 2-bottlenecks
-//! ([`wfs`]) with an independent count of its generic fibre ([`bottleneck_count`]), ε-samples of C by the closed-form charts ([`sample`]) or by coordinate slices
-//! solved with parameter homotopies ([`slices`]), greedy subsampling ([`greedy`]) and a KD-tree
-//! over ℝ⁶ ([`kdtree`]).
+//! ([`wfs`]) with an independent count of its generic fibre ([`bottleneck_count`]), ε-samples
+//! of C by the closed-form charts ([`sample`]) or by coordinate slices solved with parameter
+//! homotopies ([`slices`]), greedy subsampling ([`greedy`]) and a KD-tree over ℝ⁶
+//! ([`kdtree`]).
 
 pub mod bottleneck_count;
 pub mod greedy;

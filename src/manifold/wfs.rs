@@ -110,19 +110,25 @@ pub enum WfsStop {
 /// fibre over the search's base point of every design.
 pub const FIVEBAR_BOTTLENECK_FIBRE: usize = 3694;
 
+/// Rounds without a new generic solution after which monodromy counts as saturated, in
+/// [`WfsStop::SATURATED`] and as the fallback of [`WfsStop::FIVEBAR`].
+pub const SATURATION_ROUNDS: usize = 8;
+
 impl WfsStop {
     /// The default: monodromy saturated over eight rounds. Fewer are not enough: on the
     /// two-ellipse test curve monodromy stalls for several rounds on sets of 48–96 of its 140
     /// generic solutions, and with 2 (or 4) stale rounds 3 (2) of 8 seeds stopped with 6 of its
     /// 10 real bottlenecks; with 8 every seed found all 10 (docs/manifold.md).
-    pub const SATURATED: Self = Self::Saturated { stale_rounds: 8 };
+    pub const SATURATED: Self = Self::Saturated {
+        stale_rounds: SATURATION_ROUNDS,
+    };
     /// The paper's early stop with the patience used before (4 rounds).
     pub const PAPER: Self = Self::NoShorterBottleneck { stale_rounds: 4 };
     /// For five-bar designs (the default of builds): stop when the fibre is complete
     /// ([`FIVEBAR_BOTTLENECK_FIBRE`]), else when saturated as [`WfsStop::SATURATED`].
     pub const FIVEBAR: Self = Self::Complete {
         fibre_count: FIVEBAR_BOTTLENECK_FIBRE,
-        stale_rounds: 8,
+        stale_rounds: SATURATION_ROUNDS,
     };
 
     /// The rounds in a row it waits for (0 is taken as 1).
@@ -369,10 +375,7 @@ fn wfs_rounds(
     options: &WfsOptions,
     progress: &mut (dyn FnMut(&WfsEstimate) + Send),
 ) -> Result<WfsEstimate, crate::nag::critical::CriticalError> {
-    let f: Vec<Poly> = f_in
-        .iter()
-        .map(|p| p.scale(1.0 / p.max_abs_coeff()))
-        .collect();
+    let f: Vec<Poly> = f_in.iter().map(Poly::normalized).collect();
     let n = f[0].n_vars();
     let system = bottleneck_system(&f);
     let (nv, np) = (system.n_vars(), system.n_params());
@@ -810,7 +813,7 @@ pub(crate) mod tests {
         let est = estimate_wfs_of(&f, 2.0, &WfsOptions::default(), &mut |_| {}).unwrap();
         assert_eq!(est.stop, "monodromy_saturated", "{est:?}");
         assert!((est.w.expect("a bottleneck") - gap).abs() < 1e-8, "{est:?}");
-        let f_scaled: Vec<Poly> = f.iter().map(|p| p.scale(1.0 / p.max_abs_coeff())).collect();
+        let f_scaled: Vec<Poly> = f.iter().map(Poly::normalized).collect();
         let (polys, _nv, np) = bottleneck_polys(&f_scaled);
         let target: Vec<Poly> = polys
             .iter()

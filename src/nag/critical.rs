@@ -355,10 +355,7 @@ impl DistanceSolver {
         // Scale each equation to unit largest coefficient: V is unchanged, the multipliers λ_j
         // rescale, and the Lagrange system is far better conditioned (the five-bar's g has
         // coefficients ~1e-2 next to F3's 1).
-        let scaled: Vec<Poly> = eqs
-            .iter()
-            .map(|f| f.scale(1.0 / f.max_abs_coeff()))
-            .collect();
+        let scaled: Vec<Poly> = eqs.iter().map(Poly::normalized).collect();
         let eqs = &scaled[..];
         let mut rng = Rng::new(seed);
         let (system, coords, charts) = projective_system(eqs, kind, &mut rng);
