@@ -12,6 +12,9 @@
 //! 2. Greedy subsampling ([`super::greedy`]) with radius ρ: a point is kept unless a kept point
 //!    lies within ρ.
 //!
+//! Steps 1 and 2 are one stream, in grid order ([`super::chart_cover`]); it runs on every
+//! thread of the current rayon pool with the sequential result.
+//!
 //! Two densities ([`SampleDensity`]), both with δ_f + ρ = ε: `Net` (the default) refines cells
 //! down to δ_f = ε/10 and keeps points at ρ = 0.9 ε, so the sample is close to an ε-net
 //! (measured coverage just under ε); a cell is not refined when each of its corners already
@@ -29,8 +32,8 @@
 //! All points are base-frame configurations z = (x, y, cos φ, sin φ, cos ψ, sin ψ).
 
 use crate::model::Design;
-use crate::model::config::distance as dist;
 
+use super::chart_cover::{Refinement, chart_cover};
 use super::greedy::GreedySubsampler;
 use super::kdtree::KdTree;
 
@@ -70,175 +73,6 @@ pub enum SampleError {
 
 /// Largest fine cover attempted.
 pub const MAX_FINE_POINTS: f64 = 4e7;
-
-/// Where the chart cover's points go.
-pub trait CoverSink {
-    /// Takes one point of the cover.
-    fn offer(&mut self, z: [f64; 6]);
-    /// Whether every point within `margin` of each of `corners` is already within the
-    /// subsampling radius of a kept point, so that a cell with these corners (every point of
-    /// which is within `margin` of a corner) need not be refined. Plain sinks say no.
-    fn covers(&self, _corners: &[&[f64; 6]], _margin: f64) -> bool {
-        false
-    }
-}
-
-impl<F: FnMut([f64; 6])> CoverSink for F {
-    fn offer(&mut self, z: [f64; 6]) {
-        self(z)
-    }
-}
-
-/// The greedy subsampler as a sink, counting the points offered.
-struct GreedySink {
-    greedy: GreedySubsampler,
-    offered: usize,
-}
-
-impl CoverSink for GreedySink {
-    fn offer(&mut self, z: [f64; 6]) {
-        self.offered += 1;
-        self.greedy.offer(z);
-    }
-    fn covers(&self, corners: &[&[f64; 6]], margin: f64) -> bool {
-        let r = self.greedy.radius() - margin;
-        r > 0.0 && corners.iter().all(|c| self.greedy.has_within(c, r))
-    }
-}
-
-/// How far cells are refined.
-#[derive(Clone, Copy, Debug)]
-struct Refinement {
-    /// Cells whose corners are at most this far apart are not split.
-    fine: f64,
-    /// Extra levels, beyond the base depth, allowed to reach `fine` from the grid spacing.
-    extra_depth: u32,
-}
-
-/// Emits the points of a chart on a grid; each grid cell (of one branch) whose corners are
-/// farther apart than `refine.fine` is split into four, recursively, unless the sink says the
-/// cell is already covered. `chart(u, v)` returns the configurations there, one per branch,
-/// or `None` per branch.
-fn chart_cover<const B: usize>(
-    u_range: (f64, f64),
-    v_range: (f64, f64),
-    steps: (usize, usize),
-    refine: Refinement,
-    chart: &dyn Fn(f64, f64) -> [Option<[f64; 6]>; B],
-    emit: &mut dyn CoverSink,
-) {
-    let (nu, nv) = steps;
-    let hu = (u_range.1 - u_range.0) / nu as f64;
-    let hv = (v_range.1 - v_range.0) / nv as f64;
-    let at = |i: usize, j: usize| chart(u_range.0 + hu * i as f64, v_range.0 + hv * j as f64);
-    let emit_row = |row: &[[Option<[f64; 6]>; B]], emit: &mut dyn CoverSink| {
-        for cell in row {
-            for z in cell.iter().flatten() {
-                emit.offer(*z);
-            }
-        }
-    };
-    let mut prev_row: Vec<[Option<[f64; 6]>; B]> = (0..=nv).map(|j| at(0, j)).collect();
-    emit_row(&prev_row, emit);
-    for i in 1..=nu {
-        let row: Vec<[Option<[f64; 6]>; B]> = (0..=nv).map(|j| at(i, j)).collect();
-        emit_row(&row, emit);
-        let u0 = u_range.0 + hu * (i - 1) as f64;
-        for j in 1..=nv {
-            let v0 = v_range.0 + hv * (j - 1) as f64;
-            let corners = [prev_row[j - 1], row[j - 1], prev_row[j], row[j]];
-            refine_cell(u0, v0, hu, hv, corners, [true; B], 0, refine, chart, emit);
-        }
-        prev_row = row;
-    }
-}
-
-/// Refinement depth of cells with a corner outside the chart.
-const PARTIAL_CELL_DEPTH: u32 = 3;
-/// Refinement depth of cells inside the chart.
-const FULL_CELL_DEPTH: u32 = 3;
-
-/// Quad refinement of one cell, all branches at once (one chart evaluation serves every
-/// branch); corners in the order (u0,v0), (u1,v0), (u0,v1), (u1,v1). Missing corners (the
-/// chart's edge) count as far away. `active[b]`: branch b still wants refining.
-#[allow(clippy::too_many_arguments)]
-fn refine_cell<const B: usize>(
-    u0: f64,
-    v0: f64,
-    hu: f64,
-    hv: f64,
-    corners: [[Option<[f64; 6]>; B]; 4],
-    mut active: [bool; B],
-    depth: u32,
-    refine: Refinement,
-    chart: &dyn Fn(f64, f64) -> [Option<[f64; 6]>; B],
-    emit: &mut dyn CoverSink,
-) {
-    for b in 0..B {
-        if !active[b] {
-            continue;
-        }
-        let present: Vec<&[f64; 6]> = corners.iter().filter_map(|c| c[b].as_ref()).collect();
-        // Cells at the chart's edge (a corner missing) are refined less deep: the other chart
-        // covers beyond the edge.
-        let max_depth = if present.len() == 4 {
-            FULL_CELL_DEPTH + refine.extra_depth
-        } else {
-            PARTIAL_CELL_DEPTH
-        };
-        if depth >= max_depth || present.is_empty() {
-            active[b] = false;
-            continue;
-        }
-        let spread = present
-            .iter()
-            .flat_map(|a| present.iter().map(move |c| dist(a, c)))
-            .fold(0.0, f64::max);
-        // Fine enough, or (to first order, every point of the cell being within `spread` of a
-        // corner) already covered: whatever a split would emit, the greedy step would reject.
-        if present.len() == 4 && (spread <= refine.fine || emit.covers(&present, spread)) {
-            active[b] = false;
-        }
-    }
-    if !active.iter().any(|&a| a) {
-        return;
-    }
-    let (hu2, hv2) = (0.5 * hu, 0.5 * hv);
-    let p = |du: f64, dv: f64| chart(u0 + du, v0 + dv);
-    let bottom = p(hu2, 0.0);
-    let left = p(0.0, hv2);
-    let center = p(hu2, hv2);
-    let right = p(hu, hv2);
-    let top = p(hu2, hv);
-    for pt in [&bottom, &left, &center, &right, &top] {
-        for b in 0..B {
-            if let (true, Some(z)) = (active[b], pt[b]) {
-                emit.offer(z);
-            }
-        }
-    }
-    let [c00, c10, c01, c11] = corners;
-    let quarters = [
-        (0.0, 0.0, [c00, bottom, left, center]),
-        (hu2, 0.0, [bottom, c10, center, right]),
-        (0.0, hv2, [left, center, c01, top]),
-        (hu2, hv2, [center, right, top, c11]),
-    ];
-    for (du, dv, sub) in quarters {
-        refine_cell(
-            u0 + du,
-            v0 + dv,
-            hu2,
-            hv2,
-            sub,
-            active,
-            depth + 1,
-            refine,
-            chart,
-            emit,
-        );
-    }
-}
 
 /// Points of I (C, D, F collinear), base frame, from a grid of `n` values of φ and of ψ, for
 /// the stretched and the folded dyad.
@@ -284,14 +118,14 @@ pub fn input_singularity_points(design: &Design, n: usize, offset: f64) -> Vec<[
 }
 
 /// Bounding box of the workspace (P), base frame: the disc about A of radius l1 + |CP|.
-fn workspace_box(design: &Design) -> ((f64, f64), (f64, f64)) {
+pub(super) fn workspace_box(design: &Design) -> ((f64, f64), (f64, f64)) {
     let p = design.params();
     let r = p.l1 + design.coupler_radius();
     ((p.a_x - r, p.a_x + r), (p.a_y - r, p.a_y + r))
 }
 
 /// FK configurations (both branches) at (φ, ψ).
-fn fk_chart(design: &Design, phi: f64, psi: f64) -> [Option<[f64; 6]>; 2] {
+pub(super) fn fk_chart(design: &Design, phi: f64, psi: f64) -> [Option<[f64; 6]>; 2] {
     match design.forward_kinematics(phi, psi) {
         Ok(s) => [Some(s[0].config.z), Some(s[1].config.z)],
         Err(_) => [None, None],
@@ -299,7 +133,7 @@ fn fk_chart(design: &Design, phi: f64, psi: f64) -> [Option<[f64; 6]>; 2] {
 }
 
 /// IK configurations by working mode (+,+), (+,−), (−,+), (−,−) at (x, y).
-fn ik_chart(design: &Design, x: f64, y: f64) -> [Option<[f64; 6]>; 4] {
+pub(super) fn ik_chart(design: &Design, x: f64, y: f64) -> [Option<[f64; 6]>; 4] {
     let mut out = [None; 4];
     if let Ok(sols) = design.inverse_kinematics(x, y) {
         for s in sols {
@@ -310,17 +144,15 @@ fn ik_chart(design: &Design, x: f64, y: f64) -> [Option<[f64; 6]>; 4] {
     out
 }
 
-/// Emits a fine cover of C with chart spacing `delta` (see the module docs); returns the
-/// counts from FK, IK and I.
-pub fn fine_cover(design: &Design, delta: f64, emit: &mut dyn FnMut([f64; 6])) -> [usize; 3] {
-    let mut sink = emit;
-    fine_cover_into(design, delta, delta, &mut sink)
-}
-
-/// A cover whose grids have spacing about `delta` and whose cells are refined down to
-/// `fine` ≤ `delta` where the sink does not already cover them; returns the counts from FK, IK
-/// and I.
-fn fine_cover_into(design: &Design, delta: f64, fine: f64, emit: &mut dyn CoverSink) -> [usize; 3] {
+/// Streams a cover whose grids have spacing about `delta` and whose cells are refined down to
+/// `fine` ≤ `delta` where `greedy` does not already cover them into `greedy`; returns the
+/// points offered from FK, IK and I.
+fn fine_cover_into(
+    design: &Design,
+    delta: f64,
+    fine: f64,
+    greedy: &mut GreedySubsampler,
+) -> [usize; 3] {
     let refine = Refinement {
         fine,
         extra_depth: (delta / fine).log2().ceil().max(0.0) as u32,
@@ -331,62 +163,34 @@ fn fine_cover_into(design: &Design, delta: f64, fine: f64, emit: &mut dyn CoverS
     let speed = (1.0 + 4.0 * l * l).sqrt();
     let n_ang = ((2.0 * pi * speed / delta).ceil() as usize).max(8);
     let mut counts = [0usize; 3];
-    {
-        let mut e = Counting {
-            inner: &mut *emit,
-            count: &mut counts[0],
-        };
-        chart_cover(
-            (-pi, pi),
-            (-pi, pi),
-            (n_ang, n_ang),
-            refine,
-            &|u, v| fk_chart(design, u, v),
-            &mut e,
-        );
-    }
-    {
-        let (bx, by) = workspace_box(design);
-        // Where IK is well conditioned the angles move by about 1/ℓ per unit of P.
-        let speed = (1.0 + 2.0 / (l * l)).sqrt();
-        let nx = (((bx.1 - bx.0) * speed / delta).ceil() as usize).max(8);
-        let ny = (((by.1 - by.0) * speed / delta).ceil() as usize).max(8);
-        let mut e = Counting {
-            inner: &mut *emit,
-            count: &mut counts[1],
-        };
-        chart_cover(
-            bx,
-            by,
-            (nx, ny),
-            refine,
-            &|u, v| ik_chart(design, u, v),
-            &mut e,
-        );
-    }
+    counts[0] = chart_cover(
+        (-pi, pi),
+        (-pi, pi),
+        (n_ang, n_ang),
+        refine,
+        &|u, v| fk_chart(design, u, v),
+        greedy,
+    );
+    let (bx, by) = workspace_box(design);
+    // Where IK is well conditioned the angles move by about 1/ℓ per unit of P.
+    let speed_ik = (1.0 + 2.0 / (l * l)).sqrt();
+    let nx = (((bx.1 - bx.0) * speed_ik / delta).ceil() as usize).max(8);
+    let ny = (((by.1 - by.0) * speed_ik / delta).ceil() as usize).max(8);
+    counts[1] = chart_cover(
+        bx,
+        by,
+        (nx, ny),
+        refine,
+        &|u, v| ik_chart(design, u, v),
+        greedy,
+    );
     // Points along I, at the fine spacing (I is where the FK chart folds).
     let n_i = ((n_ang as f64) * delta / fine).ceil() as usize;
     for z in input_singularity_points(design, 4 * n_i, 0.0) {
         counts[2] += 1;
-        emit.offer(z);
+        greedy.offer(z);
     }
     counts
-}
-
-/// A sink that counts what passes through it.
-struct Counting<'a> {
-    inner: &'a mut dyn CoverSink,
-    count: &'a mut usize,
-}
-
-impl CoverSink for Counting<'_> {
-    fn offer(&mut self, z: [f64; 6]) {
-        *self.count += 1;
-        self.inner.offer(z);
-    }
-    fn covers(&self, corners: &[&[f64; 6]], margin: f64) -> bool {
-        self.inner.covers(corners, margin)
-    }
 }
 
 /// How densely [`epsilon_sample_with`] samples, for the same guarantee ρ + δ_f = ε.
@@ -438,18 +242,13 @@ pub fn epsilon_sample_with(
             limit: MAX_FINE_POINTS,
         });
     }
-    let mut sink = GreedySink {
-        greedy: {
-            let ((x0, x1), (y0, y1)) = workspace_box(design);
-            GreedySubsampler::new(rho, [x0, y0, -1.0], [x1, y1, 1.0])
-        },
-        offered: 0,
-    };
-    let counts = fine_cover_into(design, delta, fine, &mut sink);
+    let ((x0, x1), (y0, y1)) = workspace_box(design);
+    let mut greedy = GreedySubsampler::new(rho, [x0, y0, -1.0], [x1, y1, 1.0]);
+    let counts = fine_cover_into(design, delta, fine, &mut greedy);
     Ok(Sample {
-        points: sink.greedy.into_points(),
+        points: greedy.into_points(),
         epsilon,
-        fine_points: sink.offered,
+        fine_points: counts.iter().sum(),
         fine_by_chart: counts,
     })
 }

@@ -1,0 +1,580 @@
+//! A chart's share of the fine cover, streamed into the greedy subsampler: the chart's points
+//! on a grid, and each grid cell (of one branch) whose corners are farther apart than the
+//! target δ_f split into four, recursively, unless the subsampler already covers it (every
+//! corner has a kept point within ρ − the corners' spread). The result is defined by the
+//! sequential order — rows of the grid, cells along a row, then the quad recursion, branches
+//! in order — and is computed on every thread of the current rayon pool, bit for bit the same.
+//!
+//! How: a chunk of cells is first **speculated** in parallel against a snapshot of the kept
+//! set (chart evaluations, the refinement tree, which points the snapshot already rejects and
+//! which cell corners it already covers), then **replayed** in order on the live set. The kept
+//! set only grows, so a point the snapshot rejects is rejected in order too, and a cell the
+//! snapshot covers is covered in order: the trees the replay walks are subtrees of the
+//! speculated ones, and all the replay asks is whether a point kept *since* the snapshot
+//! decides ([`GreedySubsampler::has_within_since`], one look-up per cell). The grid row's own
+//! points go first, the same way, so each chunk's snapshot holds the row before it.
+
+use rayon::prelude::*;
+
+use super::greedy::{GreedySubsampler, Recent};
+use crate::model::config::distance as dist;
+
+/// A chart: the configurations at (u, v), one per branch, or `None` per branch.
+pub(super) type Chart<'a, const B: usize> = &'a (dyn Fn(f64, f64) -> [Option<[f64; 6]>; B] + Sync);
+
+/// How far cells are refined.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Refinement {
+    /// Cells whose corners are at most this far apart are not split.
+    pub fine: f64,
+    /// Extra levels, beyond the base depth, allowed to reach `fine` from the grid spacing.
+    pub extra_depth: u32,
+}
+
+/// Refinement depth of cells with a corner outside the chart.
+const PARTIAL_CELL_DEPTH: u32 = 3;
+/// Refinement depth of cells inside the chart.
+const FULL_CELL_DEPTH: u32 = 3;
+
+/// Cells speculated together before a replay: small enough that the snapshot stays fresh and
+/// the trees small, large enough to spread over the threads.
+const CHUNK_CELLS: usize = 64;
+
+thread_local! {
+    /// Each thread's ring of recent answers, kept from chunk to chunk (the next chunk's points
+    /// lie next to the last one's).
+    static RING: std::cell::RefCell<Recent> = std::cell::RefCell::new(Recent::default());
+}
+
+/// One chart value per branch.
+type Point<const B: usize> = [Option<[f64; 6]>; B];
+
+/// What the speculation decided for one branch of one cell.
+#[derive(Clone, Copy, Debug)]
+enum Verdict {
+    /// Not refined, whatever the kept set (inactive, too deep, no corner, or fine enough).
+    Stop,
+    /// Refined whatever the kept set (a cell at the chart's edge).
+    Refine,
+    /// Refined unless each corner has a kept point within `r`. The snapshot was asked about
+    /// the corners in order until one had none: bit k of `covered` is set for each corner
+    /// before that one, and the corners after it were not asked.
+    Ask { r: f64, covered: u8, asked: u8 },
+}
+
+/// A speculated cell of the quad recursion (depth-first order).
+struct Node<const B: usize> {
+    verdict: [Verdict; B],
+    /// Nodes in this subtree, this one included.
+    subtree_len: u32,
+    /// Where this cell's split points start in the tree's point list.
+    points_at: u32,
+    /// Bit 5b + k: split point k (bottom, left, centre, right, top) of branch b is present
+    /// (the branch refined, the chart defined there); its values follow in the point list in
+    /// the order k, then b.
+    present: u32,
+    /// The same bits: the snapshot has a kept point within ρ of that split point.
+    near: u32,
+}
+
+/// The speculation of one top-level cell: nodes in depth-first order and the split points.
+#[derive(Default)]
+struct Tree<const B: usize> {
+    nodes: Vec<Node<B>>,
+    points: Vec<[f64; 6]>,
+}
+
+impl<const B: usize> Tree<B> {
+    /// The split points of `node`, per point and branch.
+    fn mids(&self, node: &Node<B>) -> [Point<B>; 5] {
+        let mut at = node.points_at as usize;
+        std::array::from_fn(|k| {
+            std::array::from_fn(|b| {
+                (node.present & (1 << (5 * b + k)) != 0).then(|| {
+                    at += 1;
+                    self.points[at - 1]
+                })
+            })
+        })
+    }
+}
+
+/// Streams the chart's cover into `greedy` (see the module docs); returns the number of
+/// points offered.
+pub(super) fn chart_cover<const B: usize>(
+    u_range: (f64, f64),
+    v_range: (f64, f64),
+    steps: (usize, usize),
+    refine: Refinement,
+    chart: Chart<'_, B>,
+    greedy: &mut GreedySubsampler,
+) -> usize {
+    let (nu, nv) = steps;
+    let hu = (u_range.1 - u_range.0) / nu as f64;
+    let hv = (v_range.1 - v_range.0) / nv as f64;
+    let mut offered = 0;
+    let mut prev_row = grid_row(u_range.0, v_range, hv, nv, chart, greedy, &mut offered);
+    for i in 1..=nu {
+        let u1 = u_range.0 + hu * i as f64;
+        let row = grid_row(u1, v_range, hv, nv, chart, greedy, &mut offered);
+        let u0 = u_range.0 + hu * (i - 1) as f64;
+        let cells: Vec<usize> = (1..=nv).collect();
+        let corners = |j: usize| [prev_row[j - 1], row[j - 1], prev_row[j], row[j]];
+        for chunk in cells.chunks(CHUNK_CELLS) {
+            let since = greedy.len();
+            let snapshot = &*greedy;
+            let trees: Vec<Tree<B>> = chunk
+                .par_iter()
+                .map(|&j| {
+                    RING.with_borrow_mut(|recent| {
+                        let v0 = v_range.0 + hv * (j - 1) as f64;
+                        let mut tree = Tree::default();
+                        let cell = Cell { u0, v0, hu, hv };
+                        let (c, a) = (corners(j), [true; B]);
+                        speculate(cell, c, a, 0, refine, chart, snapshot, recent, &mut tree);
+                        tree
+                    })
+                })
+                .collect();
+            for (&j, tree) in chunk.iter().zip(&trees) {
+                let mut cursor = 0;
+                replay(
+                    tree,
+                    &mut cursor,
+                    corners(j),
+                    [true; B],
+                    greedy,
+                    since,
+                    &mut offered,
+                );
+                debug_assert_eq!(cursor, tree.nodes.len());
+            }
+        }
+        prev_row = row;
+    }
+    offered
+}
+
+/// The chart's values at u on the grid of v, offered in order; returns them.
+fn grid_row<const B: usize>(
+    u: f64,
+    v_range: (f64, f64),
+    hv: f64,
+    nv: usize,
+    chart: Chart<'_, B>,
+    greedy: &mut GreedySubsampler,
+    offered: &mut usize,
+) -> Vec<Point<B>> {
+    let since = greedy.len();
+    let snapshot = &*greedy;
+    let rho = snapshot.radius();
+    let speculated: Vec<(Point<B>, [bool; B])> = (0..=nv)
+        .into_par_iter()
+        .map(|j| {
+            let p = chart(u, v_range.0 + hv * j as f64);
+            let near = RING.with_borrow_mut(|recent| {
+                std::array::from_fn(|b| p[b].is_some_and(|z| snapshot.has_within(&z, rho, recent)))
+            });
+            (p, near)
+        })
+        .collect();
+    for (p, near) in &speculated {
+        offer_point(p, near, &[true; B], greedy, since, offered);
+    }
+    speculated.into_iter().map(|(p, _)| p).collect()
+}
+
+/// Offers the present values of the active branches, in branch order.
+fn offer_point<const B: usize>(
+    p: &Point<B>,
+    near: &[bool; B],
+    active: &[bool; B],
+    greedy: &mut GreedySubsampler,
+    since: usize,
+    offered: &mut usize,
+) {
+    for b in 0..B {
+        if let (true, Some(z)) = (active[b], p[b]) {
+            *offered += 1;
+            if !near[b] {
+                greedy.offer_since(z, since);
+            }
+        }
+    }
+}
+
+/// A cell of the chart's parameter plane: lower corner and sides.
+#[derive(Clone, Copy, Debug)]
+struct Cell {
+    u0: f64,
+    v0: f64,
+    hu: f64,
+    hv: f64,
+}
+
+impl Cell {
+    /// The quarters, in the order bottom-left, bottom-right, top-left, top-right.
+    fn quarters(self) -> [Cell; 4] {
+        let (hu, hv) = (0.5 * self.hu, 0.5 * self.hv);
+        [(0.0, 0.0), (hu, 0.0), (0.0, hv), (hu, hv)].map(|(du, dv)| Cell {
+            u0: self.u0 + du,
+            v0: self.v0 + dv,
+            hu,
+            hv,
+        })
+    }
+}
+
+/// The corners of the four quarters, from the cell's corners (order (u0,v0), (u1,v0),
+/// (u0,v1), (u1,v1)) and its split points.
+fn quarter_corners<const B: usize>(
+    corners: [Point<B>; 4],
+    mids: &[Point<B>; 5],
+) -> [[Point<B>; 4]; 4] {
+    let [c00, c10, c01, c11] = corners;
+    let [bottom, left, center, right, top] = *mids;
+    [
+        [c00, bottom, left, center],
+        [bottom, c10, center, right],
+        [left, center, c01, top],
+        [center, right, top, c11],
+    ]
+}
+
+/// The speculation of one cell (and its subtree) against `snapshot`, appended to `tree` in
+/// depth-first order. Missing corners (the chart's edge) count as far away; `active[b]`:
+/// branch b still wants refining.
+#[allow(clippy::too_many_arguments)]
+fn speculate<const B: usize>(
+    cell: Cell,
+    corners: [Point<B>; 4],
+    active: [bool; B],
+    depth: u32,
+    refine: Refinement,
+    chart: Chart<'_, B>,
+    snapshot: &GreedySubsampler,
+    recent: &mut Recent,
+    tree: &mut Tree<B>,
+) {
+    let rho = snapshot.radius();
+    let verdict: [Verdict; B] = std::array::from_fn(|b| {
+        if !active[b] {
+            return Verdict::Stop;
+        }
+        let n_present = corners.iter().filter(|c| c[b].is_some()).count();
+        // Cells at the chart's edge (a corner missing) are refined less deep: the other chart
+        // covers beyond the edge.
+        let max_depth = if n_present == 4 {
+            FULL_CELL_DEPTH + refine.extra_depth
+        } else {
+            PARTIAL_CELL_DEPTH
+        };
+        if depth >= max_depth || n_present == 0 {
+            return Verdict::Stop;
+        }
+        if n_present < 4 {
+            return Verdict::Refine;
+        }
+        let c: [&[f64; 6]; 4] = std::array::from_fn(|k| corners[k][b].as_ref().expect("present"));
+        let spread = (0..4)
+            .flat_map(|k| (k + 1..4).map(move |m| (k, m)))
+            .map(|(k, m)| dist(c[k], c[m]))
+            .fold(0.0, f64::max);
+        if spread <= refine.fine {
+            return Verdict::Stop;
+        }
+        // Already covered (to first order, every point of the cell is within `spread` of a
+        // corner): whatever a split would emit, the greedy step would reject.
+        let r = rho - spread;
+        if r <= 0.0 {
+            return Verdict::Refine;
+        }
+        let mut covered = 0u8;
+        for (k, corner) in c.iter().enumerate() {
+            if !snapshot.has_within(corner, r, recent) {
+                return Verdict::Ask {
+                    r,
+                    covered,
+                    asked: k as u8 + 1,
+                };
+            }
+            covered |= 1 << k;
+        }
+        Verdict::Stop
+    });
+    let refined: [bool; B] = verdict.map(|v| !matches!(v, Verdict::Stop));
+    let at = tree.nodes.len();
+    tree.nodes.push(Node {
+        verdict,
+        subtree_len: 1,
+        points_at: tree.points.len() as u32,
+        present: 0,
+        near: 0,
+    });
+    if !refined.iter().any(|&a| a) {
+        return;
+    }
+    let (hu2, hv2) = (0.5 * cell.hu, 0.5 * cell.hv);
+    let spots = [
+        (hu2, 0.0),
+        (0.0, hv2),
+        (hu2, hv2),
+        (cell.hu, hv2),
+        (hu2, cell.hv),
+    ];
+    let mut mids = [[None; B]; 5];
+    let (mut present, mut near) = (0u32, 0u32);
+    for (k, (du, dv)) in spots.into_iter().enumerate() {
+        let p = chart(cell.u0 + du, cell.v0 + dv);
+        for b in 0..B {
+            if let (true, Some(z)) = (refined[b], p[b]) {
+                mids[k][b] = Some(z);
+                present |= 1 << (5 * b + k);
+                if snapshot.has_within(&z, rho, recent) {
+                    near |= 1 << (5 * b + k);
+                }
+            }
+        }
+    }
+    // The point list in the order k, then b (the order of the offers).
+    for mid in &mids {
+        tree.points.extend(mid.iter().flatten());
+    }
+    tree.nodes[at].present = present;
+    tree.nodes[at].near = near;
+    for (quarter, sub) in cell
+        .quarters()
+        .into_iter()
+        .zip(quarter_corners(corners, &mids))
+    {
+        speculate(
+            quarter,
+            sub,
+            refined,
+            depth + 1,
+            refine,
+            chart,
+            snapshot,
+            recent,
+            tree,
+        );
+    }
+    tree.nodes[at].subtree_len = (tree.nodes.len() - at) as u32;
+}
+
+/// The in-order walk of a speculated subtree starting at `tree.nodes[*cursor]` on the live
+/// kept set; `since`: the size of the snapshot the tree was speculated against. Leaves
+/// `cursor` after the subtree.
+fn replay<const B: usize>(
+    tree: &Tree<B>,
+    cursor: &mut usize,
+    corners: [Point<B>; 4],
+    active: [bool; B],
+    greedy: &mut GreedySubsampler,
+    since: usize,
+    offered: &mut usize,
+) {
+    let node = &tree.nodes[*cursor];
+    let end = *cursor + node.subtree_len as usize;
+    *cursor += 1;
+    let mut recent = Recent::default();
+    let refined: [bool; B] = std::array::from_fn(|b| {
+        active[b]
+            && match node.verdict[b] {
+                Verdict::Stop => false,
+                Verdict::Refine => true,
+                Verdict::Ask { r, covered, asked } => !(0..4).all(|k| {
+                    let c = corners[k][b].as_ref().expect("asked corners are present");
+                    if k < asked as usize {
+                        covered & (1 << k) != 0 || greedy.has_within_since(c, r, since)
+                    } else {
+                        greedy.has_within(c, r, &mut recent)
+                    }
+                }),
+            }
+    });
+    if !refined.iter().any(|&a| a) {
+        *cursor = end;
+        return;
+    }
+    let mids = tree.mids(node);
+    for (k, mid) in mids.iter().enumerate() {
+        for b in 0..B {
+            if let (true, Some(z)) = (refined[b], mid[b]) {
+                *offered += 1;
+                if node.near & (1 << (5 * b + k)) == 0 {
+                    greedy.offer_since(z, since);
+                }
+            }
+        }
+    }
+    for sub in quarter_corners(corners, &mids) {
+        replay(tree, cursor, sub, refined, greedy, since, offered);
+    }
+    debug_assert_eq!(*cursor, end);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::manifold::sample::{fk_chart, ik_chart, workspace_box};
+    use crate::model::Design;
+
+    /// The definition: the cover streamed in order into the subsampler, one point at a time
+    /// (the sampler before speculation, kept as the oracle).
+    fn reference<const B: usize>(
+        u_range: (f64, f64),
+        v_range: (f64, f64),
+        steps: (usize, usize),
+        refine: Refinement,
+        chart: Chart<'_, B>,
+        greedy: &mut GreedySubsampler,
+    ) -> usize {
+        #[allow(clippy::too_many_arguments)]
+        fn cell<const B: usize>(
+            c: Cell,
+            corners: [Point<B>; 4],
+            mut active: [bool; B],
+            depth: u32,
+            refine: Refinement,
+            chart: Chart<'_, B>,
+            greedy: &mut GreedySubsampler,
+            offered: &mut usize,
+        ) {
+            for b in 0..B {
+                if !active[b] {
+                    continue;
+                }
+                let present: Vec<&[f64; 6]> =
+                    corners.iter().filter_map(|c| c[b].as_ref()).collect();
+                let max_depth = if present.len() == 4 {
+                    FULL_CELL_DEPTH + refine.extra_depth
+                } else {
+                    PARTIAL_CELL_DEPTH
+                };
+                if depth >= max_depth || present.is_empty() {
+                    active[b] = false;
+                    continue;
+                }
+                let spread = present
+                    .iter()
+                    .flat_map(|a| present.iter().map(move |c| dist(a, c)))
+                    .fold(0.0, f64::max);
+                let r = greedy.radius() - spread;
+                let mut recent = Recent::default();
+                let covers =
+                    r > 0.0 && present.iter().all(|c| greedy.has_within(c, r, &mut recent));
+                if present.len() == 4 && (spread <= refine.fine || covers) {
+                    active[b] = false;
+                }
+            }
+            if !active.iter().any(|&a| a) {
+                return;
+            }
+            let (hu2, hv2) = (0.5 * c.hu, 0.5 * c.hv);
+            let mids: [Point<B>; 5] =
+                [(hu2, 0.0), (0.0, hv2), (hu2, hv2), (c.hu, hv2), (hu2, c.hv)]
+                    .map(|(du, dv)| chart(c.u0 + du, c.v0 + dv));
+            for p in &mids {
+                for b in 0..B {
+                    if let (true, Some(z)) = (active[b], p[b]) {
+                        *offered += 1;
+                        greedy.offer(z);
+                    }
+                }
+            }
+            for (q, sub) in c
+                .quarters()
+                .into_iter()
+                .zip(quarter_corners(corners, &mids))
+            {
+                cell(q, sub, active, depth + 1, refine, chart, greedy, offered);
+            }
+        }
+        let (nu, nv) = steps;
+        let hu = (u_range.1 - u_range.0) / nu as f64;
+        let hv = (v_range.1 - v_range.0) / nv as f64;
+        let mut offered = 0;
+        let row_at = |i: usize, greedy: &mut GreedySubsampler, offered: &mut usize| {
+            let row: Vec<Point<B>> = (0..=nv)
+                .map(|j| chart(u_range.0 + hu * i as f64, v_range.0 + hv * j as f64))
+                .collect();
+            for z in row.iter().flatten().flatten() {
+                *offered += 1;
+                greedy.offer(*z);
+            }
+            row
+        };
+        let mut prev = row_at(0, greedy, &mut offered);
+        for i in 1..=nu {
+            let row = row_at(i, greedy, &mut offered);
+            for j in 1..=nv {
+                let c = Cell {
+                    u0: u_range.0 + hu * (i - 1) as f64,
+                    v0: v_range.0 + hv * (j - 1) as f64,
+                    hu,
+                    hv,
+                };
+                let corners = [prev[j - 1], row[j - 1], prev[j], row[j]];
+                cell(
+                    c,
+                    corners,
+                    [true; B],
+                    0,
+                    refine,
+                    chart,
+                    greedy,
+                    &mut offered,
+                );
+            }
+            prev = row;
+        }
+        offered
+    }
+
+    /// The speculated, replayed cover keeps exactly the points and offers exactly as many as
+    /// the in-order definition, on both charts of both designs, on three threads (rows of
+    /// more than [`CHUNK_CELLS`] cells: each row is speculated in two chunks).
+    #[test]
+    fn the_parallel_cover_is_the_sequential_cover() {
+        let pi = std::f64::consts::PI;
+        for name in ["case1", "case2"] {
+            let d = Design::builtin(name).expect("built-in design");
+            let (eps, fine) = (0.12, 0.012);
+            let refine = Refinement {
+                fine,
+                extra_depth: 2,
+            };
+            let ((x0, x1), (y0, y1)) = workspace_box(&d);
+            let fresh = || GreedySubsampler::new(0.9 * eps, [x0, y0, -1.0], [x1, y1, 1.0]);
+            let fk = |u: f64, v: f64| fk_chart(&d, u, v);
+            let ik = |u: f64, v: f64| ik_chart(&d, u, v);
+            let mut want_fk = fresh();
+            let n_fk = reference((-pi, pi), (-pi, pi), (80, 80), refine, &fk, &mut want_fk);
+            // IK into the same subsampler after FK, as the sampler does.
+            let n_ik = reference((x0, x1), (y0, y1), (66, 66), refine, &ik, &mut want_fk);
+            let want = want_fk.into_points();
+            assert!(
+                want.len() > 500 && n_fk + n_ik > 50 * want.len(),
+                "{name}: {}",
+                want.len()
+            );
+            let threads = 3;
+            let got = crate::nag::Parallelism::Threads(threads).install(|| {
+                let mut g = fresh();
+                let a = chart_cover((-pi, pi), (-pi, pi), (80, 80), refine, &fk, &mut g);
+                let b = chart_cover((x0, x1), (y0, y1), (66, 66), refine, &ik, &mut g);
+                (a, b, g.into_points())
+            });
+            assert_eq!(
+                (got.0, got.1),
+                (n_fk, n_ik),
+                "{name}, {threads} threads: offers"
+            );
+            assert!(
+                got.2 == want,
+                "{name}, {threads} threads: kept points differ"
+            );
+        }
+    }
+}
