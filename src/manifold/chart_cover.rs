@@ -1,7 +1,8 @@
 //! A chart's share of the fine cover, streamed into the greedy subsampler: the chart's points
-//! on a grid, and each grid cell (of one branch) whose corners are farther apart than the
-//! target δ_f split into four, recursively, unless the subsampler already covers it (every
-//! corner has a kept point within ρ − the corners' spread). The result is defined by the
+//! on a grid, and each grid cell (of one branch) whose reach — how far a point of the cell can
+//! be from its nearest corner, to first order half the corners' spread ([`cell_reach`]) —
+//! exceeds the target δ_f split into four, recursively, unless the subsampler already covers
+//! it (every corner has a kept point within ρ − the reach). The result is defined by the
 //! sequential order — rows of the grid, cells along a row, then the quad recursion, branches
 //! in order — and is computed on every thread of the current rayon pool, bit for bit the same.
 //!
@@ -25,10 +26,21 @@ pub(super) type Chart<'a, const B: usize> = &'a (dyn Fn(f64, f64) -> [Option<[f6
 /// How far cells are refined.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Refinement {
-    /// Cells whose corners are at most this far apart are not split.
+    /// The target δ_f: cells each point of which is within this of a corner (to first
+    /// order, [`cell_reach`]) are not split.
     pub fine: f64,
     /// Extra levels, beyond the base depth, allowed to reach `fine` from the grid spacing.
     pub extra_depth: u32,
+}
+
+/// How far, to first order, a point of a cell can be from the cell's nearest corner, given
+/// the largest distance `spread` between two corners: half of it. To first order the cell's
+/// image is a parallelogram c + s e₁ + t e₂ (s, t ∈ [0, 1]); rounding s and t to the nearest
+/// corner leaves |s′ e₁ + t′ e₂| with |s′|, |t′| ≤ ½, whose maximum (a convex function on a
+/// box) is at a vertex: half a diagonal, at most half the spread. (The first sampler used the
+/// whole spread, twice as cautious: it refined ~3× as many cells for the same guarantee.)
+fn cell_reach(spread: f64) -> f64 {
+    0.5 * spread
 }
 
 /// Refinement depth of cells with a corner outside the chart.
@@ -280,12 +292,13 @@ fn speculate<const B: usize>(
             .flat_map(|k| (k + 1..4).map(move |m| (k, m)))
             .map(|(k, m)| dist(c[k], c[m]))
             .fold(0.0, f64::max);
-        if spread <= refine.fine {
+        let reach = cell_reach(spread);
+        if reach <= refine.fine {
             return Verdict::Stop;
         }
-        // Already covered (to first order, every point of the cell is within `spread` of a
-        // corner): whatever a split would emit, the greedy step would reject.
-        let r = rho - spread;
+        // Already covered (every point of the cell is within `reach` of a corner): whatever a
+        // split would emit, the greedy step would reject.
+        let r = rho - reach;
         if r <= 0.0 {
             return Verdict::Refine;
         }
@@ -460,11 +473,11 @@ mod tests {
                     .iter()
                     .flat_map(|a| present.iter().map(move |c| dist(a, c)))
                     .fold(0.0, f64::max);
-                let r = greedy.radius() - spread;
+                let r = greedy.radius() - cell_reach(spread);
                 let mut recent = Recent::default();
                 let covers =
                     r > 0.0 && present.iter().all(|c| greedy.has_within(c, r, &mut recent));
-                if present.len() == 4 && (spread <= refine.fine || covers) {
+                if present.len() == 4 && (cell_reach(spread) <= refine.fine || covers) {
                     active[b] = false;
                 }
             }

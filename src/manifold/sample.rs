@@ -7,8 +7,9 @@
 //!    singularities, in particular across I), and points along I itself (C, D, F collinear,
 //!    from φ and from ψ). Grid steps are chosen from the design's length scale so that the
 //!    chart's neighbours are within δ where the chart is well conditioned; each grid cell
-//!    whose corners are farther apart than the target δ_f, or that touches the chart's edge, is
-//!    split into four, recursively (3 levels, and the levels from δ to δ_f).
+//!    with a point farther than the target δ_f from its corners (to first order, half the
+//!    corners' spread), or that touches the chart's edge, is split into four, recursively (3
+//!    levels, and the levels from δ to δ_f).
 //! 2. Greedy subsampling ([`super::greedy`]) with radius ρ: a point is kept unless a kept point
 //!    lies within ρ.
 //!
@@ -18,10 +19,10 @@
 //! Two densities ([`SampleDensity`]), both with δ_f + ρ = ε: `Net` (the default) refines cells
 //! down to δ_f = ε/10 and keeps points at ρ = 0.9 ε, so the sample is close to an ε-net
 //! (measured coverage just under ε); a cell is not refined when each of its corners already
-//! has a kept point within ρ − (the cell's corner spread), because then, to first order,
+//! has a kept point within ρ − (half the cell's corner spread), because then, to first order,
 //! every point the split would emit lies within ρ of a kept point and would be rejected — so
 //! the fine cover costs little more than the coarse one. `Dense` is the first sampler
-//! (δ = δ_f = ε/3, ρ = 2ε/3: coverage ≈ 0.67 ε, twice the points).
+//! (δ = δ_f = ε/3, ρ = 2ε/3: measured coverage 0.74 ε, 1.6× the points).
 //!
 //! Guarantee and its limits: every point of U is within ρ of the sample, so if U is a
 //! δ_f-sample of C the result is a (δ_f + ρ) = ε-sample. That U is a δ-sample is not proven here
@@ -197,11 +198,12 @@ fn fine_cover_into(
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub enum SampleDensity {
     /// Close to an ε-net: cover refined to δ_f = ε/10 where not yet covered, greedy radius
-    /// ρ = 0.9 ε. Measured coverage just under ε, about half the points of `Dense`.
+    /// ρ = 0.9 ε. Measured coverage just under ε, about 0.6× the points of `Dense`.
     #[default]
     Net,
-    /// The first sampler's settings: cover at δ = ε/3, greedy radius ρ = 2ε/3 (coverage about
-    /// 0.67 ε, about twice the points and four times the edges).
+    /// The first sampler's settings: cover at δ = ε/3, greedy radius ρ = 2ε/3 (measured
+    /// coverage 0.74 ε, about 1.6× the points; with that cover every grid cell already
+    /// reaches less than δ_f, so only the chart's edge cells are split).
     Dense,
 }
 

@@ -26,7 +26,9 @@ const MAGIC: &[u8; 15] = b"FIVEBAR-ROADMAP";
 /// Format version; bump on any change of layout or meaning.
 /// Version 3: the graph holds only chords that follow C, edges crossing I have bracket
 /// [0, 0], node clearances are brackets. Version 4: the output-crossing flag per edge.
-pub const VERSION: u32 = 4;
+/// Version 5: the same layout; the chart sample's cells reach half their corner spread
+/// (another sample for the same settings).
+pub const VERSION: u32 = 5;
 
 /// A built roadmap as stored.
 #[derive(Clone, Debug)]
