@@ -58,13 +58,7 @@ pub fn run(args: &BuildArgs, json: bool) -> Result<()> {
         saturated_wfs_stop,
         cache,
     } = args.clone();
-    let wfs_stop = if paper_wfs_stop {
-        fivebar::manifold::wfs::WfsStop::PAPER
-    } else if saturated_wfs_stop {
-        fivebar::manifold::wfs::WfsStop::SATURATED
-    } else {
-        fivebar::manifold::wfs::WfsStop::FIVEBAR
-    };
+    let wfs_stop = fivebar::manifold::wfs::WfsStop::from_flags(paper_wfs_stop, saturated_wfs_stop);
     build(
         &load_design(&design)?,
         eps,

@@ -59,11 +59,7 @@ pub fn run(args: &SampleArgs, json: bool) -> Result<()> {
         method,
         saturated_wfs_stop,
     } = args.clone();
-    let wfs_stop = if saturated_wfs_stop {
-        fivebar::manifold::wfs::WfsStop::SATURATED
-    } else {
-        fivebar::manifold::wfs::WfsStop::FIVEBAR
-    };
+    let wfs_stop = fivebar::manifold::wfs::WfsStop::from_flags(false, saturated_wfs_stop);
     sample(
         &load_design(&design)?,
         eps,

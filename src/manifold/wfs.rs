@@ -115,7 +115,8 @@ pub const FIVEBAR_BOTTLENECK_FIBRE: usize = 3694;
 pub const SATURATION_ROUNDS: usize = 8;
 
 impl WfsStop {
-    /// The default: monodromy saturated over eight rounds. Fewer are not enough: on the
+    /// Monodromy saturated over eight rounds (the default until the fibre's size was
+    /// certified, and [`WfsStop::FIVEBAR`]'s fallback). Fewer are not enough: on the
     /// two-ellipse test curve monodromy stalls for several rounds on sets of 48–96 of its 140
     /// generic solutions, and with 2 (or 4) stale rounds 3 (2) of 8 seeds stopped with 6 of its
     /// 10 real bottlenecks; with 8 every seed found all 10 (docs/manifold.md).
@@ -130,6 +131,18 @@ impl WfsStop {
         fibre_count: FIVEBAR_BOTTLENECK_FIBRE,
         stale_rounds: SATURATION_ROUNDS,
     };
+
+    /// The rule a command line asks for with its two comparison flags: the paper's early
+    /// stop, saturation, or neither: [`WfsStop::FIVEBAR`] (the paper's if both are set).
+    pub fn from_flags(paper: bool, saturated: bool) -> Self {
+        if paper {
+            Self::PAPER
+        } else if saturated {
+            Self::SATURATED
+        } else {
+            Self::FIVEBAR
+        }
+    }
 
     /// The rounds in a row it waits for (0 is taken as 1).
     pub fn stale_rounds(&self) -> usize {
@@ -218,6 +231,12 @@ pub struct WfsEstimate {
     pub target_paths_skipped_by_swap: usize,
     /// Of those, failed (after the retries).
     pub target_failures: usize,
+    /// Over the failed target paths, the smallest of (the largest |Im| of a coordinate of
+    /// z1, z2 at the last point reached); `None` without failures. A diagnostic, not a
+    /// bound: a failed path could still end at a real pair, but one whose last point is far
+    /// from real is unlikely to (Case 1: 7 failures, all in the endgame, ≥ 0.8).
+    #[serde(default)]
+    pub target_failure_least_imaginary: Option<f64>,
     /// Monodromy path segments that did not end nonsingular.
     pub monodromy_lost: usize,
     /// Whether the generic fibre is known to be complete: monodromy found the certified
@@ -446,6 +465,7 @@ fn wfs_rounds(
         target_paths: 0,
         target_paths_skipped_by_swap: 0,
         target_failures: 0,
+        target_failure_least_imaginary: None,
         monodromy_lost: 0,
         fibre_complete: false,
         stop: "max_rounds".into(),
@@ -543,6 +563,19 @@ fn wfs_rounds(
             TARGET_DETOURS,
         );
         tracked = known.len();
+        // How far from real each failed path was where it stopped (the affine z1, z2 of its
+        // last point): a real bottleneck is the limit of a path that ends real.
+        for p in &res.paths {
+            if matches!(p.status, crate::nag::PathStatus::Failed(_))
+                && let Some(x) = projective_coords.dehomogenize(&p.endpoint, 0.0)
+            {
+                let imag = x[..2 * n].iter().map(|v| v.im.abs()).fold(0.0, f64::max);
+                est.target_failure_least_imaginary = Some(
+                    est.target_failure_least_imaginary
+                        .map_or(imag, |m: f64| m.min(imag)),
+                );
+            }
+        }
         let counts = res.counts();
         est.target_paths += counts.paths;
         est.target_failures += counts.failed;
