@@ -1,6 +1,6 @@
 //! A chart's share of the fine cover, streamed into the greedy subsampler: the chart's points
 //! on a grid, and each grid cell (of one branch) whose reach — how far a point of the cell can
-//! be from its nearest corner, to first order half the corners' spread ([`cell_reach`]) —
+//! be from its nearest corner, to first order half the corners' spread (`cell_reach`) —
 //! exceeds the target δ_f split into four, recursively, unless the subsampler already covers
 //! it (every corner has a kept point within ρ − the reach). The result is defined by the
 //! sequential order — rows of the grid, cells along a row, then the quad recursion, branches
@@ -14,6 +14,10 @@
 //! speculated ones, and all the replay asks is whether a point kept *since* the snapshot
 //! decides ([`GreedySubsampler::has_within_since`], one look-up per cell). The grid row's own
 //! points go first, the same way, so each chunk's snapshot holds the row before it.
+//!
+//! On a pool of one thread the cover runs in order directly (`chart_cover_in_order`, the
+//! same refinement rule, `branch_verdict`): speculating there would only add the trees'
+//! cost. A test checks the speculated cover against it, point for point.
 
 use rayon::prelude::*;
 
@@ -27,7 +31,7 @@ pub(super) type Chart<'a, const B: usize> = &'a (dyn Fn(f64, f64) -> [Option<[f6
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Refinement {
     /// The target δ_f: cells each point of which is within this of a corner (to first
-    /// order, [`cell_reach`]) are not split.
+    /// order, `cell_reach`) are not split.
     pub fine: f64,
     /// Extra levels, beyond the base depth, allowed to reach `fine` from the grid spacing.
     pub extra_depth: u32,
@@ -38,7 +42,8 @@ pub(super) struct Refinement {
 /// image is a parallelogram c + s e₁ + t e₂ (s, t ∈ [0, 1]); rounding s and t to the nearest
 /// corner leaves |s′ e₁ + t′ e₂| with |s′|, |t′| ≤ ½, whose maximum (a convex function on a
 /// box) is at a vertex: half a diagonal, at most half the spread. (The first sampler used the
-/// whole spread, twice as cautious: it refined ~3× as many cells for the same guarantee.)
+/// whole spread, twice as cautious: it offered ~3× as many cover points for the same
+/// guarantee and the same measured coverage.)
 fn cell_reach(spread: f64) -> f64 {
     0.5 * spread
 }
@@ -121,6 +126,9 @@ pub(super) fn chart_cover<const B: usize>(
     chart: Chart<'_, B>,
     greedy: &mut GreedySubsampler,
 ) -> usize {
+    if rayon::current_num_threads() == 1 {
+        return chart_cover_in_order(u_range, v_range, steps, refine, chart, greedy);
+    }
     let (nu, nv) = steps;
     let hu = (u_range.1 - u_range.0) / nu as f64;
     let hv = (v_range.1 - v_range.0) / nv as f64;
@@ -165,6 +173,120 @@ pub(super) fn chart_cover<const B: usize>(
         prev_row = row;
     }
     offered
+}
+
+/// The cover in order, one point at a time: the definition of the result, and what one
+/// thread runs (speculating there would only add the cost of the trees, ~1.3×).
+fn chart_cover_in_order<const B: usize>(
+    u_range: (f64, f64),
+    v_range: (f64, f64),
+    steps: (usize, usize),
+    refine: Refinement,
+    chart: Chart<'_, B>,
+    greedy: &mut GreedySubsampler,
+) -> usize {
+    let (nu, nv) = steps;
+    let hu = (u_range.1 - u_range.0) / nu as f64;
+    let hv = (v_range.1 - v_range.0) / nv as f64;
+    let mut offered = 0;
+    let mut recent = Recent::default();
+    let row_at = |u: f64, greedy: &mut GreedySubsampler, offered: &mut usize| {
+        let row: Vec<Point<B>> = (0..=nv)
+            .map(|j| chart(u, v_range.0 + hv * j as f64))
+            .collect();
+        for z in row.iter().flatten().flatten() {
+            *offered += 1;
+            greedy.offer(*z);
+        }
+        row
+    };
+    let mut prev_row = row_at(u_range.0, greedy, &mut offered);
+    for i in 1..=nu {
+        let row = row_at(u_range.0 + hu * i as f64, greedy, &mut offered);
+        let u0 = u_range.0 + hu * (i - 1) as f64;
+        for j in 1..=nv {
+            let cell = Cell {
+                u0,
+                v0: v_range.0 + hv * (j - 1) as f64,
+                hu,
+                hv,
+            };
+            let corners = [prev_row[j - 1], row[j - 1], prev_row[j], row[j]];
+            let at = InOrder {
+                refine,
+                chart,
+                recent: &mut recent,
+                offered: &mut offered,
+            };
+            at.cell(cell, corners, [true; B], 0, greedy);
+        }
+        prev_row = row;
+    }
+    offered
+}
+
+/// What the in-order quad recursion carries along.
+struct InOrder<'a, 'c, const B: usize> {
+    refine: Refinement,
+    chart: Chart<'c, B>,
+    recent: &'a mut Recent,
+    offered: &'a mut usize,
+}
+
+impl<const B: usize> InOrder<'_, '_, B> {
+    /// One cell and its subtree, offered in order into the live kept set.
+    fn cell(
+        mut self,
+        cell: Cell,
+        corners: [Point<B>; 4],
+        active: [bool; B],
+        depth: u32,
+        greedy: &mut GreedySubsampler,
+    ) -> Self {
+        let rho = greedy.radius();
+        let refined: [bool; B] = std::array::from_fn(|b| {
+            let live = &*greedy;
+            let recent = &mut *self.recent;
+            let v = branch_verdict(
+                &corners,
+                b,
+                active[b],
+                depth,
+                self.refine,
+                rho,
+                &mut |c, r| live.has_within(c, r, recent),
+            );
+            !matches!(v, Verdict::Stop)
+        });
+        if !refined.iter().any(|&a| a) {
+            return self;
+        }
+        let (hu2, hv2) = (0.5 * cell.hu, 0.5 * cell.hv);
+        let spots = [
+            (hu2, 0.0),
+            (0.0, hv2),
+            (hu2, hv2),
+            (cell.hu, hv2),
+            (hu2, cell.hv),
+        ];
+        let mids: [Point<B>; 5] = spots.map(|(du, dv)| (self.chart)(cell.u0 + du, cell.v0 + dv));
+        for mid in &mids {
+            for b in 0..B {
+                if let (true, Some(z)) = (refined[b], mid[b]) {
+                    *self.offered += 1;
+                    greedy.offer(z);
+                }
+            }
+        }
+        for (quarter, sub) in cell
+            .quarters()
+            .into_iter()
+            .zip(quarter_corners(corners, &mids))
+        {
+            self = self.cell(quarter, sub, refined, depth + 1, greedy);
+        }
+        self
+    }
 }
 
 /// The chart's values at u on the grid of v, offered in order; returns them.
@@ -253,6 +375,64 @@ fn quarter_corners<const B: usize>(
     ]
 }
 
+/// The verdict for branch b of a cell with these corners at this depth (`active`: the branch
+/// still wants refining); `covered_within(c, r)` says whether the kept set has a point within
+/// r of c. The one refinement rule of both the speculation and the in-order cover.
+fn branch_verdict<const B: usize>(
+    corners: &[Point<B>; 4],
+    b: usize,
+    active: bool,
+    depth: u32,
+    refine: Refinement,
+    rho: f64,
+    covered_within: &mut dyn FnMut(&[f64; 6], f64) -> bool,
+) -> Verdict {
+    if !active {
+        return Verdict::Stop;
+    }
+    let n_present = corners.iter().filter(|c| c[b].is_some()).count();
+    // Cells at the chart's edge (a corner missing) are refined less deep: the other chart
+    // covers beyond the edge.
+    let max_depth = if n_present == 4 {
+        FULL_CELL_DEPTH + refine.extra_depth
+    } else {
+        PARTIAL_CELL_DEPTH
+    };
+    if depth >= max_depth || n_present == 0 {
+        return Verdict::Stop;
+    }
+    if n_present < 4 {
+        return Verdict::Refine;
+    }
+    let c: [&[f64; 6]; 4] = std::array::from_fn(|k| corners[k][b].as_ref().expect("present"));
+    let spread = (0..4)
+        .flat_map(|k| (k + 1..4).map(move |m| (k, m)))
+        .map(|(k, m)| dist(c[k], c[m]))
+        .fold(0.0, f64::max);
+    let reach = cell_reach(spread);
+    if reach <= refine.fine {
+        return Verdict::Stop;
+    }
+    // Already covered (every point of the cell is within `reach` of a corner): whatever a
+    // split would emit, the greedy step would reject.
+    let r = rho - reach;
+    if r <= 0.0 {
+        return Verdict::Refine;
+    }
+    let mut covered = 0u8;
+    for (k, corner) in c.iter().enumerate() {
+        if !covered_within(corner, r) {
+            return Verdict::Ask {
+                r,
+                covered,
+                asked: k as u8 + 1,
+            };
+        }
+        covered |= 1 << k;
+    }
+    Verdict::Stop
+}
+
 /// The speculation of one cell (and its subtree) against `snapshot`, appended to `tree` in
 /// depth-first order. Missing corners (the chart's edge) count as far away; `active[b]`:
 /// branch b still wants refining.
@@ -270,50 +450,9 @@ fn speculate<const B: usize>(
 ) {
     let rho = snapshot.radius();
     let verdict: [Verdict; B] = std::array::from_fn(|b| {
-        if !active[b] {
-            return Verdict::Stop;
-        }
-        let n_present = corners.iter().filter(|c| c[b].is_some()).count();
-        // Cells at the chart's edge (a corner missing) are refined less deep: the other chart
-        // covers beyond the edge.
-        let max_depth = if n_present == 4 {
-            FULL_CELL_DEPTH + refine.extra_depth
-        } else {
-            PARTIAL_CELL_DEPTH
-        };
-        if depth >= max_depth || n_present == 0 {
-            return Verdict::Stop;
-        }
-        if n_present < 4 {
-            return Verdict::Refine;
-        }
-        let c: [&[f64; 6]; 4] = std::array::from_fn(|k| corners[k][b].as_ref().expect("present"));
-        let spread = (0..4)
-            .flat_map(|k| (k + 1..4).map(move |m| (k, m)))
-            .map(|(k, m)| dist(c[k], c[m]))
-            .fold(0.0, f64::max);
-        let reach = cell_reach(spread);
-        if reach <= refine.fine {
-            return Verdict::Stop;
-        }
-        // Already covered (every point of the cell is within `reach` of a corner): whatever a
-        // split would emit, the greedy step would reject.
-        let r = rho - reach;
-        if r <= 0.0 {
-            return Verdict::Refine;
-        }
-        let mut covered = 0u8;
-        for (k, corner) in c.iter().enumerate() {
-            if !snapshot.has_within(corner, r, recent) {
-                return Verdict::Ask {
-                    r,
-                    covered,
-                    asked: k as u8 + 1,
-                };
-            }
-            covered |= 1 << k;
-        }
-        Verdict::Stop
+        branch_verdict(&corners, b, active[b], depth, refine, rho, &mut |c, r| {
+            snapshot.has_within(c, r, recent)
+        })
     });
     let refined: [bool; B] = verdict.map(|v| !matches!(v, Verdict::Stop));
     let at = tree.nodes.len();
@@ -433,118 +572,6 @@ mod tests {
     use crate::manifold::sample::{fk_chart, ik_chart, workspace_box};
     use crate::model::Design;
 
-    /// The definition: the cover streamed in order into the subsampler, one point at a time
-    /// (the sampler before speculation, kept as the oracle).
-    fn reference<const B: usize>(
-        u_range: (f64, f64),
-        v_range: (f64, f64),
-        steps: (usize, usize),
-        refine: Refinement,
-        chart: Chart<'_, B>,
-        greedy: &mut GreedySubsampler,
-    ) -> usize {
-        #[allow(clippy::too_many_arguments)]
-        fn cell<const B: usize>(
-            c: Cell,
-            corners: [Point<B>; 4],
-            mut active: [bool; B],
-            depth: u32,
-            refine: Refinement,
-            chart: Chart<'_, B>,
-            greedy: &mut GreedySubsampler,
-            offered: &mut usize,
-        ) {
-            for b in 0..B {
-                if !active[b] {
-                    continue;
-                }
-                let present: Vec<&[f64; 6]> =
-                    corners.iter().filter_map(|c| c[b].as_ref()).collect();
-                let max_depth = if present.len() == 4 {
-                    FULL_CELL_DEPTH + refine.extra_depth
-                } else {
-                    PARTIAL_CELL_DEPTH
-                };
-                if depth >= max_depth || present.is_empty() {
-                    active[b] = false;
-                    continue;
-                }
-                let spread = present
-                    .iter()
-                    .flat_map(|a| present.iter().map(move |c| dist(a, c)))
-                    .fold(0.0, f64::max);
-                let r = greedy.radius() - cell_reach(spread);
-                let mut recent = Recent::default();
-                let covers =
-                    r > 0.0 && present.iter().all(|c| greedy.has_within(c, r, &mut recent));
-                if present.len() == 4 && (cell_reach(spread) <= refine.fine || covers) {
-                    active[b] = false;
-                }
-            }
-            if !active.iter().any(|&a| a) {
-                return;
-            }
-            let (hu2, hv2) = (0.5 * c.hu, 0.5 * c.hv);
-            let mids: [Point<B>; 5] =
-                [(hu2, 0.0), (0.0, hv2), (hu2, hv2), (c.hu, hv2), (hu2, c.hv)]
-                    .map(|(du, dv)| chart(c.u0 + du, c.v0 + dv));
-            for p in &mids {
-                for b in 0..B {
-                    if let (true, Some(z)) = (active[b], p[b]) {
-                        *offered += 1;
-                        greedy.offer(z);
-                    }
-                }
-            }
-            for (q, sub) in c
-                .quarters()
-                .into_iter()
-                .zip(quarter_corners(corners, &mids))
-            {
-                cell(q, sub, active, depth + 1, refine, chart, greedy, offered);
-            }
-        }
-        let (nu, nv) = steps;
-        let hu = (u_range.1 - u_range.0) / nu as f64;
-        let hv = (v_range.1 - v_range.0) / nv as f64;
-        let mut offered = 0;
-        let row_at = |i: usize, greedy: &mut GreedySubsampler, offered: &mut usize| {
-            let row: Vec<Point<B>> = (0..=nv)
-                .map(|j| chart(u_range.0 + hu * i as f64, v_range.0 + hv * j as f64))
-                .collect();
-            for z in row.iter().flatten().flatten() {
-                *offered += 1;
-                greedy.offer(*z);
-            }
-            row
-        };
-        let mut prev = row_at(0, greedy, &mut offered);
-        for i in 1..=nu {
-            let row = row_at(i, greedy, &mut offered);
-            for j in 1..=nv {
-                let c = Cell {
-                    u0: u_range.0 + hu * (i - 1) as f64,
-                    v0: v_range.0 + hv * (j - 1) as f64,
-                    hu,
-                    hv,
-                };
-                let corners = [prev[j - 1], row[j - 1], prev[j], row[j]];
-                cell(
-                    c,
-                    corners,
-                    [true; B],
-                    0,
-                    refine,
-                    chart,
-                    greedy,
-                    &mut offered,
-                );
-            }
-            prev = row;
-        }
-        offered
-    }
-
     /// The speculated, replayed cover keeps exactly the points and offers exactly as many as
     /// the in-order definition, on both charts of both designs, on three threads (rows of
     /// more than [`CHUNK_CELLS`] cells: each row is speculated in two chunks).
@@ -563,9 +590,11 @@ mod tests {
             let fk = |u: f64, v: f64| fk_chart(&d, u, v);
             let ik = |u: f64, v: f64| ik_chart(&d, u, v);
             let mut want_fk = fresh();
-            let n_fk = reference((-pi, pi), (-pi, pi), (80, 80), refine, &fk, &mut want_fk);
+            let n_fk =
+                chart_cover_in_order((-pi, pi), (-pi, pi), (80, 80), refine, &fk, &mut want_fk);
             // IK into the same subsampler after FK, as the sampler does.
-            let n_ik = reference((x0, x1), (y0, y1), (66, 66), refine, &ik, &mut want_fk);
+            let n_ik =
+                chart_cover_in_order((x0, x1), (y0, y1), (66, 66), refine, &ik, &mut want_fk);
             let want = want_fk.into_points();
             assert!(
                 want.len() > 500 && n_fk + n_ik > 50 * want.len(),
