@@ -27,6 +27,44 @@ use crate::model::config::distance as dist;
 /// A chart: the configurations at (u, v), one per branch, or `None` per branch.
 pub(super) type Chart<'a, const B: usize> = &'a (dyn Fn(f64, f64) -> [Option<[f64; 6]>; B] + Sync);
 
+/// A chart's parameter grid: `steps` cells per axis over `u_range` × `v_range`.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct ChartGrid {
+    pub u_range: (f64, f64),
+    pub v_range: (f64, f64),
+    pub steps: (usize, usize),
+}
+
+impl ChartGrid {
+    fn spacing(&self) -> (f64, f64) {
+        (
+            (self.u_range.1 - self.u_range.0) / self.steps.0 as f64,
+            (self.v_range.1 - self.v_range.0) / self.steps.1 as f64,
+        )
+    }
+
+    /// Grid line i of u.
+    fn u(&self, i: usize) -> f64 {
+        self.u_range.0 + self.spacing().0 * i as f64
+    }
+
+    /// Grid line j of v.
+    fn v(&self, j: usize) -> f64 {
+        self.v_range.0 + self.spacing().1 * j as f64
+    }
+
+    /// The cell between grid lines i − 1, i of u and j − 1, j of v (i, j ≥ 1).
+    fn cell(&self, i: usize, j: usize) -> Cell {
+        let (hu, hv) = self.spacing();
+        Cell {
+            u0: self.u(i - 1),
+            v0: self.v(j - 1),
+            hu,
+            hv,
+        }
+    }
+}
+
 /// How far cells are refined.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Refinement {
@@ -119,25 +157,19 @@ impl<const B: usize> Tree<B> {
 /// Streams the chart's cover into `greedy` (see the module docs); returns the number of
 /// points offered.
 pub(super) fn chart_cover<const B: usize>(
-    u_range: (f64, f64),
-    v_range: (f64, f64),
-    steps: (usize, usize),
+    grid: ChartGrid,
     refine: Refinement,
     chart: Chart<'_, B>,
     greedy: &mut GreedySubsampler,
 ) -> usize {
     if rayon::current_num_threads() == 1 {
-        return chart_cover_in_order(u_range, v_range, steps, refine, chart, greedy);
+        return chart_cover_in_order(grid, refine, chart, greedy);
     }
-    let (nu, nv) = steps;
-    let hu = (u_range.1 - u_range.0) / nu as f64;
-    let hv = (v_range.1 - v_range.0) / nv as f64;
+    let (nu, nv) = grid.steps;
     let mut offered = 0;
-    let mut prev_row = grid_row(u_range.0, v_range, hv, nv, chart, greedy, &mut offered);
+    let mut prev_row = grid_row(grid, 0, chart, greedy, &mut offered);
     for i in 1..=nu {
-        let u1 = u_range.0 + hu * i as f64;
-        let row = grid_row(u1, v_range, hv, nv, chart, greedy, &mut offered);
-        let u0 = u_range.0 + hu * (i - 1) as f64;
+        let row = grid_row(grid, i, chart, greedy, &mut offered);
         let cells: Vec<usize> = (1..=nv).collect();
         let corners = |j: usize| [prev_row[j - 1], row[j - 1], prev_row[j], row[j]];
         for chunk in cells.chunks(CHUNK_CELLS) {
@@ -147,10 +179,9 @@ pub(super) fn chart_cover<const B: usize>(
                 .par_iter()
                 .map(|&j| {
                     RING.with_borrow_mut(|recent| {
-                        let v0 = v_range.0 + hv * (j - 1) as f64;
                         let mut tree = Tree::default();
-                        let cell = Cell { u0, v0, hu, hv };
                         let (c, a) = (corners(j), [true; B]);
+                        let cell = grid.cell(i, j);
                         speculate(cell, c, a, 0, refine, chart, snapshot, recent, &mut tree);
                         tree
                     })
@@ -178,39 +209,26 @@ pub(super) fn chart_cover<const B: usize>(
 /// The cover in order, one point at a time: the definition of the result, and what one
 /// thread runs (speculating there would only add the cost of the trees, ~1.3×).
 fn chart_cover_in_order<const B: usize>(
-    u_range: (f64, f64),
-    v_range: (f64, f64),
-    steps: (usize, usize),
+    grid: ChartGrid,
     refine: Refinement,
     chart: Chart<'_, B>,
     greedy: &mut GreedySubsampler,
 ) -> usize {
-    let (nu, nv) = steps;
-    let hu = (u_range.1 - u_range.0) / nu as f64;
-    let hv = (v_range.1 - v_range.0) / nv as f64;
+    let (nu, nv) = grid.steps;
     let mut offered = 0;
     let mut recent = Recent::default();
-    let row_at = |u: f64, greedy: &mut GreedySubsampler, offered: &mut usize| {
-        let row: Vec<Point<B>> = (0..=nv)
-            .map(|j| chart(u, v_range.0 + hv * j as f64))
-            .collect();
+    let row_at = |i: usize, greedy: &mut GreedySubsampler, offered: &mut usize| {
+        let row: Vec<Point<B>> = (0..=nv).map(|j| chart(grid.u(i), grid.v(j))).collect();
         for z in row.iter().flatten().flatten() {
             *offered += 1;
             greedy.offer(*z);
         }
         row
     };
-    let mut prev_row = row_at(u_range.0, greedy, &mut offered);
+    let mut prev_row = row_at(0, greedy, &mut offered);
     for i in 1..=nu {
-        let row = row_at(u_range.0 + hu * i as f64, greedy, &mut offered);
-        let u0 = u_range.0 + hu * (i - 1) as f64;
+        let row = row_at(i, greedy, &mut offered);
         for j in 1..=nv {
-            let cell = Cell {
-                u0,
-                v0: v_range.0 + hv * (j - 1) as f64,
-                hu,
-                hv,
-            };
             let corners = [prev_row[j - 1], row[j - 1], prev_row[j], row[j]];
             let at = InOrder {
                 refine,
@@ -218,7 +236,7 @@ fn chart_cover_in_order<const B: usize>(
                 recent: &mut recent,
                 offered: &mut offered,
             };
-            at.cell(cell, corners, [true; B], 0, greedy);
+            at.cell(grid.cell(i, j), corners, [true; B], 0, greedy);
         }
         prev_row = row;
     }
@@ -289,12 +307,10 @@ impl<const B: usize> InOrder<'_, '_, B> {
     }
 }
 
-/// The chart's values at u on the grid of v, offered in order; returns them.
+/// The chart's values on grid line i of u, offered in order; returns them.
 fn grid_row<const B: usize>(
-    u: f64,
-    v_range: (f64, f64),
-    hv: f64,
-    nv: usize,
+    grid: ChartGrid,
+    i: usize,
     chart: Chart<'_, B>,
     greedy: &mut GreedySubsampler,
     offered: &mut usize,
@@ -302,10 +318,10 @@ fn grid_row<const B: usize>(
     let since = greedy.len();
     let snapshot = &*greedy;
     let rho = snapshot.radius();
-    let speculated: Vec<(Point<B>, [bool; B])> = (0..=nv)
+    let speculated: Vec<(Point<B>, [bool; B])> = (0..=grid.steps.1)
         .into_par_iter()
         .map(|j| {
-            let p = chart(u, v_range.0 + hv * j as f64);
+            let p = chart(grid.u(i), grid.v(j));
             let near = RING.with_borrow_mut(|recent| {
                 std::array::from_fn(|b| p[b].is_some_and(|z| snapshot.has_within(&z, rho, recent)))
             });
@@ -587,14 +603,22 @@ mod tests {
             };
             let ((x0, x1), (y0, y1)) = workspace_box(&d);
             let fresh = || GreedySubsampler::new(0.9 * eps, [x0, y0, -1.0], [x1, y1, 1.0]);
+            let fk_grid = ChartGrid {
+                u_range: (-pi, pi),
+                v_range: (-pi, pi),
+                steps: (80, 80),
+            };
+            let ik_grid = ChartGrid {
+                u_range: (x0, x1),
+                v_range: (y0, y1),
+                steps: (66, 66),
+            };
             let fk = |u: f64, v: f64| fk_chart(&d, u, v);
             let ik = |u: f64, v: f64| ik_chart(&d, u, v);
             let mut want_fk = fresh();
-            let n_fk =
-                chart_cover_in_order((-pi, pi), (-pi, pi), (80, 80), refine, &fk, &mut want_fk);
+            let n_fk = chart_cover_in_order(fk_grid, refine, &fk, &mut want_fk);
             // IK into the same subsampler after FK, as the sampler does.
-            let n_ik =
-                chart_cover_in_order((x0, x1), (y0, y1), (66, 66), refine, &ik, &mut want_fk);
+            let n_ik = chart_cover_in_order(ik_grid, refine, &ik, &mut want_fk);
             let want = want_fk.into_points();
             assert!(
                 want.len() > 500 && n_fk + n_ik > 50 * want.len(),
@@ -604,8 +628,8 @@ mod tests {
             let threads = 3;
             let got = crate::nag::Parallelism::Threads(threads).install(|| {
                 let mut g = fresh();
-                let a = chart_cover((-pi, pi), (-pi, pi), (80, 80), refine, &fk, &mut g);
-                let b = chart_cover((x0, x1), (y0, y1), (66, 66), refine, &ik, &mut g);
+                let a = chart_cover(fk_grid, refine, &fk, &mut g);
+                let b = chart_cover(ik_grid, refine, &ik, &mut g);
                 (a, b, g.into_points())
             });
             assert_eq!(

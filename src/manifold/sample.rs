@@ -34,7 +34,7 @@
 
 use crate::model::Design;
 
-use super::chart_cover::{Refinement, chart_cover};
+use super::chart_cover::{ChartGrid, Refinement, chart_cover};
 use super::greedy::GreedySubsampler;
 use super::kdtree::KdTree;
 
@@ -164,27 +164,23 @@ fn fine_cover_into(
     let speed = (1.0 + 4.0 * l * l).sqrt();
     let n_ang = ((2.0 * pi * speed / delta).ceil() as usize).max(8);
     let mut counts = [0usize; 3];
-    counts[0] = chart_cover(
-        (-pi, pi),
-        (-pi, pi),
-        (n_ang, n_ang),
-        refine,
-        &|u, v| fk_chart(design, u, v),
-        greedy,
-    );
+    let fk_grid = ChartGrid {
+        u_range: (-pi, pi),
+        v_range: (-pi, pi),
+        steps: (n_ang, n_ang),
+    };
+    counts[0] = chart_cover(fk_grid, refine, &|u, v| fk_chart(design, u, v), greedy);
     let (bx, by) = workspace_box(design);
     // Where IK is well conditioned the angles move by about 1/ℓ per unit of P.
     let speed_ik = (1.0 + 2.0 / (l * l)).sqrt();
     let nx = (((bx.1 - bx.0) * speed_ik / delta).ceil() as usize).max(8);
     let ny = (((by.1 - by.0) * speed_ik / delta).ceil() as usize).max(8);
-    counts[1] = chart_cover(
-        bx,
-        by,
-        (nx, ny),
-        refine,
-        &|u, v| ik_chart(design, u, v),
-        greedy,
-    );
+    let ik_grid = ChartGrid {
+        u_range: bx,
+        v_range: by,
+        steps: (nx, ny),
+    };
+    counts[1] = chart_cover(ik_grid, refine, &|u, v| ik_chart(design, u, v), greedy);
     // Points along I, at the fine spacing (I is where the FK chart folds).
     let n_i = ((n_ang as f64) * delta / fine).ceil() as usize;
     for z in input_singularity_points(design, 4 * n_i, 0.0) {
