@@ -167,11 +167,11 @@ pub(super) fn chart_cover<const B: usize>(
     }
     let (nu, nv) = grid.steps;
     let mut offered = 0;
+    let cells: Vec<usize> = (1..=nv).collect();
     let mut prev_row = grid_row(grid, 0, chart, greedy, &mut offered);
     for i in 1..=nu {
         let row = grid_row(grid, i, chart, greedy, &mut offered);
-        let cells: Vec<usize> = (1..=nv).collect();
-        let corners = |j: usize| [prev_row[j - 1], row[j - 1], prev_row[j], row[j]];
+        let corners = |j: usize| cell_corners(&prev_row, &row, j);
         for chunk in cells.chunks(CHUNK_CELLS) {
             let since = greedy.len();
             let snapshot = &*greedy;
@@ -228,14 +228,14 @@ fn chart_cover_in_order<const B: usize>(
     let mut prev_row = row_at(0, greedy, &mut offered);
     for i in 1..=nu {
         let row = row_at(i, greedy, &mut offered);
+        let mut at = InOrder {
+            refine,
+            chart,
+            recent: &mut recent,
+            offered: &mut offered,
+        };
         for j in 1..=nv {
-            let corners = [prev_row[j - 1], row[j - 1], prev_row[j], row[j]];
-            let at = InOrder {
-                refine,
-                chart,
-                recent: &mut recent,
-                offered: &mut offered,
-            };
+            let corners = cell_corners(&prev_row, &row, j);
             at.cell(grid.cell(i, j), corners, [true; B], 0, greedy);
         }
         prev_row = row;
@@ -254,13 +254,13 @@ struct InOrder<'a, 'c, const B: usize> {
 impl<const B: usize> InOrder<'_, '_, B> {
     /// One cell and its subtree, offered in order into the live kept set.
     fn cell(
-        mut self,
+        &mut self,
         cell: Cell,
         corners: [Point<B>; 4],
         active: [bool; B],
         depth: u32,
         greedy: &mut GreedySubsampler,
-    ) -> Self {
+    ) {
         let rho = greedy.radius();
         let refined: [bool; B] = std::array::from_fn(|b| {
             let live = &*greedy;
@@ -277,17 +277,9 @@ impl<const B: usize> InOrder<'_, '_, B> {
             !matches!(v, Verdict::Stop)
         });
         if !refined.iter().any(|&a| a) {
-            return self;
+            return;
         }
-        let (hu2, hv2) = (0.5 * cell.hu, 0.5 * cell.hv);
-        let spots = [
-            (hu2, 0.0),
-            (0.0, hv2),
-            (hu2, hv2),
-            (cell.hu, hv2),
-            (hu2, cell.hv),
-        ];
-        let mids: [Point<B>; 5] = spots.map(|(du, dv)| (self.chart)(cell.u0 + du, cell.v0 + dv));
+        let mids: [Point<B>; 5] = cell.split_points().map(|(u, v)| (self.chart)(u, v));
         for mid in &mids {
             for b in 0..B {
                 if let (true, Some(z)) = (refined[b], mid[b]) {
@@ -301,9 +293,8 @@ impl<const B: usize> InOrder<'_, '_, B> {
             .into_iter()
             .zip(quarter_corners(corners, &mids))
         {
-            self = self.cell(quarter, sub, refined, depth + 1, greedy);
+            self.cell(quarter, sub, refined, depth + 1, greedy);
         }
-        self
     }
 }
 
@@ -363,6 +354,19 @@ struct Cell {
 }
 
 impl Cell {
+    /// The five split points (u, v): bottom, left, centre, right, top.
+    fn split_points(self) -> [(f64, f64); 5] {
+        let (hu2, hv2) = (0.5 * self.hu, 0.5 * self.hv);
+        [
+            (hu2, 0.0),
+            (0.0, hv2),
+            (hu2, hv2),
+            (self.hu, hv2),
+            (hu2, self.hv),
+        ]
+        .map(|(du, dv)| (self.u0 + du, self.v0 + dv))
+    }
+
     /// The quarters, in the order bottom-left, bottom-right, top-left, top-right.
     fn quarters(self) -> [Cell; 4] {
         let (hu, hv) = (0.5 * self.hu, 0.5 * self.hv);
@@ -373,6 +377,16 @@ impl Cell {
             hv,
         })
     }
+}
+
+/// The corners of grid cell j (j ≥ 1) between two rows, in the order (u0,v0), (u1,v0),
+/// (u0,v1), (u1,v1).
+fn cell_corners<const B: usize>(
+    prev_row: &[Point<B>],
+    row: &[Point<B>],
+    j: usize,
+) -> [Point<B>; 4] {
+    [prev_row[j - 1], row[j - 1], prev_row[j], row[j]]
 }
 
 /// The corners of the four quarters, from the cell's corners (order (u0,v0), (u1,v0),
@@ -482,18 +496,10 @@ fn speculate<const B: usize>(
     if !refined.iter().any(|&a| a) {
         return;
     }
-    let (hu2, hv2) = (0.5 * cell.hu, 0.5 * cell.hv);
-    let spots = [
-        (hu2, 0.0),
-        (0.0, hv2),
-        (hu2, hv2),
-        (cell.hu, hv2),
-        (hu2, cell.hv),
-    ];
     let mut mids = [[None; B]; 5];
     let (mut present, mut near) = (0u32, 0u32);
-    for (k, (du, dv)) in spots.into_iter().enumerate() {
-        let p = chart(cell.u0 + du, cell.v0 + dv);
+    for (k, (u, v)) in cell.split_points().into_iter().enumerate() {
+        let p = chart(u, v);
         for b in 0..B {
             if let (true, Some(z)) = (refined[b], p[b]) {
                 mids[k][b] = Some(z);

@@ -198,8 +198,8 @@ pub enum SampleDensity {
     #[default]
     Net,
     /// The first sampler's settings: cover at δ = ε/3, greedy radius ρ = 2ε/3 (measured
-    /// coverage 0.74 ε, about 1.6× the points; with that cover every grid cell already
-    /// reaches less than δ_f, so only the chart's edge cells are split).
+    /// coverage 0.74 ε, about 1.6× the points; where a chart is well conditioned its grid
+    /// neighbours are within δ, a cell reaches at most δ/√2 < δ_f and is not split).
     Dense,
 }
 

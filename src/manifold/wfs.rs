@@ -232,9 +232,10 @@ pub struct WfsEstimate {
     /// Of those, failed (after the retries).
     pub target_failures: usize,
     /// Over the failed target paths, the smallest of (the largest |Im| of a coordinate of
-    /// z1, z2 at the last point reached); `None` without failures. A diagnostic, not a
-    /// bound: a failed path could still end at a real pair, but one whose last point is far
-    /// from real is unlikely to (Case 1: 7 failures, all in the endgame, ≥ 0.8).
+    /// z1, z2 at the last point reached, skipping any stopped exactly at infinity, x_h = 0);
+    /// `None` when there is no such path. A diagnostic, not a bound: a failed path could still
+    /// end at a real pair, but one whose last point is far from real is unlikely to (Case 1:
+    /// 7 failures, all in the endgame, ≥ 0.8).
     #[serde(default)]
     pub target_failure_least_imaginary: Option<f64>,
     /// Monodromy path segments that did not end nonsingular.
