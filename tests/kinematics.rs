@@ -10,6 +10,10 @@
 //! it is divided by the shortest link length (an angle error is a position error over a
 //! link). The first version used max(κ_in, κ_out) and no link factor; random designs found by
 //! proptest failed it by 12 % and 37 % (seeds pinned in `kinematics.proptest-regressions`).
+//! A third factor, max(1, l2/|CP|), is the coupler's: IK finds F by turning C → P through the
+//! coupler's angle, so an error δ in C or P turns the coupler by δ/|CP| and moves F by
+//! l2·δ/|CP|. A random design with P almost on C (|CP| = 0.018, l2 = 0.95) failed without it
+//! by 17 % (ψ off by 4.5e-11 rad, φ by 7e-15): `the_designs_that_failed_earlier_models_pass`.
 
 mod common;
 
@@ -25,7 +29,10 @@ fn conditioning(design: &Design, config: &Config) -> f64 {
     let l = design.length_scale();
     let kappa_in = (l * l / s.input_cdf.abs()).max(1.0);
     let kappa_out = (l * l / s.output_acp.abs().min(s.output_bdf.abs())).max(1.0);
-    kappa_in * kappa_out
+    // IK turns the coupler by the direction of P − C: an error δ in C or P turns it by
+    // δ/|CP| and moves F by l2·δ/|CP| before the right dyad is solved.
+    let coupler = (design.params().l2 / design.coupler_radius()).max(1.0);
+    kappa_in * kappa_out * coupler
 }
 
 fn shortest_link(design: &Design) -> f64 {
@@ -111,6 +118,22 @@ fn paper_designs_fk_ik_on_c_and_round_trips() {
             "{}: {n_fk} FK, {n_ik} IK",
             design.name()
         );
+    }
+}
+
+/// The random designs that failed earlier tolerance models, run every time (proptest's file
+/// persistence does not find this crate's source from `tests/`, so its pinned seeds are not
+/// replayed): the two of `kinematics.proptest-regressions` and the one with P almost on C.
+#[test]
+fn the_designs_that_failed_earlier_models_pass() {
+    for seed in [
+        14679133379622083499,
+        18432995354934728853,
+        10884908282525269587,
+    ] {
+        let mut rng = Rng::new(seed);
+        let design = random_design(&mut rng);
+        check_design(&design, &mut rng, 40);
     }
 }
 
