@@ -11,9 +11,14 @@
 //! distance systems (degree ≤ 2 in the variables, ≤ 4 with the parameters and homogenising
 //! coordinates) and katsura-n take this path; systems with higher-degree terms (cyclic-n) keep
 //! the general evaluator. The two give the same values to rounding (tested in `system.rs`).
+//!
+//! For the predictor's Taylor coefficients ([`ExpandedTerms::taylor_coefficient`]) the terms
+//! of degree ≤ 2 are also kept sorted by how many of their inputs are parameters: on a path's
+//! series (the variables' known below the order asked for, the parameters' affine in s)
+//! most of a term's series products are zero and are left out.
 
 use super::C64;
-use super::system::{Series, series_mul_n};
+use super::system::{MAX_SERIES_ORDER, Series, series_mul_n};
 
 /// Highest total degree of a term the expanded form takes.
 pub const MAX_DEGREE: usize = 4;
@@ -28,27 +33,56 @@ struct Monomial<const D: usize> {
     dest: [u32; D],
 }
 
+/// A term of degree ≤ 2 for [`ExpandedTerms::taylor_coefficient`]: coefficient, equation
+/// and inputs (variables before parameters; a degree-1 term repeats nothing, `b` unused).
+#[derive(Clone, Copy, Debug)]
+struct TaylorTerm {
+    coeff: C64,
+    eq: u32,
+    a: u32,
+    b: u32,
+}
+
+/// The terms of degree ≤ 2 sorted by how many of their inputs are parameters, for the Taylor
+/// coefficients of a path (see [`ExpandedTerms::taylor_coefficient`]).
+#[derive(Clone, Debug, Default)]
+struct TaylorTerms {
+    /// c·p.
+    p: Vec<TaylorTerm>,
+    /// c·x_a·x_b.
+    xx: Vec<TaylorTerm>,
+    /// c·x_a·p_b.
+    xp: Vec<TaylorTerm>,
+    /// c·p_a·p_b.
+    pp: Vec<TaylorTerm>,
+}
+
 /// The terms of a system in expanded form (see the module docs).
 #[derive(Clone, Debug)]
 pub struct ExpandedTerms {
     n_inputs: usize,
+    /// Inputs below this index are variables, the others parameters.
+    n_vars: usize,
     constants: Vec<(u32, C64)>,
     d1: Vec<Monomial<1>>,
     d2: Vec<Monomial<2>>,
     d3: Vec<Monomial<3>>,
     d4: Vec<Monomial<4>>,
+    taylor: TaylorTerms,
 }
 
 impl ExpandedTerms {
-    /// No terms yet, for `n_inputs` inputs (variables + parameters).
-    pub fn new(n_inputs: usize) -> Self {
+    /// No terms yet, for `n_vars` variables followed by `n_params` parameters as inputs.
+    pub fn new(n_vars: usize, n_params: usize) -> Self {
         Self {
-            n_inputs,
+            n_inputs: n_vars + n_params,
+            n_vars,
             constants: Vec::new(),
             d1: Vec::new(),
             d2: Vec::new(),
             d3: Vec::new(),
             d4: Vec::new(),
+            taylor: TaylorTerms::default(),
         }
     }
 
@@ -85,6 +119,24 @@ impl ExpandedTerms {
                 m.dest[k] = row + m.inputs[k];
             }
             m
+        }
+        // Inputs sorted: the variables of a term come before its parameters.
+        inputs[..d].sort_unstable();
+        let is_param = |i: u32| i as usize >= self.n_vars;
+        let tt = |a: u32, b: u32| TaylorTerm {
+            coeff,
+            eq: eq32,
+            a,
+            b,
+        };
+        match d {
+            1 if is_param(inputs[0]) => self.taylor.p.push(tt(inputs[0], 0)),
+            2 => match (is_param(inputs[0]), is_param(inputs[1])) {
+                (false, false) => self.taylor.xx.push(tt(inputs[0], inputs[1])),
+                (false, true) => self.taylor.xp.push(tt(inputs[0], inputs[1])),
+                _ => self.taylor.pp.push(tt(inputs[0], inputs[1])),
+            },
+            _ => {}
         }
         match d {
             0 => self.constants.push((eq32, coeff)),
@@ -150,6 +202,139 @@ impl ExpandedTerms {
     }
 }
 
+impl ExpandedTerms {
+    /// The s^order coefficient (1 ≤ order ≤ [`MAX_SERIES_ORDER`]) of each equation on the
+    /// series inputs `s`, for the Taylor coefficients of a path: the variables' series must
+    /// be zero from `order` up (the coefficient being solved for and beyond), the
+    /// parameters' affine in s (zero from 2 up), as the predictor's are. The same result as
+    /// [`Self::series_top`]`::<order + 1, 1>`, without the products that are zero then: for a
+    /// term x_a·x_b only Σ_{0<i<order} a_i b_{order−i}, for x_a·p_b only a_{order−1}·b_1, for
+    /// x_a alone nothing. (On the end-point distance system, all of whose terms have degree
+    /// ≤ 2, that is 3 products per term over the orders 1–3 instead of 9.)
+    pub fn taylor_coefficient(&self, order: usize, s: &[Series], out: &mut [C64]) {
+        assert!(
+            (1..=MAX_SERIES_ORDER).contains(&order),
+            "series order {order} out of range 1..={MAX_SERIES_ORDER}"
+        );
+        debug_assert!(
+            s[..self.n_vars]
+                .iter()
+                .all(|v| v[order..].iter().all(|c| *c == C64::new(0.0, 0.0)))
+        );
+        debug_assert!(
+            s[self.n_vars..]
+                .iter()
+                .all(|v| v[2..].iter().all(|c| *c == C64::new(0.0, 0.0)))
+        );
+        out.fill(C64::new(0.0, 0.0));
+        let t = &self.taylor;
+        if order == 1 {
+            for m in &t.p {
+                out[m.eq as usize] += m.coeff * s[m.a as usize][1];
+            }
+        }
+        match order {
+            1 => {}
+            2 => xx_coefficient::<2>(&t.xx, s, out),
+            3 => xx_coefficient::<3>(&t.xx, s, out),
+            _ => xx_coefficient::<4>(&t.xx, s, out),
+        }
+        for m in &t.xp {
+            out[m.eq as usize] += m.coeff * (s[m.a as usize][order - 1] * s[m.b as usize][1]);
+        }
+        if order <= 2 {
+            for m in &t.pp {
+                let (a, b) = (&s[m.a as usize], &s[m.b as usize]);
+                let v = if order == 1 {
+                    a[0] * b[1] + a[1] * b[0]
+                } else {
+                    a[1] * b[1]
+                };
+                out[m.eq as usize] += m.coeff * v;
+            }
+        }
+        // Degrees 3 and 4: the general product (its zero terms are few).
+        let out1: &mut [[C64; 1]] = out.as_chunks_mut::<1>().0;
+        match order {
+            1 => self.higher_degrees::<2>(s, out1),
+            2 => self.higher_degrees::<3>(s, out1),
+            3 => self.higher_degrees::<4>(s, out1),
+            _ => self.higher_degrees::<5>(s, out1),
+        }
+    }
+
+    fn higher_degrees<const N: usize>(&self, s: &[Series], out: &mut [[C64; 1]]) {
+        series_accumulate::<3, N, 1>(&self.d3, s, out);
+        series_accumulate::<4, N, 1>(&self.d4, s, out);
+    }
+}
+
+/// Σ_{0<i<K} a_i b_{K−i} for each term x_a·x_b (the products with a_K or b_K, zero on a
+/// path's series, left out).
+#[inline(always)]
+fn xx_coefficient<const K: usize>(terms: &[TaylorTerm], s: &[Series], out: &mut [C64]) {
+    sum_by_equation(
+        terms,
+        |m| m.eq,
+        out,
+        |m| {
+            let (a, b) = (&s[m.a as usize], &s[m.b as usize]);
+            let mut v = a[1] * b[K - 1];
+            for i in 2..K {
+                v += a[i] * b[K - i];
+            }
+            m.coeff * v
+        },
+    );
+}
+
+/// out[eq(t)] += value(t) for every term. Terms come grouped by equation (as they are
+/// pushed; any order gives the same sums, only slower): the sums of one equation run in two
+/// registers, alternately, and go to `out` once, instead of chaining every addition of an
+/// equation through memory (a store-to-load round trip each).
+#[inline(always)]
+fn sum_by_equation<T>(
+    terms: &[T],
+    eq: impl Fn(&T) -> u32,
+    out: &mut [C64],
+    value: impl Fn(&T) -> C64,
+) {
+    let zero = C64::new(0.0, 0.0);
+    let Some(first) = terms.first() else {
+        return;
+    };
+    let mut current = eq(first);
+    let (mut even, mut odd) = (zero, zero);
+    let mut pairs = terms.chunks_exact(2);
+    for pair in &mut pairs {
+        let (e0, e1) = (eq(&pair[0]), eq(&pair[1]));
+        if e0 == current && e1 == current {
+            even += value(&pair[0]);
+            odd += value(&pair[1]);
+            continue;
+        }
+        for t in pair {
+            let e = eq(t);
+            if e != current {
+                out[current as usize] += even + odd;
+                (even, odd) = (zero, zero);
+                current = e;
+            }
+            even += value(t);
+        }
+    }
+    for t in pairs.remainder() {
+        let e = eq(t);
+        if e != current {
+            out[current as usize] += even + odd;
+            (even, odd) = (zero, zero);
+            current = e;
+        }
+        even += value(t);
+    }
+    out[current as usize] += even + odd;
+}
+
 #[inline(always)]
 fn accumulate<const D: usize>(
     terms: &[Monomial<D>],
@@ -181,13 +366,18 @@ fn accumulate<const D: usize>(
 
 #[inline(always)]
 fn accumulate_values<const D: usize>(terms: &[Monomial<D>], v: &[C64], values: &mut [C64]) {
-    for t in terms {
-        let mut acc = t.coeff;
-        for k in 0..D {
-            acc *= v[t.inputs[k] as usize];
-        }
-        values[t.eq as usize] += acc;
-    }
+    sum_by_equation(
+        terms,
+        |t| t.eq,
+        values,
+        |t| {
+            let mut acc = t.coeff;
+            for k in 0..D {
+                acc *= v[t.inputs[k] as usize];
+            }
+            acc
+        },
+    );
 }
 
 #[inline(always)]

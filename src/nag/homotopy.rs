@@ -24,8 +24,8 @@ pub trait Homotopy: Sync {
     fn evaluate_values(&self, x: &[C64], t: C64, ws: &mut HomotopyWorkspace, h: &mut [C64]);
     /// The s^order coefficient (1 ≤ order ≤ [`super::system::MAX_SERIES_ORDER`]) of
     /// H(x(s), t0 + dt·s), one per equation, for the series `x` (one per variable;
-    /// coefficients from `order` up ignored). The tracker's predictor reads the path's Taylor
-    /// coefficients from it.
+    /// coefficients from `order` up must be zero: the one being solved for and beyond). The
+    /// tracker's predictor reads the path's Taylor coefficients from it.
     #[allow(clippy::too_many_arguments)] // the hot kernel: plain slices, no allocation
     fn taylor_coefficient(
         &self,
@@ -326,8 +326,7 @@ impl Homotopy for ParameterHomotopy<'_> {
             ps[0] = t0 * a + one_minus_t * b;
             ps[1] = dt * (a - b);
         }
-        let out: &mut [[C64; 1]] = out.as_chunks_mut::<1>().0;
         self.system
-            .evaluate_series_coeffs::<1>(order, x, &ws.series_params, &mut ws.eval[0], out);
+            .evaluate_taylor_coefficient(order, x, &ws.series_params, &mut ws.eval[0], out);
     }
 }

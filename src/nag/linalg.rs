@@ -2,6 +2,12 @@
 //! update in AVX2 + FMA on x86-64-v3 builds), and the (row- and column-scaled) ∞-norm
 //! condition number from the factors.
 //!
+//! The triangular solves of these small systems are bound by their dependency chain (each
+//! unknown waits for the one before), not by arithmetic: U is stored with its rows divided by
+//! their pivots, and every row takes its newest unknown last, after the dot product of the
+//! older ones, so that one multiply-subtract links one unknown to the next (criterion
+//! `lu_solve_n11` 295–302 → 227–231 ns, alternated runs on a slow hour).
+//!
 //! Moduli in the hot loops are `sqrt(re² + im²)` ([`abs`]), not `hypot`: libm's `hypot`
 //! guards against overflow at |z| ~ 1e154 at several times the cost, and the tracker's
 //! divergence bound (1e10) keeps every value far from that range.
@@ -60,12 +66,18 @@ impl Lu {
             // Rows as slices (pivot row above, the updated rows below): no bounds checks in
             // the innermost loop.
             let (upper, lower) = self.lu.split_at_mut((k + 1) * n);
-            let pivot_row = &upper[k * n + k + 1..(k + 1) * n];
+            // The pivot row scaled by 1/u_kk: row i −= a_ik · (u_k / u_kk) eliminates with
+            // the multiplier a_ik itself, and the back substitution reads these scaled rows.
+            let pivot_row = &mut upper[k * n + k + 1..(k + 1) * n];
+            for u in pivot_row.iter_mut() {
+                *u *= inv;
+            }
+            let pivot_row = &*pivot_row;
             for row in lower.chunks_exact_mut(n) {
-                let m = row[k] * inv;
-                row[k] = m;
-                if m != C64::new(0.0, 0.0) {
-                    sub_scaled(&mut row[k + 1..], m, pivot_row);
+                let a = row[k];
+                row[k] = a * inv;
+                if a != C64::new(0.0, 0.0) {
+                    sub_scaled(&mut row[k + 1..], a, pivot_row);
                 }
             }
         }
@@ -75,17 +87,29 @@ impl Lu {
     /// Solves A x = b in place (after a successful [`Self::factor`]).
     pub fn solve(&self, b: &mut [C64]) {
         let n = self.n;
+        if n == 0 {
+            return;
+        }
         let b = &mut b[..n];
         for k in 0..n {
             b.swap(k, self.piv[k]);
         }
+        // Each row's newest unknown (the one just computed) enters last, after the dot
+        // product of the older ones: the chain from one unknown to the next is a single
+        // multiply-subtract (with the newest first, as a plain dot product over the row
+        // takes it in the back substitution, the whole partial sum it starts waits for it).
         for i in 1..n {
-            let s = dot(&self.lu[i * n..i * n + i], &b[..i]);
-            b[i] -= s;
+            let row = &self.lu[i * n..i * n + i];
+            let older = dot(&row[..i - 1], &b[..i - 1]);
+            b[i] = (b[i] - older) - row[i - 1] * b[i - 1];
         }
-        for i in (0..n).rev() {
-            let s = dot(&self.lu[i * n + i + 1..(i + 1) * n], &b[i + 1..]);
-            b[i] = (b[i] - s) * self.inv_diag[i];
+        // U x = y with U's rows stored divided by their pivots (unit diagonal):
+        // x_i = y_i / u_ii − Σ_{j>i} (u_ij / u_ii) x_j.
+        b[n - 1] *= self.inv_diag[n - 1];
+        for i in (0..n - 1).rev() {
+            let row = &self.lu[i * n + i + 1..(i + 1) * n];
+            let older = dot(&row[1..], &b[i + 2..]);
+            b[i] = (b[i] * self.inv_diag[i] - older) - row[0] * b[i + 1];
         }
     }
 
@@ -161,8 +185,9 @@ fn sub_scaled(x: &mut [C64], m: C64, u: &[C64]) {
 /// 3.1–3.9 µs → 2.0–2.7 µs, n = 11 0.67–0.80 → 0.50–0.58 µs, alternated runs). It rounds
 /// differently from the portable loop (fused), equally accurately; a test compares the two on
 /// random data. Tried and not kept: the same treatment of the triangular solves' dot
-/// products, and factors kept by columns so that the solves become such updates too (both
-/// no faster: at these lengths the solves are bound by their dependency chain).
+/// products (twice: before and after the newest-last order of the module docs; no faster
+/// either time), and factors kept by columns so that the solves become such updates too (no
+/// faster: at these lengths the solves are bound by their dependency chain).
 #[cfg(all(
     target_arch = "x86_64",
     target_feature = "avx2",

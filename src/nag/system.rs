@@ -120,7 +120,7 @@ impl PolySystem {
             power_offset: Vec::new(),
             power_len: 0,
             degrees: Vec::new(),
-            expanded: Some(Box::new(ExpandedTerms::new(n_vars + n_params))),
+            expanded: Some(Box::new(ExpandedTerms::new(n_vars, n_params))),
         }
     }
 
@@ -308,6 +308,31 @@ impl PolySystem {
             4 => self.evaluate_series_top::<5, TOP>(x, p, ws, out),
             _ => panic!("series order {order} out of range 1..={MAX_SERIES_ORDER}"),
         }
+    }
+
+    /// The s^order coefficient of f(x(s); p(s)) for a path's Taylor coefficients: the
+    /// series of x zero from `order` up, those of p affine in s (a parameter homotopy's).
+    /// The same as [`Self::evaluate_series_coeffs`]`::<1>`, faster on expanded systems
+    /// ([`ExpandedTerms::taylor_coefficient`] leaves out the products that are zero then).
+    pub fn evaluate_taylor_coefficient(
+        &self,
+        order: usize,
+        x: &[Series],
+        p: &[Series],
+        ws: &mut EvalWorkspace,
+        out: &mut [C64],
+    ) {
+        debug_assert_eq!(x.len(), self.n_vars);
+        debug_assert_eq!(p.len(), self.n_params);
+        let m = self.equations.len();
+        if let Some(expanded) = &self.expanded {
+            ws.series_inputs[..self.n_vars].copy_from_slice(x);
+            ws.series_inputs[self.n_vars..].copy_from_slice(p);
+            expanded.taylor_coefficient(order, &ws.series_inputs, &mut out[..m]);
+            return;
+        }
+        let out1: &mut [[C64; 1]] = out[..m].as_chunks_mut::<1>().0;
+        self.evaluate_series_coeffs::<1>(order, x, p, ws, out1);
     }
 
     /// The top `TOP` coefficients (orders N − TOP … N − 1) of f(x(s); p(s)) into `out`
@@ -611,6 +636,56 @@ mod tests {
         let mut sys = PolySystem::new(1, 0);
         sys.push_terms(&[(C64::new(1.0, 0.0), vec![5])]);
         assert!(!sys.is_expanded());
+    }
+
+    /// On a path's series (the variables' zero from `order` up, the parameters' affine) the
+    /// Taylor kernel, which leaves out the products that are zero there, gives what the
+    /// general series evaluation of all the coefficients gives, on systems with terms of
+    /// every degree and every mix of variables and parameters.
+    #[test]
+    fn the_taylor_kernel_agrees_with_the_full_series_on_path_series() {
+        let mut rng = crate::nag::Rng::new(29);
+        for _ in 0..20 {
+            let sys = random_system(&mut rng, 4);
+            assert!(sys.is_expanded());
+            let general = sys.general_only();
+            let (mut ws, mut wg) = (sys.workspace(), general.workspace());
+            let ps: Vec<Series> = (0..2)
+                .map(|_| {
+                    let mut s = SERIES_ZERO;
+                    s[0] = rng.complex_normal();
+                    s[1] = rng.complex_normal();
+                    s
+                })
+                .collect();
+            for order in 1..=MAX_SERIES_ORDER {
+                let xs: Vec<Series> = (0..3)
+                    .map(|_| {
+                        let mut s = SERIES_ZERO;
+                        for c in &mut s[..order] {
+                            *c = rng.complex_normal();
+                        }
+                        s
+                    })
+                    .collect();
+                let mut fast = [C64::default(); 3];
+                let mut full = [[C64::default(); 1]; 3];
+                let mut fast_general = [C64::default(); 3];
+                sys.evaluate_taylor_coefficient(order, &xs, &ps, &mut ws, &mut fast);
+                general.evaluate_series_coeffs::<1>(order, &xs, &ps, &mut wg, &mut full);
+                general.evaluate_taylor_coefficient(order, &xs, &ps, &mut wg, &mut fast_general);
+                for eq in 0..3 {
+                    let want = full[eq][0];
+                    let tol = 1e-13 * (1.0 + want.norm());
+                    assert!(
+                        (fast[eq] - want).norm() <= tol,
+                        "order {order}, eq {eq}: {} vs {want}",
+                        fast[eq]
+                    );
+                    assert!((fast_general[eq] - want).norm() <= tol);
+                }
+            }
+        }
     }
 
     #[test]
