@@ -13,6 +13,7 @@ use fivebar::nag::critical::{
 use fivebar::nag::multihom::{bezout_number, multidegrees, solve_multihomogeneous};
 use fivebar::nag::{Parallelism, SolveOptions};
 use fivebar::poly::Poly;
+use fivebar::roadmap::clearance::configuration_spread;
 
 /// F1..F4 and g, canonical frame: the equations of I.
 fn i_equations(d: &Design) -> Vec<Poly> {
@@ -339,18 +340,32 @@ fn distance_solves_are_identical_sequential_and_parallel() {
 fn random_designs_have_24_and_36_finite_solutions_at_every_sampled_target() {
     // Property test of the tracker (Padé predictor, affine charts with the projective
     // re-track): every sampled configuration of a random design has 24 finite critical points,
-    // every sampled segment 36, and no path fails.
+    // every sampled segment 36, and no path fails — from the generic start and from the hub
+    // the clearance solver moves it to, which must also agree on the nearest critical
+    // distance (two different homotopies to the same critical points).
     let mut rng = Rng::new(2026);
     let mut designs = 0;
     while designs < 3 {
         let d = random_design(&mut rng);
-        let (ep, ln) = solvers(&d);
-        if ep.n_paths() != 24 || ln.n_paths() != 36 {
+        let (ep_generic, ln_generic) = solvers(&d);
+        if ep_generic.n_paths() != 24 || ln_generic.n_paths() != 36 {
             // The generic counts have their own test; a design whose monodromy fell short is
             // not this test's subject.
             continue;
         }
         designs += 1;
+        let spread = configuration_spread(&d).expect("reachable inputs");
+        let ep_hub = ep_generic.with_hub(&spread, 5).expect("end-point hub");
+        let ln_hub = ln_generic.with_hub(&spread, 6).expect("line hub");
+        assert!(ep_hub.starts_at_hub() && ln_hub.starts_at_hub());
+        let nearest = |r: &fivebar::nag::critical::CriticalPoints, range| {
+            r.min_distance(range).map(|c| c.distance)
+        };
+        let agree = |a: Option<f64>, b: Option<f64>| match (a, b) {
+            (Some(a), Some(b)) => (a - b).abs() <= 1e-9 * (1.0 + a),
+            (None, None) => true,
+            _ => false,
+        };
         let (mut points, mut segments) = (0, 0);
         let mut tries = 0;
         while (points < 40 || segments < 12) && tries < 5000 {
@@ -360,17 +375,31 @@ fn random_designs_have_24_and_36_finite_solutions_at_every_sampled_target() {
                 continue;
             };
             let c = d.frame().z_to_canonical(&sols[0].config.z);
-            let r = ep.solve(&c, Parallelism::Sequential);
-            assert_eq!(r.counts.failed, 0, "{}: {:?}", d.name(), r.counts);
-            assert_eq!(r.counts.finite, 24, "{} at {c:?}: {:?}", d.name(), r.counts);
+            let mut minima = Vec::new();
+            for ep in [&ep_generic, &ep_hub] {
+                let r = ep.solve(&c, Parallelism::Sequential);
+                assert_eq!(r.counts.failed, 0, "{}: {:?}", d.name(), r.counts);
+                assert_eq!(r.counts.finite, 24, "{} at {c:?}: {:?}", d.name(), r.counts);
+                minima.push(nearest(&r, None));
+            }
+            assert!(
+                agree(minima[0], minima[1]),
+                "{} at {c:?}: {minima:?}",
+                d.name()
+            );
             points += 1;
             if segments < 12
                 && let Ok(sols2) = d.forward_kinematics(phi + 0.04, psi - 0.03)
             {
                 let c1 = d.frame().z_to_canonical(&sols2[0].config.z);
-                let (seg, _) = ln.solve_segment(&c, &c1, Parallelism::Sequential);
-                assert_eq!(seg.counts.failed, 0, "{}: {:?}", d.name(), seg.counts);
-                assert_eq!(seg.counts.finite, 36, "{}: {:?}", d.name(), seg.counts);
+                let mut minima = Vec::new();
+                for ln in [&ln_generic, &ln_hub] {
+                    let (seg, len) = ln.solve_segment(&c, &c1, Parallelism::Sequential);
+                    assert_eq!(seg.counts.failed, 0, "{}: {:?}", d.name(), seg.counts);
+                    assert_eq!(seg.counts.finite, 36, "{}: {:?}", d.name(), seg.counts);
+                    minima.push(nearest(&seg, Some((0.0, len))));
+                }
+                assert!(agree(minima[0], minima[1]), "{}: {minima:?}", d.name());
                 segments += 1;
             }
         }

@@ -14,7 +14,8 @@
 //! The generic solve is by monodromy from constructed solutions: each point w of a witness set
 //! of V (so every component of V is represented), random λ (and s, u), and the parameters that
 //! make it a solution, carried to common generic parameters. Every later target is one parameter homotopy with as many paths as
-//! generic solutions.
+//! generic solutions, from the start parameters: the generic ones, or a hub nearer the
+//! targets ([`DistanceSolver::with_hub`]).
 
 use crate::poly::Poly;
 
@@ -28,6 +29,9 @@ use super::solve::{
     track_parameter_paths, track_paths,
 };
 use super::system::PolySystem;
+
+mod hub;
+pub use hub::{HUB_DRAWS, TargetSpread};
 
 /// Which distance problem.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -53,6 +57,14 @@ pub enum CriticalError {
     /// The witness-set solve found no point of V (V is empty or of the wrong dimension).
     #[error("no point of the variety found on a random slice")]
     NoPointOnVariety,
+    /// Moving the start of the target homotopies lost solutions on the way.
+    #[error("moving the start parameters kept {kept} of {of} solutions")]
+    StartLost {
+        /// Solutions that arrived nonsingular and distinct.
+        kept: usize,
+        /// Solutions there were.
+        of: usize,
+    },
     /// The variety is not of positive dimension.
     #[error("need fewer equations ({k}) than variables ({n})")]
     NotUnderdetermined {
@@ -75,17 +87,38 @@ pub struct DistanceSolver {
     system: PolySystem,
     coords: Coordinates,
     generic: MonodromyResult,
-    /// The affine system and generic solutions, where targets are tracked in affine
-    /// coordinates.
+    /// The parameters every target homotopy starts from, and their solutions (in the
+    /// system's coordinates): the generic solve's, or a hub nearer the targets
+    /// ([`DistanceSolver::with_hub`]).
+    start_params: Vec<C64>,
+    start_solutions: Vec<Vec<C64>>,
+    /// The affine system and the start solutions dehomogenised, where targets are tracked in
+    /// affine coordinates.
     affine: Option<AffineTracking>,
     options: SolveOptions,
 }
 
-/// The distance system in affine coordinates with the generic solutions dehomogenised.
+/// The distance system in affine coordinates with the start solutions dehomogenised.
 #[derive(Clone, Debug)]
 struct AffineTracking {
     system: PolySystem,
     starts: Vec<Vec<C64>>,
+}
+
+impl AffineTracking {
+    /// `system` with `solutions` (projective) dehomogenised; `None` if one is at infinity.
+    fn new(
+        system: PolySystem,
+        solutions: &[Vec<C64>],
+        coords: &Coordinates,
+        options: &SolveOptions,
+    ) -> Option<Self> {
+        let starts: Option<Vec<Vec<C64>>> = solutions
+            .iter()
+            .map(|x| coords.dehomogenize(x, options.at_infinity_tol))
+            .collect();
+        starts.map(|starts| Self { system, starts })
+    }
 }
 
 /// One real critical point.
@@ -390,18 +423,13 @@ impl DistanceSolver {
         let affine = match chart {
             DistanceChart::Projective => None,
             DistanceChart::Affine => {
-                let starts: Option<Vec<Vec<C64>>> = generic
-                    .solutions
-                    .iter()
-                    .map(|x| coords.dehomogenize(x, options.at_infinity_tol))
-                    .collect();
-                starts.map(|starts| {
-                    let (polys, n_vars, n_params) = distance_polys_with_params(eqs, kind);
-                    AffineTracking {
-                        system: PolySystem::from_polys(&polys, n_vars, n_params),
-                        starts,
-                    }
-                })
+                let (polys, n_vars, n_params) = distance_polys_with_params(eqs, kind);
+                AffineTracking::new(
+                    PolySystem::from_polys(&polys, n_vars, n_params),
+                    &generic.solutions,
+                    &coords,
+                    options,
+                )
             }
         };
         Ok(Self {
@@ -410,10 +438,22 @@ impl DistanceSolver {
             k,
             system,
             coords,
+            start_params: generic.params.clone(),
+            start_solutions: generic.solutions.clone(),
             generic,
             affine,
             options: *options,
         })
+    }
+
+    /// The parameters the target homotopies start from (see [`Self::with_hub`]).
+    pub fn start_params(&self) -> &[C64] {
+        &self.start_params
+    }
+
+    /// Whether the target homotopies start from a hub rather than the generic parameters.
+    pub fn starts_at_hub(&self) -> bool {
+        self.start_params != self.generic.params
     }
 
     /// The problem kind.
@@ -423,7 +463,7 @@ impl DistanceSolver {
 
     /// Number of paths of each parameter homotopy (the generic count found).
     pub fn n_paths(&self) -> usize {
-        self.generic.solutions.len()
+        self.start_solutions.len()
     }
 
     /// The monodromy bookkeeping of the generic solve.
@@ -443,7 +483,7 @@ impl DistanceSolver {
             track_parameter_paths(
                 &self.system,
                 &self.coords,
-                &self.generic.params,
+                &self.start_params,
                 &target,
                 starts,
                 &self.options,
@@ -451,12 +491,12 @@ impl DistanceSolver {
             )
         };
         let result = match &self.affine {
-            None => projective(&self.generic.solutions),
+            None => projective(&self.start_solutions),
             Some(affine) => {
                 let mut result = track_parameter_paths(
                     &affine.system,
                     &Coordinates::Affine,
-                    &self.generic.params,
+                    &self.start_params,
                     &target,
                     &affine.starts,
                     &self.options,
@@ -471,7 +511,7 @@ impl DistanceSolver {
                 if !redo.is_empty() {
                     let starts: Vec<Vec<C64>> = redo
                         .iter()
-                        .map(|&i| self.generic.solutions[i].clone())
+                        .map(|&i| self.start_solutions[i].clone())
                         .collect();
                     for (&i, mut p) in redo.iter().zip(projective(&starts).paths) {
                         // The chart's verdict replaces the affine one unless it is worse: a

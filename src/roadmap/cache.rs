@@ -27,8 +27,10 @@ const MAGIC: &[u8; 15] = b"FIVEBAR-ROADMAP";
 /// Version 3: the graph holds only chords that follow C, edges crossing I have bracket
 /// [0, 0], node clearances are brackets. Version 4: the output-crossing flag per edge.
 /// Version 5: the same layout; the chart sample's cells reach half their corner spread
-/// (another sample for the same settings).
-pub const VERSION: u32 = 5;
+/// (another sample for the same settings). Version 6: the same layout; the clearance
+/// homotopies start from a hub (`nag::critical::hub`): the same clearances to rounding, which
+/// can still move an edge that sits at the threshold.
+pub const VERSION: u32 = 6;
 
 /// A built roadmap as stored.
 #[derive(Clone, Debug)]

@@ -11,7 +11,7 @@
 use serde::Serialize;
 
 use crate::model::{Config, Design};
-use crate::nag::critical::{CriticalError, DistanceKind, DistanceSolver};
+use crate::nag::critical::{CriticalError, DistanceKind, DistanceSolver, TargetSpread};
 use crate::nag::{Parallelism, PathCounts, SolveOptions};
 use crate::poly::Poly;
 
@@ -69,14 +69,57 @@ pub fn input_singularity_equations(design: &Design) -> Vec<Poly> {
     e
 }
 
+/// Inputs per axis of the grid [`configuration_spread`] samples.
+const SPREAD_GRID: usize = 48;
+
+/// Where the clearance targets lie: the mean and standard deviation of each canonical
+/// coordinate of C over a grid of inputs (φ, ψ) ∈ [−π, π)², both assembly branches; `None`
+/// if no input of the grid is reachable.
+pub fn configuration_spread(design: &Design) -> Option<TargetSpread> {
+    let frame = design.frame();
+    let mut points: Vec<[f64; 6]> = Vec::new();
+    for i in 0..SPREAD_GRID {
+        for j in 0..SPREAD_GRID {
+            let angle = |k: usize| std::f64::consts::TAU * (k as f64 / SPREAD_GRID as f64 - 0.5);
+            if let Ok(branches) = design.forward_kinematics(angle(i), angle(j)) {
+                points.extend(branches.iter().map(|b| frame.z_to_canonical(&b.config.z)));
+            }
+        }
+    }
+    if points.is_empty() {
+        return None;
+    }
+    let count = points.len() as f64;
+    let mean: Vec<f64> = (0..6)
+        .map(|k| points.iter().map(|p| p[k]).sum::<f64>() / count)
+        .collect();
+    let spread = (0..6)
+        .map(|k| (points.iter().map(|p| (p[k] - mean[k]).powi(2)).sum::<f64>() / count).sqrt())
+        .collect();
+    Some(TargetSpread { mean, spread })
+}
+
 impl ClearanceSolver {
-    /// Solves the end-point and line problems at generic parameters (monodromy to saturation).
+    /// Solves the end-point and line problems at generic parameters (monodromy to
+    /// saturation), then moves the start of both to a hub drawn for C's coordinates
+    /// ([`configuration_spread`], [`DistanceSolver::with_hub`]): shorter homotopies to every
+    /// target. Where no hub keeps every solution the generic start stays (the same results,
+    /// slower); [`DistanceSolver::starts_at_hub`] tells.
     pub fn new(design: &Design, seed: u64, options: &SolveOptions) -> Result<Self, CriticalError> {
         let eqs = input_singularity_equations(design);
         let par = Parallelism::Rayon;
-        let endpoint = DistanceSolver::new(&eqs, DistanceKind::Endpoint, None, seed, options, par)?;
-        let line =
+        let mut endpoint =
+            DistanceSolver::new(&eqs, DistanceKind::Endpoint, None, seed, options, par)?;
+        let mut line =
             DistanceSolver::new(&eqs, DistanceKind::Line, None, seed ^ 0x5eed, options, par)?;
+        if let Some(targets) = configuration_spread(design) {
+            if let Ok(moved) = endpoint.with_hub(&targets, seed ^ 0x4b0b) {
+                endpoint = moved;
+            }
+            if let Ok(moved) = line.with_hub(&targets, seed ^ 0x4b0c) {
+                line = moved;
+            }
+        }
         Ok(Self {
             design: design.clone(),
             endpoint,
