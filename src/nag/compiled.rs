@@ -6,8 +6,9 @@
 //! grouped by degree. Each degree has its own loop whose product and partial derivatives
 //! unroll: no power table, no exponent arithmetic, no per-factor branch. The derivative with
 //! respect to a repeated input is the sum over its positions (∂(x₀·x₀)/∂x₀ = x₀ + x₀), so
-//! exponents need no special case, and each position's partial goes to a precomputed slot of
-//! one derivative buffer (equation × input, variables and parameters alike). The five-bar's
+//! exponents need no special case. A variable's partial goes to its precomputed slot of the
+//! Jacobian, a parameter's is multiplied into Σ ∂f/∂p·dp at once (no buffer of parameter
+//! partials to clear and copy out). The five-bar's
 //! distance systems (degree ≤ 2 in the variables, ≤ 4 with the parameters and homogenising
 //! coordinates) and katsura-n take this path; systems with higher-degree terms (cyclic-n) keep
 //! the general evaluator. The two give the same values to rounding (tested in `system.rs`).
@@ -27,9 +28,12 @@ pub const MAX_DEGREE: usize = 4;
 struct Monomial<const D: usize> {
     coeff: C64,
     eq: u32,
-    /// Input indices, with repetition.
+    /// Input indices, with repetition, variables first.
     inputs: [u32; D],
-    /// Slot of ∂/∂input for each position in the derivative buffer (row eq, stride n_inputs).
+    /// How many of the positions are variables (the first `n_x`).
+    n_x: u32,
+    /// Per position: a variable's slot in the Jacobian (row eq, stride n_vars), a
+    /// parameter's index in dp.
     dest: [u32; D],
 }
 
@@ -60,7 +64,6 @@ struct TaylorTerms {
 /// The terms of a system in expanded form (see the module docs).
 #[derive(Clone, Debug)]
 pub struct ExpandedTerms {
-    n_inputs: usize,
     /// Inputs below this index are variables, the others parameters.
     n_vars: usize,
     constants: Vec<(u32, C64)>,
@@ -72,10 +75,9 @@ pub struct ExpandedTerms {
 }
 
 impl ExpandedTerms {
-    /// No terms yet, for `n_vars` variables followed by `n_params` parameters as inputs.
-    pub fn new(n_vars: usize, n_params: usize) -> Self {
+    /// No terms yet; inputs below `n_vars` are variables, the others parameters.
+    pub fn new(n_vars: usize) -> Self {
         Self {
-            n_inputs: n_vars + n_params,
             n_vars,
             constants: Vec::new(),
             d1: Vec::new(),
@@ -106,23 +108,31 @@ impl ExpandedTerms {
             }
         }
         let eq32 = eq as u32;
-        let row = (eq * self.n_inputs) as u32;
-        fn mono<const D: usize>(coeff: C64, eq: u32, row: u32, inputs: &[u32]) -> Monomial<D> {
+        let n_vars = self.n_vars as u32;
+        fn mono<const D: usize>(coeff: C64, eq: u32, n_vars: u32, inputs: &[u32]) -> Monomial<D> {
             let mut m = Monomial {
                 coeff,
                 eq,
                 inputs: [0; D],
+                n_x: 0,
                 dest: [0; D],
             };
             m.inputs.copy_from_slice(&inputs[..D]);
             for k in 0..D {
-                m.dest[k] = row + m.inputs[k];
+                let input = m.inputs[k];
+                if input < n_vars {
+                    m.n_x += 1;
+                    m.dest[k] = eq * n_vars + input;
+                } else {
+                    m.dest[k] = input - n_vars;
+                }
             }
             m
         }
         // Inputs sorted: the variables of a term come before its parameters.
         inputs[..d].sort_unstable();
-        let is_param = |i: u32| i as usize >= self.n_vars;
+        let is_param = |i: u32| i >= n_vars;
+        // Taylor terms index the variables and the parameters separately.
         let tt = |a: u32, b: u32| TaylorTerm {
             coeff,
             eq: eq32,
@@ -130,37 +140,51 @@ impl ExpandedTerms {
             b,
         };
         match d {
-            1 if is_param(inputs[0]) => self.taylor.p.push(tt(inputs[0], 0)),
+            1 if is_param(inputs[0]) => self.taylor.p.push(tt(inputs[0] - n_vars, 0)),
             2 => match (is_param(inputs[0]), is_param(inputs[1])) {
                 (false, false) => self.taylor.xx.push(tt(inputs[0], inputs[1])),
-                (false, true) => self.taylor.xp.push(tt(inputs[0], inputs[1])),
-                _ => self.taylor.pp.push(tt(inputs[0], inputs[1])),
+                (false, true) => self.taylor.xp.push(tt(inputs[0], inputs[1] - n_vars)),
+                _ => self
+                    .taylor
+                    .pp
+                    .push(tt(inputs[0] - n_vars, inputs[1] - n_vars)),
             },
             _ => {}
         }
         match d {
             0 => self.constants.push((eq32, coeff)),
-            1 => self.d1.push(mono(coeff, eq32, row, &inputs)),
-            2 => self.d2.push(mono(coeff, eq32, row, &inputs)),
-            3 => self.d3.push(mono(coeff, eq32, row, &inputs)),
-            _ => self.d4.push(mono(coeff, eq32, row, &inputs)),
+            1 => self.d1.push(mono(coeff, eq32, n_vars, &inputs)),
+            2 => self.d2.push(mono(coeff, eq32, n_vars, &inputs)),
+            3 => self.d3.push(mono(coeff, eq32, n_vars, &inputs)),
+            _ => self.d4.push(mono(coeff, eq32, n_vars, &inputs)),
         }
         true
     }
 
-    /// Values into `values` and every partial derivative into `derivs` (row-major, one row
-    /// of `n_inputs` per equation), at the inputs `v` (variables then parameters).
-    pub fn evaluate(&self, v: &[C64], values: &mut [C64], derivs: &mut [C64]) {
+    /// At the inputs `v` (variables then parameters): the values into `values`, ∂f/∂x into
+    /// `jac` (row-major, one row of n_vars per equation) and, for a direction `dp` in
+    /// parameter space, Σ_j ∂f/∂p_j · dp_j into `dvalues_dp` (zero without one). The
+    /// parameters' partials go straight into that sum, never into a buffer of their own.
+    pub fn evaluate(
+        &self,
+        v: &[C64],
+        dp: Option<&[C64]>,
+        values: &mut [C64],
+        jac: &mut [C64],
+        dvalues_dp: &mut [C64],
+    ) {
         let zero = C64::new(0.0, 0.0);
         values.fill(zero);
-        derivs.fill(zero);
+        jac.fill(zero);
+        dvalues_dp.fill(zero);
         for &(eq, c) in &self.constants {
             values[eq as usize] += c;
         }
-        accumulate(&self.d1, v, values, derivs);
-        accumulate(&self.d2, v, values, derivs);
-        accumulate(&self.d3, v, values, derivs);
-        accumulate(&self.d4, v, values, derivs);
+        let dp = dp.unwrap_or(&[]);
+        accumulate(&self.d1, v, dp, values, jac, dvalues_dp);
+        accumulate(&self.d2, v, dp, values, jac, dvalues_dp);
+        accumulate(&self.d3, v, dp, values, jac, dvalues_dp);
+        accumulate(&self.d4, v, dp, values, jac, dvalues_dp);
     }
 
     /// Values only.
@@ -204,47 +228,48 @@ impl ExpandedTerms {
 
 impl ExpandedTerms {
     /// The s^order coefficient (1 ≤ order ≤ [`MAX_SERIES_ORDER`]) of each equation on the
-    /// series inputs `s`, for the Taylor coefficients of a path: the variables' series must
+    /// series of the variables `x` and of the parameters `p` (`inputs`: scratch for both side
+    /// by side), for the Taylor coefficients of a path: the variables' series must
     /// be zero from `order` up (the coefficient being solved for and beyond), the
     /// parameters' affine in s (zero from 2 up), as the predictor's are. The same result as
     /// [`Self::series_top`]`::<order + 1, 1>`, without the products that are zero then: for a
     /// term x_a·x_b only Σ_{0<i<order} a_i b_{order−i}, for x_a·p_b only a_{order−1}·b_1, for
     /// x_a alone nothing. (On the end-point distance system, all of whose terms have degree
     /// ≤ 2, that is 3 products per term over the orders 1–3 instead of 9.)
-    pub fn taylor_coefficient(&self, order: usize, s: &[Series], out: &mut [C64]) {
+    pub fn taylor_coefficient(
+        &self,
+        order: usize,
+        x: &[Series],
+        p: &[Series],
+        inputs: &mut [Series],
+        out: &mut [C64],
+    ) {
         assert!(
             (1..=MAX_SERIES_ORDER).contains(&order),
             "series order {order} out of range 1..={MAX_SERIES_ORDER}"
         );
-        debug_assert!(
-            s[..self.n_vars]
-                .iter()
-                .all(|v| v[order..].iter().all(|c| *c == C64::new(0.0, 0.0)))
-        );
-        debug_assert!(
-            s[self.n_vars..]
-                .iter()
-                .all(|v| v[2..].iter().all(|c| *c == C64::new(0.0, 0.0)))
-        );
-        out.fill(C64::new(0.0, 0.0));
+        let zero = C64::new(0.0, 0.0);
+        debug_assert!(x.iter().all(|v| v[order..].iter().all(|c| *c == zero)));
+        debug_assert!(p.iter().all(|v| v[2..].iter().all(|c| *c == zero)));
+        out.fill(zero);
         let t = &self.taylor;
         if order == 1 {
             for m in &t.p {
-                out[m.eq as usize] += m.coeff * s[m.a as usize][1];
+                out[m.eq as usize] += m.coeff * p[m.a as usize][1];
             }
         }
         match order {
             1 => {}
-            2 => xx_coefficient::<2>(&t.xx, s, out),
-            3 => xx_coefficient::<3>(&t.xx, s, out),
-            _ => xx_coefficient::<4>(&t.xx, s, out),
+            2 => xx_coefficient::<2>(&t.xx, x, out),
+            3 => xx_coefficient::<3>(&t.xx, x, out),
+            _ => xx_coefficient::<4>(&t.xx, x, out),
         }
         for m in &t.xp {
-            out[m.eq as usize] += m.coeff * (s[m.a as usize][order - 1] * s[m.b as usize][1]);
+            out[m.eq as usize] += m.coeff * (x[m.a as usize][order - 1] * p[m.b as usize][1]);
         }
         if order <= 2 {
             for m in &t.pp {
-                let (a, b) = (&s[m.a as usize], &s[m.b as usize]);
+                let (a, b) = (&p[m.a as usize], &p[m.b as usize]);
                 let v = if order == 1 {
                     a[0] * b[1] + a[1] * b[0]
                 } else {
@@ -253,13 +278,19 @@ impl ExpandedTerms {
                 out[m.eq as usize] += m.coeff * v;
             }
         }
-        // Degrees 3 and 4: the general product (its zero terms are few).
+        // Degrees 3 and 4: the general product on the inputs side by side (its zero terms
+        // are few).
+        if self.d3.is_empty() && self.d4.is_empty() {
+            return;
+        }
+        inputs[..x.len()].copy_from_slice(x);
+        inputs[x.len()..x.len() + p.len()].copy_from_slice(p);
         let out1: &mut [[C64; 1]] = out.as_chunks_mut::<1>().0;
         match order {
-            1 => self.higher_degrees::<2>(s, out1),
-            2 => self.higher_degrees::<3>(s, out1),
-            3 => self.higher_degrees::<4>(s, out1),
-            _ => self.higher_degrees::<5>(s, out1),
+            1 => self.higher_degrees::<2>(inputs, out1),
+            2 => self.higher_degrees::<3>(inputs, out1),
+            3 => self.higher_degrees::<4>(inputs, out1),
+            _ => self.higher_degrees::<5>(inputs, out1),
         }
     }
 
@@ -335,31 +366,48 @@ fn sum_by_equation<T>(
     out[current as usize] += even + odd;
 }
 
+/// Values, ∂/∂x and Σ ∂/∂p·dp of the terms of degree D (`dp` empty: no parameter
+/// direction, its partials skipped).
 #[inline(always)]
 fn accumulate<const D: usize>(
     terms: &[Monomial<D>],
     v: &[C64],
+    dp: &[C64],
     values: &mut [C64],
-    derivs: &mut [C64],
+    jac: &mut [C64],
+    dvalues_dp: &mut [C64],
 ) {
+    let zero = C64::new(0.0, 0.0);
     for t in terms {
-        let mut f = [C64::new(0.0, 0.0); D];
+        let mut f = [zero; D];
         for k in 0..D {
             f[k] = v[t.inputs[k] as usize];
         }
         // prefix[k] = c · Π_{i<k} f_i; the partial at position k is prefix[k] · Π_{i>k} f_i.
-        let mut prefix = [C64::new(0.0, 0.0); D];
+        let mut prefix = [zero; D];
         let mut acc = t.coeff;
         for k in 0..D {
             prefix[k] = acc;
             acc *= f[k];
         }
         values[t.eq as usize] += acc;
-        derivs[t.dest[D - 1] as usize] += prefix[D - 1];
+        let mut partial = [zero; D];
+        partial[D - 1] = prefix[D - 1];
         let mut suffix = f[D - 1];
         for k in (0..D - 1).rev() {
-            derivs[t.dest[k] as usize] += prefix[k] * suffix;
+            partial[k] = prefix[k] * suffix;
             suffix *= f[k];
+        }
+        let n_x = t.n_x as usize;
+        for k in 0..n_x {
+            jac[t.dest[k] as usize] += partial[k];
+        }
+        if n_x < D && !dp.is_empty() {
+            let mut d = zero;
+            for k in n_x..D {
+                d += partial[k] * dp[t.dest[k] as usize];
+            }
+            dvalues_dp[t.eq as usize] += d;
         }
     }
 }

@@ -89,8 +89,6 @@ pub struct EvalWorkspace {
     series_powers: Vec<Series>,
     /// Variables then parameters (the expanded evaluator's inputs).
     inputs: Vec<C64>,
-    /// ∂f_eq/∂input, one row of n_vars + n_params per equation.
-    derivs: Vec<C64>,
     series_inputs: Vec<Series>,
 }
 
@@ -120,7 +118,7 @@ impl PolySystem {
             power_offset: Vec::new(),
             power_len: 0,
             degrees: Vec::new(),
-            expanded: Some(Box::new(ExpandedTerms::new(n_vars, n_params))),
+            expanded: Some(Box::new(ExpandedTerms::new(n_vars))),
         }
     }
 
@@ -262,7 +260,6 @@ impl PolySystem {
             prefix: vec![C64::new(0.0, 0.0); max_factors + 1],
             series_powers: vec![SERIES_ZERO; self.power_len],
             inputs: vec![C64::new(0.0, 0.0); self.n_vars + self.n_params],
-            derivs: vec![C64::new(0.0, 0.0); self.equations.len() * (self.n_vars + self.n_params)],
             series_inputs: vec![SERIES_ZERO; self.n_vars + self.n_params],
         }
     }
@@ -326,9 +323,7 @@ impl PolySystem {
         debug_assert_eq!(p.len(), self.n_params);
         let m = self.equations.len();
         if let Some(expanded) = &self.expanded {
-            ws.series_inputs[..self.n_vars].copy_from_slice(x);
-            ws.series_inputs[self.n_vars..].copy_from_slice(p);
-            expanded.taylor_coefficient(order, &ws.series_inputs, &mut out[..m]);
+            expanded.taylor_coefficient(order, x, p, &mut ws.series_inputs, &mut out[..m]);
             return;
         }
         let out1: &mut [[C64; 1]] = out[..m].as_chunks_mut::<1>().0;
@@ -462,16 +457,14 @@ impl PolySystem {
         let zero = C64::new(0.0, 0.0);
         if let Some(expanded) = &self.expanded {
             let m = self.equations.len();
-            let stride = n + self.n_params;
             self.fill_inputs(x, p, ws);
-            expanded.evaluate(&ws.inputs, &mut values[..m], &mut ws.derivs);
-            for (eq, row) in ws.derivs.chunks_exact(stride).enumerate() {
-                jac_x[eq * n..(eq + 1) * n].copy_from_slice(&row[..n]);
-                dvalues_dp[eq] = match dp {
-                    Some(dp) => row[n..].iter().zip(dp).map(|(d, v)| d * v).sum(),
-                    None => zero,
-                };
-            }
+            expanded.evaluate(
+                &ws.inputs,
+                dp,
+                &mut values[..m],
+                &mut jac_x[..m * n],
+                &mut dvalues_dp[..m],
+            );
             return;
         }
         self.fill_powers(x, p, ws);
