@@ -31,11 +31,11 @@
 //! for RK4; the Padé tracker is allowed 0.25 — its trust region does the limiting); at most 3
 //! Newton iterations per step after the first.
 //!
-//! Why one file (782 lines): the predictor, the corrector and the step control share one
-//! step's state (the LU factors the corrector made and the next predictor reuses, the
-//! contraction θ that sizes the next step, the Padé trust region); split apart, that state
-//! would have to be passed around or made public, and the one-factorisation-per-step
-//! invariant could no longer be read in one place.
+//! Why one file (849 lines, 50 of them a test): the predictor, the corrector and the step
+//! control share one step's state (the LU factors the corrector made and the next predictor
+//! reuses, the contraction θ that sizes the next step, the Padé trust region); split apart,
+//! that state would have to be passed around or made public, and the
+//! one-factorisation-per-step invariant could no longer be read in one place.
 
 use super::C64;
 use super::homotopy::{Homotopy, HomotopyWorkspace};
@@ -69,6 +69,12 @@ pub struct TrackerOptions {
     pub min_step: f64,
     /// Most steps (accepted + rejected) per segment.
     pub max_steps: usize,
+    /// Most steps (accepted + rejected) after the checkpoint of [`Tracker::track_through`]
+    /// (for a path, the start of the endgame zone): a nonsingular end point is reached in a
+    /// few; a path still short of the end after this many is creeping into a singular end
+    /// point or one at infinity (each step a small fraction of the |t| left), which the
+    /// endgame classifies from the checkpoint instead.
+    pub max_steps_past_checkpoint: usize,
     /// Newton iterations per step.
     pub corrector_iters: usize,
     /// Relative Newton tolerance during tracking.
@@ -106,6 +112,7 @@ impl Default for TrackerOptions {
             max_step: 0.25,
             min_step: 1e-14,
             max_steps: 20_000,
+            max_steps_past_checkpoint: 200,
             corrector_iters: 3,
             corrector_tol: 1e-8,
             corrector_floor: 1e-6,
@@ -426,8 +433,11 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
         {
             return Err(TrackFailure::SingularJacobian { t: t0 });
         }
+        // Steps taken when the checkpoint was recorded (none: no budget past it yet).
+        let mut at_checkpoint: Option<usize> = None;
         if checkpoint.as_ref().is_some_and(|(s_mid, _)| *s_mid <= 0.0) {
             record_checkpoint(checkpoint, x);
+            at_checkpoint = Some(0);
         }
         let mut s = 0.0f64;
         let mut ds = (0.25 * self.pade.trust_region())
@@ -436,7 +446,10 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
         let mut last_failed = false;
         while s < 1.0 {
             self.last_stats = stats;
-            if stats.accepted + stats.rejected >= o.max_steps {
+            let taken = stats.accepted + stats.rejected;
+            if taken >= o.max_steps
+                || at_checkpoint.is_some_and(|c| taken - c >= o.max_steps_past_checkpoint)
+            {
                 return Err(TrackFailure::MaxSteps { t: t0 + span * s });
             }
             ds = ds.min(1.0 - s);
@@ -458,6 +471,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                     if let Some(s_mid) = to_mid {
                         s = s_mid;
                         record_checkpoint(checkpoint, x);
+                        at_checkpoint = Some(stats.accepted + 1 + stats.rejected);
                     }
                     stats.accepted += 1;
                     self.last_stats = stats;
@@ -778,5 +792,63 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
     fn scaled_condition_here(&self, x: &[C64]) -> f64 {
         let d: Vec<f64> = x.iter().map(|xj| abs(xj).max(1.0)).collect();
         self.scratch.lu.scaled_condition_inf(&self.scratch.jac, &d)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nag::{ParameterHomotopy, PolySystem};
+    use crate::poly::Poly;
+
+    /// x² = t: the two roots meet at t = 0, a singular end point the Padé tracker can only
+    /// creep into. Past the checkpoint it stops after `max_steps_past_checkpoint` steps (the
+    /// endgame's job from there), with the checkpoint's point recorded.
+    #[test]
+    fn the_walk_into_a_singular_end_point_stops_at_its_budget() {
+        let (x, p) = (Poly::var(2, 0), Poly::var(2, 1));
+        let system = PolySystem::from_polys(&[&(&x * &x) - &p], 1, 1);
+        let h = ParameterHomotopy {
+            system: &system,
+            p_start: vec![C64::new(1.0, 0.0)],
+            p_target: vec![C64::new(0.0, 0.0)],
+        };
+        let one = C64::new(1.0, 0.0);
+        let (mid, zero) = (C64::new(0.1, 0.0), C64::new(0.0, 0.0));
+        let mut to_mid = Tracker::new(&h, TrackerOptions::default());
+        let mut x_mid_alone = vec![one];
+        let before = to_mid
+            .track(&mut x_mid_alone, one, mid)
+            .expect("to t = 0.1");
+        let budget = 10;
+        let mut tracker = Tracker::new(
+            &h,
+            TrackerOptions {
+                max_steps_past_checkpoint: budget,
+                ..TrackerOptions::default()
+            },
+        );
+        let (mut x, mut x_mid) = (vec![one], vec![zero]);
+        let out = tracker.track_through(&mut x, one, mid, zero, &mut x_mid);
+        assert!(
+            matches!(out.result, Err(TrackFailure::MaxSteps { .. })),
+            "{out:?}"
+        );
+        assert!(out.reached_mid);
+        assert!((x_mid[0] - C64::new(0.1f64.sqrt(), 0.0)).norm() < 1e-7);
+        let taken = out.stats.accepted + out.stats.rejected;
+        let to_checkpoint = before.accepted + before.rejected;
+        assert!(taken <= to_checkpoint + budget + 1, "{taken} steps");
+        // Without the budget the same walk goes on far longer.
+        let mut unbounded = Tracker::new(
+            &h,
+            TrackerOptions {
+                max_steps_past_checkpoint: usize::MAX,
+                ..TrackerOptions::default()
+            },
+        );
+        let (mut x, mut x_mid) = (vec![one], vec![zero]);
+        let long = unbounded.track_through(&mut x, one, mid, zero, &mut x_mid);
+        assert!(long.stats.accepted + long.stats.rejected > taken + budget);
     }
 }
