@@ -99,12 +99,37 @@ pub fn configuration_spread(design: &Design) -> Option<TargetSpread> {
     Some(TargetSpread { mean, spread })
 }
 
+/// Sample configurations [`ClearanceSolver::new`] picks the end-point hub by.
+const HUB_SAMPLES: usize = 8;
+
+/// [`HUB_SAMPLES`] seeded random configurations of C (canonical frame): end-point targets to
+/// choose the hub by.
+fn sample_points(design: &Design, seed: u64) -> Vec<Vec<f64>> {
+    let frame = design.frame();
+    let mut rng = crate::nag::Rng::new(seed ^ 0x5a3b1e);
+    let mut points = Vec::new();
+    let mut tries = 0;
+    while points.len() < HUB_SAMPLES && tries < 100 * HUB_SAMPLES {
+        tries += 1;
+        let phi = std::f64::consts::PI * (2.0 * rng.uniform() - 1.0);
+        let psi = std::f64::consts::PI * (2.0 * rng.uniform() - 1.0);
+        if let Ok(branches) = design.forward_kinematics(phi, psi) {
+            points.push(frame.z_to_canonical(&branches[0].config.z).to_vec());
+        }
+    }
+    points
+}
+
 impl ClearanceSolver {
     /// Solves the end-point and line problems at generic parameters (monodromy to
     /// saturation), then moves the start of both to a hub drawn for C's coordinates
-    /// ([`configuration_spread`], [`DistanceSolver::with_hub`]): shorter homotopies to every
-    /// target. Where no hub keeps every solution the generic start stays (the same results,
-    /// slower); [`DistanceSolver::starts_at_hub`] tells.
+    /// ([`configuration_spread`]): shorter homotopies to every target. For end points, of the
+    /// draws that keep every solution the one that reaches a few seeded sample configurations
+    /// in the fewest steps ([`DistanceSolver::with_best_hub`]); for lines the first draw that
+    /// keeps every solution (chosen by steps, the line hub gained 4 % but left one of 2000
+    /// benchmark segments one critical point short, `docs/nag.md`). Where no hub keeps every
+    /// solution the generic start stays (the same results, slower);
+    /// [`DistanceSolver::starts_at_hub`] tells.
     pub fn new(design: &Design, seed: u64, options: &SolveOptions) -> Result<Self, CriticalError> {
         let eqs = input_singularity_equations(design);
         let par = Parallelism::Rayon;
@@ -113,7 +138,8 @@ impl ClearanceSolver {
         let mut line =
             DistanceSolver::new(&eqs, DistanceKind::Line, None, seed ^ 0x5eed, options, par)?;
         if let Some(targets) = configuration_spread(design) {
-            if let Ok(moved) = endpoint.with_hub(&targets, seed ^ 0x4b0b) {
+            let points = sample_points(design, seed);
+            if let Ok(moved) = endpoint.with_best_hub(&targets, &points, seed ^ 0x4b0b) {
                 endpoint = moved;
             }
             if let Ok(moved) = line.with_hub(&targets, seed ^ 0x4b0c) {

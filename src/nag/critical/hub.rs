@@ -13,7 +13,10 @@
 //! the line's parametrisation). The imaginary parts keep the hub off the real discriminant,
 //! as the γ-trick does; the generic solutions are tracked to it once (projective chart), and
 //! it is used only if every one arrives nonsingular and distinct ([`DistanceSolver::with_start`];
-//! else the next draw, [`HUB_DRAWS`] in all, else the caller keeps the generic start).
+//! else the next draw, [`HUB_DRAWS`] in all, else the caller keeps the generic start). Draws
+//! differ (five-bar end points 9.1–12.1 steps per path over six draws):
+//! [`DistanceSolver::with_best_hub`] takes, of the accepted draws, the one that reaches a few
+//! sample targets in the fewest steps.
 //!
 //! Measured on the five-bar (throw-away loop, 2 × 500 random configurations, one thread):
 //! end points 11.6 → 9.7–9.8 accepted steps per path, 16.0 → 12.9 factorisations, 82.5 →
@@ -87,16 +90,67 @@ impl DistanceSolver {
     /// This solver starting from a hub drawn for `targets` (module docs), seeded; the first
     /// of [`HUB_DRAWS`] draws that [`Self::with_start`] accepts, or the last draw's error.
     pub fn with_hub(&self, targets: &TargetSpread, seed: u64) -> Result<Self, CriticalError> {
+        self.with_best_hub(targets, &[], seed)
+    }
+
+    /// Like [`Self::with_hub`], but of the [`HUB_DRAWS`] draws [`Self::with_start`] accepts,
+    /// the one whose homotopies reach the sample targets `samples` (parameters as for
+    /// [`Self::solve`]) in the fewest steps, accepted and rejected, with no failed path and
+    /// every solution finite at each (draws differ: 13.6–20.0 steps per segment path over six
+    /// draws for the five-bar). With no samples, the first draw accepted.
+    pub fn with_best_hub(
+        &self,
+        targets: &TargetSpread,
+        samples: &[Vec<f64>],
+        seed: u64,
+    ) -> Result<Self, CriticalError> {
+        let mut best: Option<(usize, Self)> = None;
+        let mut last = None;
+        for hub in self.hub_draws(targets, seed) {
+            let moved = match self.with_start(&hub) {
+                Ok(m) => m,
+                Err(e) => {
+                    last = Some(e);
+                    continue;
+                }
+            };
+            if samples.is_empty() {
+                return Ok(moved);
+            }
+            let mut steps = 0;
+            let mut clean = true;
+            for p in samples {
+                let r = moved.solve(p, Parallelism::Sequential).result;
+                let c = r.counts();
+                clean &= c.failed == 0 && c.finite == moved.n_paths();
+                steps += r
+                    .paths
+                    .iter()
+                    .map(|p| p.steps + p.rejected_steps)
+                    .sum::<usize>();
+            }
+            if clean && best.as_ref().is_none_or(|(b, _)| steps < *b) {
+                best = Some((steps, moved));
+            }
+        }
+        match best {
+            Some((_, s)) => Ok(s),
+            None => Err(last.unwrap_or(CriticalError::StartLost {
+                kept: 0,
+                of: self.start_solutions.len(),
+            })),
+        }
+    }
+
+    /// The [`HUB_DRAWS`] candidate hubs for `targets` (module docs), seeded.
+    fn hub_draws(&self, targets: &TargetSpread, seed: u64) -> Vec<Vec<C64>> {
         let n = self.n;
         assert!(
             targets.mean.len() == n && targets.spread.len() == n,
             "target spread needs {n} coordinates"
         );
         let mut rng = Rng::new(seed);
-        let mut last = CriticalError::StartLost {
-            kept: 0,
-            of: self.start_solutions.len(),
-        };
+        let mut draws = Vec::with_capacity(HUB_DRAWS);
         for _ in 0..HUB_DRAWS {
             let mut params: Vec<C64> = (0..n)
                 .map(|i| C64::new(targets.mean[i], 0.0) + rng.complex_normal() * targets.spread[i])
@@ -113,12 +167,9 @@ impl DistanceSolver {
                 let root = uu.sqrt();
                 params.extend(u.iter().map(|v| v / root));
             }
-            match self.with_start(&params) {
-                Ok(s) => return Ok(s),
-                Err(e) => last = e,
-            }
+            draws.push(params);
         }
-        Err(last)
+        draws
     }
 }
 
@@ -168,6 +219,42 @@ mod tests {
                 assert!((got.abs() - want.abs()).abs() < 1e-12, "{got} vs {want}");
             }
         }
+    }
+
+    /// Choosing among the draws by the steps to sample targets takes the draw with the
+    /// fewest.
+    #[test]
+    fn the_best_hub_is_the_draw_with_the_fewest_steps_to_the_samples() {
+        let generic = circle_solver();
+        let spread = TargetSpread {
+            mean: vec![0.0, 0.0],
+            spread: vec![1.5, 1.5],
+        };
+        let samples = vec![vec![2.0, 0.5], vec![-0.7, 1.9], vec![0.4, -2.5]];
+        let steps = |s: &DistanceSolver| -> usize {
+            samples
+                .iter()
+                .map(|p| {
+                    let r = s.solve(p, Parallelism::Sequential).result;
+                    r.paths
+                        .iter()
+                        .map(|p| p.steps + p.rejected_steps)
+                        .sum::<usize>()
+                })
+                .sum()
+        };
+        let each: Vec<usize> = generic
+            .hub_draws(&spread, 4)
+            .iter()
+            .filter_map(|h| generic.with_start(h).ok())
+            .map(|s| steps(&s))
+            .collect();
+        let best = generic
+            .with_best_hub(&spread, &samples, 4)
+            .expect("best hub");
+        assert!(best.starts_at_hub());
+        assert_eq!(steps(&best), *each.iter().min().unwrap(), "{each:?}");
+        assert!(each.iter().any(|&s| s > steps(&best)), "the draws differ: {each:?}");
     }
 
     /// From the centre of the circle every point of it is critical: the two solutions meet
