@@ -254,7 +254,10 @@ mod tests {
             .expect("best hub");
         assert!(best.starts_at_hub());
         assert_eq!(steps(&best), *each.iter().min().unwrap(), "{each:?}");
-        assert!(each.iter().any(|&s| s > steps(&best)), "the draws differ: {each:?}");
+        assert!(
+            each.iter().any(|&s| s > steps(&best)),
+            "the draws differ: {each:?}"
+        );
     }
 
     /// From the centre of the circle every point of it is critical: the two solutions meet
