@@ -330,40 +330,56 @@ fn sum_by_equation<T>(
     out: &mut [C64],
     value: impl Fn(&T) -> C64,
 ) {
-    let zero = C64::new(0.0, 0.0);
     let Some(first) = terms.first() else {
         return;
     };
-    let mut current = eq(first);
-    let (mut even, mut odd) = (zero, zero);
+    let mut sums = EquationSums::new(eq(first));
     let mut pairs = terms.chunks_exact(2);
     for pair in &mut pairs {
-        let (e0, e1) = (eq(&pair[0]), eq(&pair[1]));
-        if e0 == current && e1 == current {
-            even += value(&pair[0]);
-            odd += value(&pair[1]);
-            continue;
-        }
-        for t in pair {
-            let e = eq(t);
-            if e != current {
-                out[current as usize] += even + odd;
-                (even, odd) = (zero, zero);
-                current = e;
+        if eq(&pair[0]) == sums.current && eq(&pair[1]) == sums.current {
+            sums.even += value(&pair[0]);
+            sums.odd += value(&pair[1]);
+        } else {
+            for t in pair {
+                sums.add(eq(t), value(t), out);
             }
-            even += value(t);
         }
     }
     for t in pairs.remainder() {
-        let e = eq(t);
-        if e != current {
-            out[current as usize] += even + odd;
-            (even, odd) = (zero, zero);
-            current = e;
-        }
-        even += value(t);
+        sums.add(eq(t), value(t), out);
     }
-    out[current as usize] += even + odd;
+    sums.add(u32::MAX, C64::new(0.0, 0.0), out);
+}
+
+/// The running sums of [`sum_by_equation`]: the equation being summed and its two partial
+/// sums.
+struct EquationSums {
+    current: u32,
+    even: C64,
+    odd: C64,
+}
+
+impl EquationSums {
+    #[inline(always)]
+    fn new(eq: u32) -> Self {
+        let zero = C64::new(0.0, 0.0);
+        Self {
+            current: eq,
+            even: zero,
+            odd: zero,
+        }
+    }
+
+    /// Adds `v` to equation `eq`, first flushing the sums of the current equation to `out`
+    /// when `eq` is another (`u32::MAX`: flush only, at the end).
+    #[inline(always)]
+    fn add(&mut self, eq: u32, v: C64, out: &mut [C64]) {
+        if eq != self.current {
+            out[self.current as usize] += self.even + self.odd;
+            *self = Self::new(eq);
+        }
+        self.even += v;
+    }
 }
 
 /// Values, ∂/∂x and Σ ∂/∂p·dp of the terms of degree D (`dp` empty: no parameter
