@@ -556,6 +556,19 @@ mod tests {
         sys
     }
 
+    /// `count` series with random coefficients 0..`nonzero`, zero above.
+    fn random_series(rng: &mut crate::nag::Rng, count: usize, nonzero: usize) -> Vec<Series> {
+        (0..count)
+            .map(|_| {
+                let mut s = SERIES_ZERO;
+                for c in &mut s[..nonzero] {
+                    *c = rng.complex_normal();
+                }
+                s
+            })
+            .collect()
+    }
+
     #[test]
     fn the_expanded_evaluator_agrees_with_the_general_one() {
         let mut rng = crate::nag::Rng::new(17);
@@ -589,18 +602,11 @@ mod tests {
             general.evaluate_values(&x, &p, &mut wg, &mut vals[1]);
             assert!(close(&vals[0], &vals[1]) && close(&vals[0], &out[0]));
             // Series: every order, one and two top coefficients.
-            let series = |n: usize, rng: &mut crate::nag::Rng| -> Vec<Series> {
-                (0..n)
-                    .map(|_| {
-                        let mut s = SERIES_ZERO;
-                        for c in s.iter_mut() {
-                            *c = rng.complex_normal();
-                        }
-                        s
-                    })
-                    .collect()
-            };
-            let (xs, ps) = (series(3, &mut rng), series(2, &mut rng));
+            let full = MAX_SERIES_ORDER + 1;
+            let (xs, ps) = (
+                random_series(&mut rng, 3, full),
+                random_series(&mut rng, 2, full),
+            );
             for order in 1..=MAX_SERIES_ORDER {
                 let mut top1 = [[[C64::default(); 1]; 3]; 2];
                 sys.evaluate_series_coeffs::<1>(order, &xs, &ps, &mut ws, &mut top1[0]);
@@ -643,24 +649,9 @@ mod tests {
             assert!(sys.is_expanded());
             let general = sys.general_only();
             let (mut ws, mut wg) = (sys.workspace(), general.workspace());
-            let ps: Vec<Series> = (0..2)
-                .map(|_| {
-                    let mut s = SERIES_ZERO;
-                    s[0] = rng.complex_normal();
-                    s[1] = rng.complex_normal();
-                    s
-                })
-                .collect();
+            let ps = random_series(&mut rng, 2, 2);
             for order in 1..=MAX_SERIES_ORDER {
-                let xs: Vec<Series> = (0..3)
-                    .map(|_| {
-                        let mut s = SERIES_ZERO;
-                        for c in &mut s[..order] {
-                            *c = rng.complex_normal();
-                        }
-                        s
-                    })
-                    .collect();
+                let xs = random_series(&mut rng, 3, order);
                 let mut fast = [C64::default(); 3];
                 let mut full = [[C64::default(); 1]; 3];
                 let mut fast_general = [C64::default(); 3];

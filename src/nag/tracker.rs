@@ -31,7 +31,7 @@
 //! for RK4; the Padé tracker is allowed 0.25 — its trust region does the limiting); at most 3
 //! Newton iterations per step after the first.
 //!
-//! Why one file (849 lines, 50 of them a test): the predictor, the corrector and the step
+//! Why one file (856 lines, 57 of them a test): the predictor, the corrector and the step
 //! control share one step's state (the LU factors the corrector made and the next predictor
 //! reuses, the contraction θ that sizes the next step, the Padé trust region); split apart,
 //! that state would have to be passed around or made public, and the
@@ -471,9 +471,11 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                     if let Some(s_mid) = to_mid {
                         s = s_mid;
                         record_checkpoint(checkpoint, x);
-                        at_checkpoint = Some(stats.accepted + 1 + stats.rejected);
                     }
                     stats.accepted += 1;
+                    if to_mid.is_some() {
+                        at_checkpoint = Some(stats.accepted + stats.rejected);
+                    }
                     self.last_stats = stats;
                     if norm_inf(x) > o.divergence_bound {
                         return Err(TrackFailure::Diverged { t: t0 + span * s });
