@@ -411,25 +411,63 @@ fn random_designs_have_24_and_36_finite_solutions_at_every_sampled_target() {
     }
 }
 
-/// A Case 2 segment (found by `fivebar bench nag`'s targets) whose line system has two very
-/// large finite critical points (|x| ~ 4e3 in the affine chart, condition ~2e8): the affine
-/// track ends them as winding-1 endgame estimates, and the projective re-track called both at
-/// infinity, so the segment had 34 finite critical points. The affine verdict is kept where
-/// the chart's is worse: 36.
-#[test]
-fn large_finite_critical_points_of_a_segment_are_kept() {
+/// The solve of one bench-style segment (the bench's neighbour: φ + 0.03, ψ − 0.02).
+fn bench_segment(design: &str, phi: f64, psi: f64) -> fivebar::nag::critical::CriticalPoints {
     use fivebar::roadmap::clearance::ClearanceSolver;
-    let d = Design::builtin("case2").unwrap();
+    let d = Design::builtin(design).unwrap();
     let solver = ClearanceSolver::new(&d, 1, &SolveOptions::default()).unwrap();
-    let (phi, psi) = (-1.235011, -1.278532);
     let a = d.forward_kinematics(phi, psi).unwrap()[0].config;
     let b = d.forward_kinematics(phi + 0.03, psi - 0.02).unwrap()[0].config;
     let frame = d.frame();
-    let (seg, _) = solver.line_solver().solve_segment(
-        &frame.z_to_canonical(&a.z),
-        &frame.z_to_canonical(&b.z),
-        Parallelism::Sequential,
-    );
+    solver
+        .line_solver()
+        .solve_segment(
+            &frame.z_to_canonical(&a.z),
+            &frame.z_to_canonical(&b.z),
+            Parallelism::Sequential,
+        )
+        .0
+}
+
+/// A Case 2 segment (found by `fivebar bench nag`'s targets) whose line system has very
+/// large finite critical points (|x| ~ 10³–10⁴ in the affine chart, condition ~10⁸–10⁹).
+/// Session 10: the affine track ended them as winding-1 endgame estimates and the projective
+/// re-track called two of them infinite (34 finite). Now the affine tracks reach t = 0 and
+/// their end points, refined in the chart from there, come out ill-conditioned
+/// (`Singular { winding: 1 }`, κ below 1e10): 36 finite, pairwise distinct (a point refined
+/// onto another path's would show as a duplicate).
+#[test]
+fn large_finite_critical_points_of_a_segment_are_kept() {
+    use fivebar::nag::PathStatus;
+    let seg = bench_segment("case2", -1.235011, -1.278532);
+    assert_eq!(seg.counts.failed, 0, "{:?}", seg.counts);
+    assert_eq!(seg.counts.finite, 36, "{:?}", seg.counts);
+    let options = SolveOptions::default();
+    let ill_conditioned = seg
+        .result
+        .paths
+        .iter()
+        .filter(|p| {
+            p.status == PathStatus::Singular { winding: 1 }
+                && p.retracked
+                && p.condition < options.singular_condition
+        })
+        .count();
+    assert!(ill_conditioned >= 1, "{:?}", seg.counts);
+    let mut distinct = fivebar::nag::point_set::PointSet::new();
+    for p in &seg.result.paths {
+        distinct.insert(p.solution.clone().unwrap(), options.same_point_tol);
+    }
+    assert_eq!(distinct.len(), 36);
+}
+
+/// A Case 1 segment (found by `fivebar bench nag`'s targets) where one large finite critical
+/// point neither refines in the chart from the affine end point nor survives the chart's
+/// re-track (called at infinity there): the affine track with the endgame, run for it last,
+/// finds it finite (35 without that fallback).
+#[test]
+fn a_large_finite_critical_point_the_chart_calls_infinite_is_kept() {
+    let seg = bench_segment("case1", -1.585388, -1.584792);
     assert_eq!(seg.counts.failed, 0, "{:?}", seg.counts);
     assert_eq!(seg.counts.finite, 36, "{:?}", seg.counts);
 }

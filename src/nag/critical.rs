@@ -25,8 +25,8 @@ use super::monodromy::{MonodromyOptions, MonodromyResult, monodromy_solve};
 use super::multihom::multidegrees;
 use super::rng::Rng;
 use super::solve::{
-    Coordinates, Parallelism, PathCounts, SolveOptions, SolveResult, solve_total_degree,
-    track_parameter_paths, track_paths,
+    Coordinates, Parallelism, PathCounts, PathFailure, PathStatus, SolveOptions, SolveResult,
+    refine_end_point, solve_total_degree, track_parameter_paths, track_paths,
 };
 use super::system::PolySystem;
 
@@ -86,6 +86,8 @@ pub struct DistanceSolver {
     k: usize,
     system: PolySystem,
     coords: Coordinates,
+    /// The chart equations' coefficients, per variable group ([`projective_system`]).
+    charts: Vec<Vec<C64>>,
     generic: MonodromyResult,
     /// The parameters every target homotopy starts from, and their solutions (in the
     /// system's coordinates): the generic solve's, or a hub nearer the targets
@@ -363,9 +365,10 @@ impl DistanceSolver {
     /// (measured: `fivebar bench nag` tracks 10 000 random configurations of both built-in
     /// designs, and `tests/nag_fivebar.rs` 40 of each of three random designs, with 24 finite
     /// solutions every time and no failure); a path that does not end nonsingular is
-    /// re-tracked in the projective chart (marked `retracked`), whose result replaces the
-    /// affine one unless the affine end point was finite and the chart's is not (large finite
-    /// solutions, |x| ~ 10³–10⁴, that the chart can call infinite). For lines the affine chart
+    /// finished in the projective chart (refined there, else re-tracked; marked
+    /// `retracked`), and where the chart finds no finite end point, by the affine endgame
+    /// (large finite solutions, |x| ~ 10³–10⁴, that the chart can call infinite; see
+    /// `solve_affine`). For lines the affine chart
     /// was measured against the projective one on 2000 random Case 1 segments: the same
     /// interior minimum distance to 4e-15 on every segment, fewer segments short of 36 finite
     /// critical points (7 against 19: the projective chart's valuation test calls some very
@@ -438,6 +441,7 @@ impl DistanceSolver {
             k,
             system,
             coords,
+            charts,
             start_params: generic.params.clone(),
             start_solutions: generic.solutions.clone(),
             generic,
@@ -476,6 +480,115 @@ impl DistanceSolver {
         &self.system
     }
 
+    /// The target homotopy in affine coordinates, every path that does not end finite there
+    /// finished in the projective chart (all marked `retracked`, so the fallbacks are
+    /// counted). The affine paths run without the endgame ([`SolveOptions::endgame`] off): a
+    /// path that reaches t = 0 but does not refine there — typically a large finite solution,
+    /// |x| ~ 10³–10⁴ with κ ~ 10⁷–10⁹, whose Newton update stalls above `accept_tol` relative
+    /// in affine coordinates — is refined in the chart from where it ended
+    /// ([`refine_end_point`]: nonsingular, or ill-conditioned `Singular { winding: 1 }` when
+    /// the update reaches only the tracking tolerance), which settles most; the rest are
+    /// re-tracked in the chart, and where the chart finds no finite end point, tracked once
+    /// more in affine coordinates with the endgame, whose finite end point is kept if it has
+    /// one (the chart's valuation test can take a very large finite solution for one at
+    /// infinity; docs/nag.md). Measured on the 2000 segments of `fivebar bench nag`: the same
+    /// 36 finite critical points and interior minimum distances as the affine endgame first,
+    /// with 13 % fewer factorisations per path (docs/benchmarks.md).
+    fn solve_affine(
+        &self,
+        affine: &AffineTracking,
+        target: &[C64],
+        par: Parallelism,
+    ) -> SolveResult {
+        let without_endgame = SolveOptions {
+            endgame: false,
+            ..self.options
+        };
+        let mut result = track_parameter_paths(
+            &affine.system,
+            &Coordinates::Affine,
+            &self.start_params,
+            target,
+            &affine.starts,
+            &without_endgame,
+            par,
+        );
+        // Every path is finished below under the caller's settings.
+        result.options = self.options;
+        let chart = ParameterHomotopy {
+            system: &self.system,
+            p_start: self.start_params.clone(),
+            p_target: target.to_vec(),
+        };
+        for p in result.paths.iter_mut() {
+            let PathStatus::Failed(PathFailure::EndgameSkipped { t }) = p.status else {
+                continue;
+            };
+            if t != C64::new(0.0, 0.0) {
+                continue;
+            }
+            let x = to_chart(&p.endpoint, &self.coords, &self.charts);
+            if let Some(mut refined) =
+                refine_end_point(&chart, x, &self.coords, &self.options, p.index)
+            {
+                refined.steps = p.steps;
+                refined.rejected_steps = p.rejected_steps;
+                refined.retracked = true;
+                *p = refined;
+            }
+        }
+        let redo: Vec<usize> = (0..result.paths.len())
+            .filter(|&i| !result.paths[i].status.is_finite())
+            .collect();
+        if redo.is_empty() {
+            return result;
+        }
+        let starts = |idx: &[usize], from: &[Vec<C64>]| -> Vec<Vec<C64>> {
+            idx.iter().map(|&i| from[i].clone()).collect()
+        };
+        let in_chart = track_parameter_paths(
+            &self.system,
+            &self.coords,
+            &self.start_params,
+            target,
+            &starts(&redo, &self.start_solutions),
+            &self.options,
+            par,
+        );
+        let mut not_finite = Vec::new();
+        for (&i, mut p) in redo.iter().zip(in_chart.paths) {
+            if !p.status.is_finite() {
+                not_finite.push(i);
+            }
+            p.index = i;
+            p.retracked = true;
+            result.paths[i] = p;
+        }
+        if not_finite.is_empty() {
+            return result;
+        }
+        // The chart found no finite end point: the affine track with the endgame (a converged
+        // winding-1 estimate at |x| ~ 10³–10⁴ is kept over the chart's "at infinity" or
+        // failure; docs/nag.md).
+        let with_endgame = track_parameter_paths(
+            &affine.system,
+            &Coordinates::Affine,
+            &self.start_params,
+            target,
+            &starts(&not_finite, &affine.starts),
+            &self.options,
+            par,
+        );
+        for (&i, mut p) in not_finite.iter().zip(with_endgame.paths) {
+            if p.status.is_finite() {
+                p.index = i;
+                p.retracked = true;
+                result.paths[i] = p;
+            }
+        }
+        result
+    }
+
     /// Critical points for real parameters: `c` (end point) or `c0 ++ u` (line).
     pub fn solve(&self, params: &[f64], par: Parallelism) -> CriticalPoints {
         let target: Vec<C64> = params.iter().map(|&v| C64::new(v, 0.0)).collect();
@@ -492,43 +605,7 @@ impl DistanceSolver {
         };
         let result = match &self.affine {
             None => projective(&self.start_solutions),
-            Some(affine) => {
-                let mut result = track_parameter_paths(
-                    &affine.system,
-                    &Coordinates::Affine,
-                    &self.start_params,
-                    &target,
-                    &affine.starts,
-                    &self.options,
-                    par,
-                );
-                // A path that does not end at a finite nonsingular point is tracked again in
-                // the projective chart, where paths that grow large stay bounded (marked
-                // `retracked`, so the fallbacks are counted).
-                let redo: Vec<usize> = (0..result.paths.len())
-                    .filter(|&i| !result.paths[i].is_nonsingular())
-                    .collect();
-                if !redo.is_empty() {
-                    let starts: Vec<Vec<C64>> = redo
-                        .iter()
-                        .map(|&i| self.start_solutions[i].clone())
-                        .collect();
-                    for (&i, mut p) in redo.iter().zip(projective(&starts).paths) {
-                        // The chart's verdict replaces the affine one unless it is worse: a
-                        // finite affine end point (typically a converged winding-1 endgame at
-                        // |x| ~ 1e4 whose Newton refinement stalled at ε·κ) stays when the
-                        // chart calls the path at infinity or failed; the chart's valuation
-                        // test can take such a large finite point for one at infinity
-                        // (docs/nag.md).
-                        if p.status.is_finite() || !result.paths[i].status.is_finite() {
-                            p.index = i;
-                            result.paths[i] = p;
-                        }
-                        result.paths[i].retracked = true;
-                    }
-                }
-                result
-            }
+            Some(affine) => self.solve_affine(affine, &target, par),
         };
         let n = self.n;
         let mut real = Vec::new();

@@ -19,13 +19,19 @@
 //!   well above the ~1e-14·κ accuracy of a refined nonsingular point).
 //!
 //! Paths the Padé tracker fails on are tracked once more with RK4 (marked `retracked`).
-//! Paths are independent, so sequential and parallel runs give identical results.
+//! Paths are independent, so sequential and parallel runs give identical results. A caller
+//! with a cheaper way to finish a path than the endgame (the five-bar's affine distance
+//! paths, refined in their projective chart) turns it off ([`SolveOptions::endgame`]) and
+//! gets the path back as [`PathFailure::EndgameSkipped`], then classifies its end point with
+//! [`refine_end_point`]: the direct track's rule, and a finite point whose Newton update
+//! reaches only the tracking tolerance (κ below `singular_condition`) called ill-conditioned,
+//! `Singular { winding: 1 }`, as the endgame would conclude.
 //!
-//! Why one file (760 lines): tracking a batch, re-tracking end points that coincide, the
-//! endgame hand-over, detours of failed parameter paths and the classification of every end
-//! point all read and write the same per-path record ([`PathResult`]) under one rule — every
-//! path ends in exactly one status and nothing is dropped — which stays checkable only when
-//! every place that sets a status is in view.
+//! Why one file (971 lines, 90 of them tests): tracking a batch, re-tracking end points that
+//! coincide, the endgame hand-over, detours of failed parameter paths and the classification
+//! of every end point all read and write the same per-path record ([`PathResult`]) under one
+//! rule — every path ends in exactly one status and nothing is dropped — which stays checkable
+//! only when every place that sets a status is in view.
 
 use rayon::prelude::*;
 
@@ -64,6 +70,11 @@ pub struct SolveOptions {
     pub real_tol: f64,
     /// Relative distance under which two end points are the same solution.
     pub same_point_tol: f64,
+    /// Whether a path whose direct track does not end at a refined nonsingular point goes on
+    /// to the endgame (the default). Off, such a path ends as
+    /// [`PathFailure::EndgameSkipped`] with its last point, for a caller that has a cheaper
+    /// way to finish it (the five-bar's affine distance paths: [`super::critical`]).
+    pub endgame: bool,
 }
 
 impl Default for SolveOptions {
@@ -79,6 +90,7 @@ impl Default for SolveOptions {
             at_infinity_tol: 1e-8,
             real_tol: 1e-8,
             same_point_tol: 1e-8,
+            endgame: true,
         }
     }
 }
@@ -136,6 +148,15 @@ pub enum PathFailure {
     /// The endgame did not converge.
     #[error("endgame failed: {0}")]
     Endgame(EndgameFailure),
+    /// The path reached the endgame zone but not a refined nonsingular end point, and
+    /// [`SolveOptions::endgame`] was off: it stopped at `t` (0 if the track reached the end
+    /// and only the refinement fell short). Not a tracking failure: it is neither re-tracked
+    /// with RK4 nor detoured.
+    #[error("no endgame run (SolveOptions::endgame off); the path stopped at t = {t}")]
+    EndgameSkipped {
+        /// Where the track stopped.
+        t: C64,
+    },
 }
 
 /// Where a path ended.
@@ -189,6 +210,12 @@ impl PathResult {
     /// Whether this is a finite nonsingular solution.
     pub fn is_nonsingular(&self) -> bool {
         matches!(self.status, PathStatus::Nonsingular)
+    }
+
+    /// Whether the path failed on the way (tracking or endgame), the kind of failure
+    /// re-tracked with RK4 and detoured; not [`PathFailure::EndgameSkipped`].
+    pub fn failed_on_the_way(&self) -> bool {
+        matches!(self.status, PathStatus::Failed(f) if !matches!(f, PathFailure::EndgameSkipped { .. }))
     }
 
     /// Whether the solution is real (finite paths only), see the module docs.
@@ -358,6 +385,10 @@ pub fn track_path<H: Homotopy>(
         }
         Err(_) => {}
     }
+    if !options.endgame {
+        let t = through.result.err().map_or(zero, |e| e.t());
+        return fail(x, PathFailure::EndgameSkipped { t }, steps, rejected);
+    }
     // In a projective chart, a path to infinity has x_h(t) ~ t^v with v > 0: estimate v.
     if infinity_valuation(tracker, &x_endgame, coords, options).is_some() {
         return PathResult {
@@ -399,6 +430,48 @@ pub fn track_path<H: Homotopy>(
         }
         Err(e) => fail(x, PathFailure::Endgame(e), steps, rejected),
     }
+}
+
+/// Newton refinement at t = 0 of `x` (in `homotopy`'s coordinates), a point where a path's
+/// direct track reached t = 0 (in these or other coordinates), classified like the end of
+/// [`track_path`]'s direct track: **nonsingular** if Newton's update reaches `accept_tol`
+/// with κ below `singular_condition` at a finite point; a finite point whose update only
+/// reaches the tracking tolerance (`tracker.corrector_tol`), κ below `singular_condition`,
+/// is **ill-conditioned**: `Singular { winding: 1 }` (what the Cauchy endgame concludes for
+/// it, at many times the cost); anything else `None`. The result has `index`, steps 0 and is
+/// not `retracked`. For a caller that knows the track reached t = 0 (the five-bar's affine
+/// distance paths, refined in their projective chart).
+pub fn refine_end_point<H: Homotopy>(
+    homotopy: &H,
+    mut x: Vec<C64>,
+    coords: &Coordinates,
+    options: &SolveOptions,
+    index: usize,
+) -> Option<PathResult> {
+    let mut tracker = Tracker::new(homotopy, options.tracker);
+    let zero = C64::new(0.0, 0.0);
+    let report = tracker.newton(&mut x, zero, options.refine_iters, options.refine_tol);
+    let status = if converged(&report, options) {
+        PathStatus::Nonsingular
+    } else if report.condition < options.singular_condition
+        && report.accuracy <= options.tracker.corrector_tol
+    {
+        PathStatus::Singular { winding: 1 }
+    } else {
+        return None;
+    };
+    let solution = coords.dehomogenize(&x, options.at_infinity_tol)?;
+    Some(PathResult {
+        index,
+        status,
+        endpoint: x,
+        solution: Some(solution),
+        condition: report.condition,
+        residual: report.residual,
+        steps: 0,
+        rejected_steps: 0,
+        retracked: false,
+    })
 }
 
 /// A refined end point is nonsingular when κ is below `singular_condition` and Newton's
@@ -516,7 +589,7 @@ pub fn track_paths<H: Homotopy>(
         let failed: Vec<usize> = all
             .iter()
             .copied()
-            .filter(|&i| matches!(paths[i].status, PathStatus::Failed(_)))
+            .filter(|&i| paths[i].failed_on_the_way())
             .collect();
         if !failed.is_empty() {
             let rk4 = SolveOptions {
@@ -749,7 +822,7 @@ pub fn reroute_failed_paths(
 ) {
     use super::homotopy::ParameterHomotopy;
     let failed: Vec<usize> = (0..result.paths.len())
-        .filter(|&i| matches!(result.paths[i].status, PathStatus::Failed(_)))
+        .filter(|&i| result.paths[i].failed_on_the_way())
         .collect();
     // Each failed path's detours depend only on its index, so they can run in parallel
     // (same results as one after another).
@@ -803,5 +876,96 @@ pub fn reroute_failed_paths(
         if let Some(p) = p {
             result.paths[i] = p;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nag::homotopy::ParameterHomotopy;
+
+    /// x² = p for one parameter p.
+    fn square_root_system() -> PolySystem {
+        let x = Poly::var(2, 0);
+        let p = Poly::var(2, 1);
+        PolySystem::from_polys(&[&(&x * &x) - &p], 1, 1)
+    }
+
+    /// x² = p from p = 1 to p = 0: both paths run into the double root x = 0. With the
+    /// endgame they end singular; with it off they stop at the end of their track as
+    /// `EndgameSkipped`, which is not a failure on the way: neither re-tracked with RK4 nor
+    /// detoured.
+    #[test]
+    fn without_the_endgame_a_singular_end_is_handed_back() {
+        let system = square_root_system();
+        let starts = vec![vec![C64::new(1.0, 0.0)], vec![C64::new(-1.0, 0.0)]];
+        let track = |options: &SolveOptions| {
+            track_parameter_paths(
+                &system,
+                &Coordinates::Affine,
+                &[C64::new(1.0, 0.0)],
+                &[C64::new(0.0, 0.0)],
+                &starts,
+                options,
+                Parallelism::Sequential,
+            )
+        };
+        for p in &track(&SolveOptions::default()).paths {
+            assert!(
+                matches!(p.status, PathStatus::Singular { .. }),
+                "{:?}",
+                p.status
+            );
+        }
+        let off = SolveOptions {
+            endgame: false,
+            ..SolveOptions::default()
+        };
+        for p in &track(&off).paths {
+            assert!(
+                matches!(
+                    p.status,
+                    PathStatus::Failed(PathFailure::EndgameSkipped { .. })
+                ),
+                "{:?}",
+                p.status
+            );
+            assert!(!p.failed_on_the_way() && !p.retracked);
+            assert!(p.endpoint[0].norm() < 1e-3, "{:?}", p.endpoint);
+        }
+    }
+
+    /// `refine_end_point` on x² = p: next to the simple root 2 of x² = 4 it refines to it,
+    /// nonsingular; next to the double root of x² = 0 Newton only halves its distance each
+    /// step (κ unbounded), so it is not classified.
+    #[test]
+    fn refine_end_point_classifies_like_the_direct_track() {
+        let system = square_root_system();
+        let h = |target: f64| ParameterHomotopy {
+            system: &system,
+            p_start: vec![C64::new(1.0, 0.0)],
+            p_target: vec![C64::new(target, 0.0)],
+        };
+        let options = SolveOptions::default();
+        let simple = refine_end_point(
+            &h(4.0),
+            vec![C64::new(2.001, 0.0)],
+            &Coordinates::Affine,
+            &options,
+            7,
+        )
+        .expect("a simple root");
+        assert_eq!(simple.status, PathStatus::Nonsingular);
+        assert_eq!(simple.index, 7);
+        let x = simple.solution.expect("finite")[0];
+        assert!((x - C64::new(2.0, 0.0)).norm() < 1e-14, "{x}");
+        let double = refine_end_point(
+            &h(0.0),
+            vec![C64::new(1e-3, 0.0)],
+            &Coordinates::Affine,
+            &options,
+            0,
+        );
+        assert!(double.is_none(), "{double:?}");
     }
 }

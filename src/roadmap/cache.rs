@@ -29,8 +29,10 @@ const MAGIC: &[u8; 15] = b"FIVEBAR-ROADMAP";
 /// Version 5: the same layout; the chart sample's cells reach half their corner spread
 /// (another sample for the same settings). Version 6: the same layout; the clearance
 /// homotopies start from a hub (`nag::critical::hub`): the same clearances to rounding, which
-/// can still move an edge that sits at the threshold.
-pub const VERSION: u32 = 6;
+/// can still move an edge that sits at the threshold. Version 7: the same layout; affine
+/// distance paths that reach t = 0 unrefined are refined in the projective chart instead of
+/// by the affine endgame (`nag::critical`): the same clearances to rounding.
+pub const VERSION: u32 = 7;
 
 /// A built roadmap as stored.
 #[derive(Clone, Debug)]
