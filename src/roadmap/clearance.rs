@@ -120,16 +120,55 @@ fn sample_points(design: &Design, seed: u64) -> Vec<Vec<f64>> {
     points
 }
 
+/// [`HUB_SAMPLES`] seeded random segments of C (canonical frame) as line parameters c0 ++ u:
+/// from a random configuration towards a neighbour 0.03 rad away in a random direction of
+/// the inputs (a roadmap edge's length), line targets to choose the line hub by.
+fn sample_segments(design: &Design, seed: u64) -> Vec<Vec<f64>> {
+    let frame = design.frame();
+    let mut rng = crate::nag::Rng::new(seed ^ 0x5e6a1e);
+    let mut segments = Vec::new();
+    let mut tries = 0;
+    while segments.len() < HUB_SAMPLES && tries < 100 * HUB_SAMPLES {
+        tries += 1;
+        let phi = std::f64::consts::PI * (2.0 * rng.uniform() - 1.0);
+        let psi = std::f64::consts::PI * (2.0 * rng.uniform() - 1.0);
+        let direction_rad = std::f64::consts::TAU * rng.uniform();
+        let (Ok(a), Ok(b)) = (
+            design.forward_kinematics(phi, psi),
+            design.forward_kinematics(
+                phi + 0.03 * direction_rad.cos(),
+                psi + 0.03 * direction_rad.sin(),
+            ),
+        ) else {
+            continue;
+        };
+        let c0 = frame.z_to_canonical(&a[0].config.z);
+        let c1 = frame.z_to_canonical(&b[0].config.z);
+        let len = c0
+            .iter()
+            .zip(&c1)
+            .map(|(x, y)| (y - x) * (y - x))
+            .sum::<f64>()
+            .sqrt();
+        if len > 0.0 {
+            let mut params = c0.to_vec();
+            params.extend(c0.iter().zip(&c1).map(|(x, y)| (y - x) / len));
+            segments.push(params);
+        }
+    }
+    segments
+}
+
 impl ClearanceSolver {
     /// Solves the end-point and line problems at generic parameters (monodromy to
     /// saturation), then moves the start of both to a hub drawn for C's coordinates
-    /// ([`configuration_spread`]): shorter homotopies to every target. For end points, of the
-    /// draws that keep every solution the one that reaches a few seeded sample configurations
-    /// in the fewest steps ([`DistanceSolver::with_best_hub`]); for lines the first draw that
-    /// keeps every solution (chosen by steps, the line hub gained 4 % but left one of 2000
-    /// benchmark segments one critical point short, `docs/nag.md`). Where no hub keeps every
-    /// solution the generic start stays (the same results, slower);
-    /// [`DistanceSolver::starts_at_hub`] tells.
+    /// ([`configuration_spread`]): shorter homotopies to every target. Of the draws that keep
+    /// every solution, the one that reaches a few seeded sample targets in the fewest steps
+    /// ([`DistanceSolver::with_best_hub`]): configurations for end points, short segments in
+    /// random input directions for lines (`docs/nag.md`: 15.1 → 13.9 steps per segment path,
+    /// 36 critical points on all 2000 benchmark segments). Where no hub keeps every solution
+    /// the generic start stays (the same results, slower); [`DistanceSolver::starts_at_hub`]
+    /// tells.
     pub fn new(design: &Design, seed: u64, options: &SolveOptions) -> Result<Self, CriticalError> {
         let eqs = input_singularity_equations(design);
         let par = Parallelism::Rayon;
@@ -142,7 +181,8 @@ impl ClearanceSolver {
             if let Ok(moved) = endpoint.with_best_hub(&targets, &points, seed ^ 0x4b0b) {
                 endpoint = moved;
             }
-            if let Ok(moved) = line.with_hub(&targets, seed ^ 0x4b0c) {
+            let segments = sample_segments(design, seed);
+            if let Ok(moved) = line.with_best_hub(&targets, &segments, seed ^ 0x4b0c) {
                 line = moved;
             }
         }
