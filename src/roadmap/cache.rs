@@ -31,7 +31,8 @@ const MAGIC: &[u8; 15] = b"FIVEBAR-ROADMAP";
 /// homotopies start from a hub (`nag::critical::hub`): the same clearances to rounding, which
 /// can still move an edge that sits at the threshold. Version 7: the same layout; affine
 /// distance paths that reach t = 0 unrefined are refined in the projective chart instead of
-/// by the affine endgame (`nag::critical`): the same clearances to rounding.
+/// by the affine endgame (`nag::critical`), and the line hub is chosen by steps
+/// (`roadmap::clearance`): the same clearances to rounding.
 pub const VERSION: u32 = 7;
 
 /// A built roadmap as stored.
