@@ -102,22 +102,34 @@ pub fn configuration_spread(design: &Design) -> Option<TargetSpread> {
 /// Sample configurations [`ClearanceSolver::new`] picks the end-point hub by.
 const HUB_SAMPLES: usize = 8;
 
+/// Up to [`HUB_SAMPLES`] seeded samples: uniform random inputs (φ, ψ) ∈ [−π, π)², each handed
+/// to `sample` (with the generator, for draws of its own) until that many give one.
+fn seeded_samples(
+    seed: u64,
+    mut sample: impl FnMut(f64, f64, &mut crate::nag::Rng) -> Option<Vec<f64>>,
+) -> Vec<Vec<f64>> {
+    let mut rng = crate::nag::Rng::new(seed);
+    let mut samples = Vec::new();
+    let mut tries = 0;
+    while samples.len() < HUB_SAMPLES && tries < 100 * HUB_SAMPLES {
+        tries += 1;
+        let phi = std::f64::consts::PI * (2.0 * rng.uniform() - 1.0);
+        let psi = std::f64::consts::PI * (2.0 * rng.uniform() - 1.0);
+        if let Some(s) = sample(phi, psi, &mut rng) {
+            samples.push(s);
+        }
+    }
+    samples
+}
+
 /// [`HUB_SAMPLES`] seeded random configurations of C (canonical frame): end-point targets to
 /// choose the hub by.
 fn sample_points(design: &Design, seed: u64) -> Vec<Vec<f64>> {
     let frame = design.frame();
-    let mut rng = crate::nag::Rng::new(seed ^ 0x5a3b1e);
-    let mut points = Vec::new();
-    let mut tries = 0;
-    while points.len() < HUB_SAMPLES && tries < 100 * HUB_SAMPLES {
-        tries += 1;
-        let phi = std::f64::consts::PI * (2.0 * rng.uniform() - 1.0);
-        let psi = std::f64::consts::PI * (2.0 * rng.uniform() - 1.0);
-        if let Ok(branches) = design.forward_kinematics(phi, psi) {
-            points.push(frame.z_to_canonical(&branches[0].config.z).to_vec());
-        }
-    }
-    points
+    seeded_samples(seed ^ 0x5a3b1e, |phi, psi, _| {
+        let branches = design.forward_kinematics(phi, psi).ok()?;
+        Some(frame.z_to_canonical(&branches[0].config.z).to_vec())
+    })
 }
 
 /// [`HUB_SAMPLES`] seeded random segments of C (canonical frame) as line parameters c0 ++ u:
@@ -125,23 +137,15 @@ fn sample_points(design: &Design, seed: u64) -> Vec<Vec<f64>> {
 /// the inputs (a roadmap edge's length), line targets to choose the line hub by.
 fn sample_segments(design: &Design, seed: u64) -> Vec<Vec<f64>> {
     let frame = design.frame();
-    let mut rng = crate::nag::Rng::new(seed ^ 0x5e6a1e);
-    let mut segments = Vec::new();
-    let mut tries = 0;
-    while segments.len() < HUB_SAMPLES && tries < 100 * HUB_SAMPLES {
-        tries += 1;
-        let phi = std::f64::consts::PI * (2.0 * rng.uniform() - 1.0);
-        let psi = std::f64::consts::PI * (2.0 * rng.uniform() - 1.0);
+    seeded_samples(seed ^ 0x5e6a1e, |phi, psi, rng| {
         let direction_rad = std::f64::consts::TAU * rng.uniform();
-        let (Ok(a), Ok(b)) = (
-            design.forward_kinematics(phi, psi),
-            design.forward_kinematics(
+        let a = design.forward_kinematics(phi, psi).ok()?;
+        let b = design
+            .forward_kinematics(
                 phi + 0.03 * direction_rad.cos(),
                 psi + 0.03 * direction_rad.sin(),
-            ),
-        ) else {
-            continue;
-        };
+            )
+            .ok()?;
         let c0 = frame.z_to_canonical(&a[0].config.z);
         let c1 = frame.z_to_canonical(&b[0].config.z);
         let len = c0
@@ -150,13 +154,12 @@ fn sample_segments(design: &Design, seed: u64) -> Vec<Vec<f64>> {
             .map(|(x, y)| (y - x) * (y - x))
             .sum::<f64>()
             .sqrt();
-        if len > 0.0 {
+        (len > 0.0).then(|| {
             let mut params = c0.to_vec();
             params.extend(c0.iter().zip(&c1).map(|(x, y)| (y - x) / len));
-            segments.push(params);
-        }
-    }
-    segments
+            params
+        })
+    })
 }
 
 impl ClearanceSolver {
