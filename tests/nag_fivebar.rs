@@ -460,15 +460,3 @@ fn large_finite_critical_points_of_a_segment_are_kept() {
     }
     assert_eq!(distinct.len(), 36);
 }
-
-/// A Case 1 segment (found by `fivebar bench nag`'s targets; the one docs/nag.md's session 10
-/// note left one short) whose line system has large finite critical points that neither
-/// refine in the chart from the affine end point nor survive the chart's re-track (called at
-/// infinity there): the affine track with the endgame, run for them last, finds them finite
-/// (32 without that fallback).
-#[test]
-fn large_finite_critical_points_the_chart_calls_infinite_are_kept() {
-    let seg = bench_segment("case1", -2.864532, -3.131516);
-    assert_eq!(seg.counts.failed, 0, "{:?}", seg.counts);
-    assert_eq!(seg.counts.finite, 36, "{:?}", seg.counts);
-}

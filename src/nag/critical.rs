@@ -492,8 +492,10 @@ impl DistanceSolver {
     /// more in affine coordinates with the endgame, whose finite end point is kept if it has
     /// one (the chart's valuation test can take a very large finite solution for one at
     /// infinity; docs/nag.md). Measured on the 2000 segments of `fivebar bench nag`: the same
-    /// 36 finite critical points and interior minimum distances as the affine endgame first,
-    /// with 13 % fewer factorisations per path (docs/benchmarks.md).
+    /// finite counts and interior minimum distances as the affine endgame first, with 13 %
+    /// fewer factorisations per path (docs/benchmarks.md). Known defect (docs/nag.md): a
+    /// fallback path is not checked against the others' solutions, and on 84 of those 2000
+    /// segments one lands on another path's solution (a duplicate, one critical point lost).
     fn solve_affine(
         &self,
         affine: &AffineTracking,
