@@ -480,6 +480,20 @@ impl DistanceSolver {
         &self.system
     }
 
+    /// The target homotopy in the projective chart from `starts` (start solutions, chart
+    /// coordinates).
+    fn track_in_chart(&self, target: &[C64], starts: &[Vec<C64>], par: Parallelism) -> SolveResult {
+        track_parameter_paths(
+            &self.system,
+            &self.coords,
+            &self.start_params,
+            target,
+            starts,
+            &self.options,
+            par,
+        )
+    }
+
     /// The target homotopy in affine coordinates, every path that does not end finite there
     /// finished in the projective chart (all marked `retracked`, so the fallbacks are
     /// counted). The affine paths run without the endgame ([`SolveOptions::endgame`] off): a
@@ -548,15 +562,7 @@ impl DistanceSolver {
         let starts = |idx: &[usize], from: &[Vec<C64>]| -> Vec<Vec<C64>> {
             idx.iter().map(|&i| from[i].clone()).collect()
         };
-        let in_chart = track_parameter_paths(
-            &self.system,
-            &self.coords,
-            &self.start_params,
-            target,
-            &starts(&redo, &self.start_solutions),
-            &self.options,
-            par,
-        );
+        let in_chart = self.track_in_chart(target, &starts(&redo, &self.start_solutions), par);
         let mut not_finite = Vec::new();
         for (&i, mut p) in redo.iter().zip(in_chart.paths) {
             if !p.status.is_finite() {
@@ -594,19 +600,8 @@ impl DistanceSolver {
     /// Critical points for real parameters: `c` (end point) or `c0 ++ u` (line).
     pub fn solve(&self, params: &[f64], par: Parallelism) -> CriticalPoints {
         let target: Vec<C64> = params.iter().map(|&v| C64::new(v, 0.0)).collect();
-        let projective = |starts: &[Vec<C64>]| {
-            track_parameter_paths(
-                &self.system,
-                &self.coords,
-                &self.start_params,
-                &target,
-                starts,
-                &self.options,
-                par,
-            )
-        };
         let result = match &self.affine {
-            None => projective(&self.start_solutions),
+            None => self.track_in_chart(&target, &self.start_solutions, par),
             Some(affine) => self.solve_affine(affine, &target, par),
         };
         let n = self.n;
@@ -655,16 +650,23 @@ impl DistanceSolver {
             DistanceKind::Line,
             "segment solve needs the line system"
         );
-        let len = c0
-            .iter()
-            .zip(c1)
-            .map(|(a, b)| (b - a) * (b - a))
-            .sum::<f64>()
-            .sqrt();
-        let mut params = c0.to_vec();
-        params.extend(c0.iter().zip(c1).map(|(a, b)| (b - a) / len));
+        let (params, len) = segment_params(c0, c1);
         (self.solve(&params, par), len)
     }
+}
+
+/// The line parameters c0 ++ u of the segment c0 → c1, u = (c1 − c0)/|c1 − c0|, and its
+/// length |c1 − c0| (u is not finite for an empty segment).
+pub fn segment_params(c0: &[f64], c1: &[f64]) -> (Vec<f64>, f64) {
+    let len = c0
+        .iter()
+        .zip(c1)
+        .map(|(a, b)| (b - a) * (b - a))
+        .sum::<f64>()
+        .sqrt();
+    let mut params = c0.to_vec();
+    params.extend(c0.iter().zip(c1).map(|(a, b)| (b - a) / len));
+    (params, len)
 }
 
 /// The paper's Fritz John system J(w, t, λ) for the segment c(t) = (1 − t)c0 + t c1, with

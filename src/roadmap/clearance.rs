@@ -11,7 +11,9 @@
 use serde::Serialize;
 
 use crate::model::{Config, Design};
-use crate::nag::critical::{CriticalError, DistanceKind, DistanceSolver, TargetSpread};
+use crate::nag::critical::{
+    CriticalError, DistanceKind, DistanceSolver, TargetSpread, segment_params,
+};
 use crate::nag::{Parallelism, PathCounts, SolveOptions};
 use crate::poly::Poly;
 
@@ -148,17 +150,8 @@ fn sample_segments(design: &Design, seed: u64) -> Vec<Vec<f64>> {
             .ok()?;
         let c0 = frame.z_to_canonical(&a[0].config.z);
         let c1 = frame.z_to_canonical(&b[0].config.z);
-        let len = c0
-            .iter()
-            .zip(&c1)
-            .map(|(x, y)| (y - x) * (y - x))
-            .sum::<f64>()
-            .sqrt();
-        (len > 0.0).then(|| {
-            let mut params = c0.to_vec();
-            params.extend(c0.iter().zip(&c1).map(|(x, y)| (y - x) / len));
-            params
-        })
+        let (params, len) = segment_params(&c0, &c1);
+        (len > 0.0).then_some(params)
     })
 }
 
