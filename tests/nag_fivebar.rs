@@ -460,3 +460,55 @@ fn large_finite_critical_points_of_a_segment_are_kept() {
     }
     assert_eq!(distinct.len(), 36);
 }
+
+/// Bench segments on which a path ended on another path's solution (found by checking every
+/// bench segment's solutions for distinctness; 84 of 2000 before `separate_duplicates`). The
+/// first is separated by re-tracking the group with tighter settings; on the other two the
+/// re-track lands on the same solutions again, and monodromy at the target completes the
+/// missing ones (one, and two in two groups). Independent solves (other generic start
+/// parameters, both charts) find the same 36 distinct points on each. Before the fix each
+/// reported 36 finite with 1–2 of them copies.
+#[test]
+fn paths_that_end_on_another_paths_solution_are_separated() {
+    for (design, phi, psi) in [
+        ("case1", -2.998898, -2.565487),
+        ("case1", 2.846288, -2.533667),
+        ("case2", 2.511531, -2.731750),
+    ] {
+        let seg = bench_segment(design, phi, psi);
+        assert_eq!(
+            seg.counts.failed, 0,
+            "{design} {phi} {psi}: {:?}",
+            seg.counts
+        );
+        assert_eq!(
+            seg.counts.finite, 36,
+            "{design} {phi} {psi}: {:?}",
+            seg.counts
+        );
+        assert_eq!(seg.result.distinct_finite(), 36, "{design} {phi} {psi}");
+    }
+}
+
+/// The session-10 segment (Case 1, (φ, ψ) = (−2.864532, −3.131516)): four of its paths end on
+/// other paths' solutions however they are tracked, and no route found more than 33 distinct
+/// finite critical points (four other generic solves: 32–33, the rest at infinity or failed;
+/// very large solutions, |x| ~ 3·10⁴). Whatever is missing is reported: every finite end
+/// point distinct, the surplus paths failed (`PathFailure::Duplicate`), none dropped.
+#[test]
+fn a_segment_whose_solutions_cannot_all_be_separated_reports_the_missing_ones() {
+    use fivebar::nag::PathStatus;
+    use fivebar::nag::solve::PathFailure;
+    let seg = bench_segment("case1", -2.864532, -3.131516);
+    let c = seg.counts;
+    assert_eq!(seg.result.distinct_finite(), c.finite, "{c:?}");
+    assert!(c.finite >= 32, "{c:?}");
+    let duplicates = seg
+        .result
+        .paths
+        .iter()
+        .filter(|p| p.status == PathStatus::Failed(PathFailure::Duplicate))
+        .count();
+    assert_eq!(c.finite + c.at_infinity + c.failed, 36, "{c:?}");
+    assert_eq!(duplicates, c.failed, "{c:?}");
+}

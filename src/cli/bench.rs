@@ -33,6 +33,12 @@ pub struct BenchRow {
     pub nonsingular: usize,
     /// Finite end points, fewest in one solve (five-bar rows; per run for the others).
     pub min_finite: usize,
+    /// Distinct finite end points, fewest in one solve (five-bar rows; per run for the
+    /// others): below `min_finite` where paths ended on the same point.
+    pub min_distinct: usize,
+    /// Solves with fewer distinct finite end points than paths (five-bar rows; 0 for the
+    /// others, whose total-degree paths also end at infinity).
+    pub short_solves: usize,
 }
 
 fn time<T>(f: impl FnOnce() -> T) -> (T, f64) {
@@ -56,6 +62,8 @@ fn total_degree_row(name: &str, polys: &[fivebar::poly::Poly], o: &SolveOptions)
         failed: c.failed,
         nonsingular: c.nonsingular,
         min_finite: c.finite,
+        min_distinct: r1.distinct_finite(),
+        short_solves: 0,
     }
 }
 
@@ -120,6 +128,11 @@ fn fivebar_rows(n_targets: usize, options: &SolveOptions, suffix: &str) -> Resul
             failed: rs.iter().map(|r| r.counts().failed).sum(),
             nonsingular: rs.iter().map(|r| r.counts().nonsingular).min().unwrap_or(0),
             min_finite: rs.iter().map(|r| r.counts().finite).min().unwrap_or(0),
+            min_distinct: rs.iter().map(|r| r.distinct_finite()).min().unwrap_or(0),
+            short_solves: rs
+                .iter()
+                .filter(|r| r.distinct_finite() < r.paths.len())
+                .count(),
         }
     };
     let all_ends = || {
@@ -254,7 +267,7 @@ pub fn run_cmd(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
         return crate::print_json(&rows);
     }
     println!(
-        "{:<22} {:>7} {:>14} {:>14} {:>8} {:>10} {:>7} {:>10}",
+        "{:<22} {:>7} {:>14} {:>14} {:>8} {:>10} {:>7} {:>10} {:>12} {:>6}",
         "system",
         "paths",
         "paths/s 1thr",
@@ -262,11 +275,13 @@ pub fn run_cmd(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
         "threads",
         "mean steps",
         "failed",
-        "min finite"
+        "min finite",
+        "min distinct",
+        "short"
     );
     for r in &rows {
         println!(
-            "{:<22} {:>7} {:>14.0} {:>14.0} {:>8} {:>10.1} {:>7} {:>10}",
+            "{:<22} {:>7} {:>14.0} {:>14.0} {:>8} {:>10.1} {:>7} {:>10} {:>12} {:>6}",
             r.name,
             r.paths,
             r.paths_per_s_1thread,
@@ -274,7 +289,9 @@ pub fn run_cmd(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
             r.threads,
             r.mean_steps,
             r.failed,
-            r.min_finite
+            r.min_finite,
+            r.min_distinct,
+            r.short_solves
         );
     }
     Ok(())

@@ -157,6 +157,12 @@ pub enum PathFailure {
         /// Where the track stopped.
         t: C64,
     },
+    /// The path ended on a solution another path of the batch also ended on, and
+    /// re-tracking the group (tighter settings, then detours) did not separate them: one
+    /// solution of the batch is missing, and this path reports it rather than a copy
+    /// ([`duplicate_groups`]; the five-bar's distance solves, `super::critical`).
+    #[error("the path ended on another path's solution, also when re-tracked")]
+    Duplicate,
 }
 
 /// Where a path ended.
@@ -213,9 +219,13 @@ impl PathResult {
     }
 
     /// Whether the path failed on the way (tracking or endgame), the kind of failure
-    /// re-tracked with RK4 and detoured; not [`PathFailure::EndgameSkipped`].
+    /// re-tracked with RK4 and detoured; not [`PathFailure::EndgameSkipped`] or
+    /// [`PathFailure::Duplicate`].
     pub fn failed_on_the_way(&self) -> bool {
-        matches!(self.status, PathStatus::Failed(f) if !matches!(f, PathFailure::EndgameSkipped { .. }))
+        matches!(
+            self.status,
+            PathStatus::Failed(PathFailure::Track(_) | PathFailure::Endgame(_))
+        )
     }
 
     /// Whether the solution is real (finite paths only), see the module docs.
@@ -304,6 +314,19 @@ impl SolveResult {
             .filter(|p| p.is_nonsingular())
             .filter_map(|p| p.solution.clone())
             .collect()
+    }
+
+    /// Distinct finite solutions (affine; the same-point tolerance `same_point_tol`): fewer
+    /// than `counts().finite` where paths ended on the same point (a multiple root, or a
+    /// path jump not caught: [`duplicate_groups`]).
+    pub fn distinct_finite(&self) -> usize {
+        let mut set = super::point_set::PointSet::new();
+        for p in &self.paths {
+            if let Some(x) = p.solution.as_ref().filter(|_| p.status.is_finite()) {
+                set.insert(x.clone(), self.options.same_point_tol);
+            }
+        }
+        set.len()
     }
 
     /// Mean accepted steps per path.
@@ -649,6 +672,54 @@ fn clashing_paths(paths: &[PathResult], tol: f64) -> Vec<usize> {
     out
 }
 
+/// The groups (positions in `paths`, ascending; groups in order of their first member) of
+/// finite paths whose affine solutions coincide (‖x_i − x_j‖∞ ≤ `tol` · (1 + ‖x_i‖∞), linked
+/// transitively), each with at least one nonsingular member. A nonsingular solution is simple,
+/// so only one path of a generic homotopy ends there: two that do mean one jumped, and a
+/// solution is missing. Unlike the batch's clash check this looks at every finite end point,
+/// also those finished by a fallback (re-tracked, refined in another chart, endgame). Groups
+/// of singular points only are left out: several paths legitimately end at a multiple root.
+pub fn duplicate_groups(paths: &[PathResult], tol: f64) -> Vec<Vec<usize>> {
+    let mut set = super::point_set::PointSet::new();
+    let mut owner: Vec<usize> = Vec::new();
+    // Union-find over positions, each root the group's smallest position.
+    let mut root: Vec<usize> = (0..paths.len()).collect();
+    fn find(root: &mut [usize], mut i: usize) -> usize {
+        while root[i] != i {
+            root[i] = root[root[i]];
+            i = root[i];
+        }
+        i
+    }
+    for (i, p) in paths.iter().enumerate() {
+        let Some(x) = p.solution.as_ref().filter(|_| p.status.is_finite()) else {
+            continue;
+        };
+        let near: Vec<usize> = set.near(x, tol).map(|j| owner[j]).collect();
+        for j in near {
+            let (a, b) = (find(&mut root, i), find(&mut root, j));
+            root[a.max(b)] = a.min(b);
+        }
+        set.push(x.clone());
+        owner.push(i);
+    }
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut group_of = vec![usize::MAX; paths.len()];
+    for i in 0..paths.len() {
+        let r = find(&mut root, i);
+        if r != i {
+            if group_of[r] == usize::MAX {
+                group_of[r] = groups.len();
+                groups.push(vec![r]);
+            }
+            groups[group_of[r]].push(i);
+        }
+    }
+    groups.retain(|g| g.iter().any(|&i| paths[i].is_nonsingular()));
+    groups.sort_unstable_by_key(|g| g[0]);
+    groups
+}
+
 /// A total-degree homotopy for a square system of real polynomials in n variables (no
 /// parameters), in a random projective chart: the system is homogenised with x_n, the chart is
 /// a·(x_0..x_n) = 1 with random complex a, the start system is x_i^{d_i} − x_n^{d_i}, and γ is
@@ -820,53 +891,22 @@ pub fn reroute_failed_paths(
     par: Parallelism,
     detours: usize,
 ) {
-    use super::homotopy::ParameterHomotopy;
     let failed: Vec<usize> = (0..result.paths.len())
         .filter(|&i| result.paths[i].failed_on_the_way())
         .collect();
     // Each failed path's detours depend only on its index, so they can run in parallel
     // (same results as one after another).
     let detour = |i: usize| -> Option<PathResult> {
-        for attempt in 0..detours {
-            let mut rng = Rng::new((i as u64) << 8 | attempt as u64);
-            let scale = 1.0 + norm_inf(p_target);
-            let p_mid: Vec<C64> = p_start
-                .iter()
-                .zip(p_target)
-                .map(|(a, b)| (a + b) * 0.5 + rng.complex_normal() * scale)
-                .collect();
-            let leg1 = ParameterHomotopy {
-                system,
-                p_start: p_start.to_vec(),
-                p_target: p_mid.clone(),
-            };
-            let r1 = track_paths(
-                &leg1,
-                &starts[i..=i],
-                coords,
-                options,
-                Parallelism::Sequential,
-            );
-            let Some(mid) = r1.nonsingular_endpoints().pop() else {
-                continue;
-            };
-            let leg2 = ParameterHomotopy {
-                system,
-                p_start: p_mid,
-                p_target: p_target.to_vec(),
-            };
-            let r2 = track_paths(&leg2, &[mid], coords, options, Parallelism::Sequential);
-            let mut p = r2.paths.into_iter().next().expect("one path");
-            if matches!(p.status, PathStatus::Failed(_)) {
-                continue;
-            }
-            p.index = i;
-            p.retracked = true;
-            p.steps += r1.paths[0].steps;
-            p.rejected_steps += r1.paths[0].rejected_steps;
-            return Some(p);
-        }
-        None
+        (0..detours).find_map(|attempt| {
+            let seed = (i as u64) << 8 | attempt as u64;
+            let homotopy = (system, coords, p_start, p_target);
+            detour_path(homotopy, &starts[i], options, seed)
+                .filter(|p| !matches!(p.status, PathStatus::Failed(_)))
+                .map(|mut p| {
+                    p.index = i;
+                    p
+                })
+        })
     };
     let rerouted: Vec<(usize, Option<PathResult>)> = match par {
         Parallelism::Sequential => failed.iter().map(|&i| (i, detour(i))).collect(),
@@ -877,6 +917,46 @@ pub fn reroute_failed_paths(
             result.paths[i] = p;
         }
     }
+}
+
+/// One path from `start` along the detour p_start → p_mid → p_target, p_mid the midpoint plus
+/// a random complex offset of the target's size (seeded by `seed`), both legs under
+/// `options`; the end of the second leg, marked `retracked` (steps of both legs), or `None`
+/// if the first leg does not end nonsingular. The homotopy is (system, coordinates, p_start,
+/// p_target).
+pub fn detour_path(
+    (system, coords, p_start, p_target): (&PolySystem, &Coordinates, &[C64], &[C64]),
+    start: &[C64],
+    options: &SolveOptions,
+    seed: u64,
+) -> Option<PathResult> {
+    use super::homotopy::ParameterHomotopy;
+    let mut rng = Rng::new(seed);
+    let scale = 1.0 + norm_inf(p_target);
+    let p_mid: Vec<C64> = p_start
+        .iter()
+        .zip(p_target)
+        .map(|(a, b)| (a + b) * 0.5 + rng.complex_normal() * scale)
+        .collect();
+    let leg1 = ParameterHomotopy {
+        system,
+        p_start: p_start.to_vec(),
+        p_target: p_mid.clone(),
+    };
+    let start = [start.to_vec()];
+    let r1 = track_paths(&leg1, &start, coords, options, Parallelism::Sequential);
+    let mid = r1.nonsingular_endpoints().pop()?;
+    let leg2 = ParameterHomotopy {
+        system,
+        p_start: p_mid,
+        p_target: p_target.to_vec(),
+    };
+    let r2 = track_paths(&leg2, &[mid], coords, options, Parallelism::Sequential);
+    let mut p = r2.paths.into_iter().next().expect("one path");
+    p.retracked = true;
+    p.steps += r1.paths[0].steps;
+    p.rejected_steps += r1.paths[0].rejected_steps;
+    Some(p)
 }
 
 #[cfg(test)]
@@ -933,6 +1013,48 @@ mod tests {
             assert!(!p.failed_on_the_way() && !p.retracked);
             assert!(p.endpoint[0].norm() < 1e-3, "{:?}", p.endpoint);
         }
+    }
+
+    /// `duplicate_groups` links finite end points within the same-point tolerance
+    /// (transitively, singular and re-tracked ones included), keeps only groups with a
+    /// nonsingular member, and ignores paths that are not finite.
+    #[test]
+    fn duplicate_groups_cover_every_finite_end_point() {
+        let path = |index: usize, status: PathStatus, x: f64| PathResult {
+            index,
+            status,
+            endpoint: vec![C64::new(x, 0.0)],
+            solution: status.is_finite().then(|| vec![C64::new(x, 0.5)]),
+            condition: 1.0,
+            residual: 0.0,
+            steps: 1,
+            rejected_steps: 0,
+            retracked: index % 2 == 1,
+        };
+        let singular = PathStatus::Singular { winding: 1 };
+        let skipped = PathStatus::Failed(PathFailure::EndgameSkipped {
+            t: C64::new(0.0, 0.0),
+        });
+        let paths = vec![
+            path(0, PathStatus::Nonsingular, 1.0),
+            path(1, PathStatus::Nonsingular, 2.0),
+            path(2, singular, 1.0 + 5e-9),
+            path(3, PathStatus::Nonsingular, 2.0 + 4e-8),
+            path(4, singular, 3.0),
+            path(5, singular, 3.0),
+            path(6, skipped, 1.0),
+            path(7, PathStatus::AtInfinity, 1.0),
+            path(8, PathStatus::Nonsingular, 1.0 + 2.5e-8),
+        ];
+        // Solutions x + 0.5i, tolerance 1e-8 · (1 + |x + 0.5i|): 0, 2 and 8 are one group
+        // through 2 (8 is 2.5e-8 from 0, over 1e-8 · 2.118, but 2e-8 from 2); 1 and 3 are
+        // 4e-8 apart, over 1e-8 · 3.06 but within 1e-7 · 3.06; 4 and 5 are singular only; 6
+        // and 7 are not finite.
+        assert_eq!(duplicate_groups(&paths, 1e-8), vec![vec![0, 2, 8]]);
+        assert_eq!(
+            duplicate_groups(&paths, 1e-7),
+            vec![vec![0, 2, 8], vec![1, 3]]
+        );
     }
 
     /// `refine_end_point` on x² = p: next to the simple root 2 of x² = 4 it refines to it,

@@ -162,8 +162,9 @@ impl ClearanceSolver {
     /// every solution, the one that reaches a few seeded sample targets in the fewest steps
     /// ([`DistanceSolver::with_best_hub`]): configurations for end points, short segments in
     /// random input directions for lines (`docs/nag.md`: 15.1 → 13.9 steps per segment path,
-    /// 36 finite paths on all 2000 benchmark segments; 84 of them with a duplicate, 116 with
-    /// the first accepted draw, `docs/nag.md`). Where no hub keeps every solution
+    /// 36 finite paths on all 2000 benchmark segments, 84 of them with a duplicate before
+    /// `DistanceSolver::solve` separated them, 116 with the first accepted draw;
+    /// `docs/nag.md`). Where no hub keeps every solution
     /// the generic start stays (the same results, slower); [`DistanceSolver::starts_at_hub`]
     /// tells.
     pub fn new(design: &Design, seed: u64, options: &SolveOptions) -> Result<Self, CriticalError> {
