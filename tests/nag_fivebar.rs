@@ -462,12 +462,12 @@ fn large_finite_critical_points_of_a_segment_are_kept() {
 }
 
 /// Bench segments on which a path ended on another path's solution (found by checking every
-/// bench segment's solutions for distinctness; 84 of 2000 before `separate_duplicates`). The
-/// first is separated by re-tracking the group with tighter settings; on the other two the
-/// re-track lands on the same solutions again, and monodromy at the target completes the
-/// missing ones (one, and two in two groups). Independent solves (other generic start
-/// parameters, both charts) find the same 36 distinct points on each. Before the fix each
-/// reported 36 finite with 1–2 of them copies.
+/// bench segment's solutions for distinctness; 84 of 2000 before `separate_duplicates`), one
+/// with two such groups. The re-track of the groups' members does not separate them all (it
+/// lands on the same solutions again), and the second solve from the generic start supplies
+/// the missing ones.
+/// Four independent solves (other generic start parameters, both charts) find the same 36
+/// distinct points on each. Before the fix each reported 36 finite with 1–2 of them copies.
 #[test]
 fn paths_that_end_on_another_paths_solution_are_separated() {
     for (design, phi, psi) in [

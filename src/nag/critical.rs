@@ -23,18 +23,18 @@ use crate::poly::Poly;
 
 use super::C64;
 use super::homotopy::ParameterHomotopy;
-use super::linalg::{dist_inf, norm_inf};
 use super::monodromy::{MonodromyOptions, MonodromyResult, monodromy_solve};
 use super::multihom::multidegrees;
 use super::rng::Rng;
 use super::solve::{
-    Coordinates, Parallelism, PathCounts, PathFailure, PathResult, PathStatus, SolveOptions,
-    SolveResult, duplicate_groups, refine_end_point, solve_total_degree, track_parameter_paths,
-    track_paths,
+    Coordinates, Parallelism, PathCounts, PathFailure, PathStatus, SolveOptions, SolveResult,
+    refine_end_point, solve_total_degree, track_parameter_paths, track_paths,
 };
 use super::system::PolySystem;
 
+mod duplicates;
 mod hub;
+pub use duplicates::COMPLETION_LOOPS;
 pub use hub::{HUB_DRAWS, TargetSpread};
 
 /// Which distance problem.
@@ -78,10 +78,6 @@ pub enum CriticalError {
         n: usize,
     },
 }
-
-/// Most monodromy loops [`DistanceSolver::solve`] runs at a target to complete solutions
-/// lost to a path jump (see `separate_duplicates`).
-pub const COMPLETION_LOOPS: usize = 8;
 
 /// The chart [`DistanceSolver::new`] tracks targets in (end points and lines alike).
 pub const DEFAULT_CHART: DistanceChart = DistanceChart::Affine;
@@ -603,167 +599,6 @@ impl DistanceSolver {
             }
         }
         result
-    }
-
-    /// Separates paths that ended on the same solution ([`duplicate_groups`]: one jumped, so a
-    /// critical point is missing). First every member of every group is re-tracked in the
-    /// projective chart from its start solution — either member may be the one that jumped —
-    /// with a quarter of the step and a 1e-12 corrector; a group whose new ends are finite and
-    /// distinct from each other and from every other path's solution takes them. For the
-    /// groups left the missing solutions are completed by monodromy at the target
-    /// ([`Self::complete_by_monodromy`]): each new solution found replaces one surplus member
-    /// of a group (marked `retracked`; its path is then not the straight one from its start).
-    /// A surplus member left without one ends as [`PathFailure::Duplicate`], counted failed:
-    /// the batch reports a missing solution rather than a copy.
-    ///
-    /// Why monodromy and not detours: a detour p_start → p_mid → target ends where the
-    /// monodromy loop it makes sends the path — some solution, typically another path's — so
-    /// detours of the group's members separated only 48 of the 84 duplicated bench segments
-    /// (branch `wip-duplicate-detours`), whereas one loop from the target through all known
-    /// solutions sends them onto all solutions but one, the missing one among them unless the
-    /// loop fixes it (`docs/nag.md`).
-    fn separate_duplicates(&self, result: &mut SolveResult, target: &[C64], par: Parallelism) {
-        let tol = self.options.same_point_tol;
-        let groups = duplicate_groups(&result.paths, tol);
-        if groups.is_empty() {
-            return;
-        }
-        let mut strict = self.options;
-        strict.tracker.max_step *= 0.25;
-        strict.tracker.initial_step *= 0.25;
-        strict.tracker.corrector_tol = strict.tracker.corrector_tol.min(1e-12);
-        let members: Vec<usize> = groups.iter().flatten().copied().collect();
-        let starts: Vec<Vec<C64>> = members
-            .iter()
-            .map(|&i| self.start_solutions[i].clone())
-            .collect();
-        let straight = ParameterHomotopy {
-            system: &self.system,
-            p_start: self.start_params.clone(),
-            p_target: target.to_vec(),
-        };
-        let again = track_paths(&straight, &starts, &self.coords, &strict, par);
-        let mut retracked: Vec<Option<PathResult>> = vec![None; result.paths.len()];
-        for (&i, mut p) in members.iter().zip(again.paths) {
-            p.index = i;
-            p.retracked = true;
-            retracked[i] = Some(p);
-        }
-        let same = |a: &[C64], b: &[C64]| dist_inf(a, b) <= tol * (1.0 + norm_inf(a));
-        let finite = |p: &PathResult| p.solution.clone().filter(|_| p.status.is_finite());
-        let mut left = Vec::new();
-        for group in groups {
-            let ends: Option<Vec<Vec<C64>>> = group
-                .iter()
-                .map(|&i| retracked[i].as_ref().and_then(finite))
-                .collect();
-            let separated = ends.is_some_and(|ends| {
-                ends.iter().enumerate().all(|(a, x)| {
-                    !ends[..a].iter().any(|y| same(x, y))
-                        && !(0..result.paths.len())
-                            .filter(|j| !group.contains(j))
-                            .filter_map(|j| finite(&result.paths[j]))
-                            .any(|y| same(x, &y))
-                })
-            });
-            if separated {
-                for &i in &group {
-                    result.paths[i] = retracked[i].take().expect("re-tracked");
-                }
-            } else {
-                left.push(group);
-            }
-        }
-        if left.is_empty() {
-            return;
-        }
-        let surplus: Vec<usize> = left.iter().flat_map(|g| g[1..].to_vec()).collect();
-        let mut found = self.complete_by_monodromy(result, target, surplus.len(), par);
-        for i in surplus {
-            let steps = result.paths[i].steps;
-            let rejected = result.paths[i].rejected_steps;
-            match found.pop() {
-                Some(mut p) => {
-                    p.index = i;
-                    p.retracked = true;
-                    p.steps = steps;
-                    p.rejected_steps = rejected;
-                    result.paths[i] = p;
-                }
-                None => {
-                    let p = &mut result.paths[i];
-                    p.status = PathStatus::Failed(PathFailure::Duplicate);
-                    p.solution = None;
-                }
-            }
-        }
-    }
-
-    /// Up to `missing` solutions at `target` that no path of `result` has, found by monodromy
-    /// from the target: loops target → p1 → p2 → target through random complex parameters
-    /// (projective chart), tracking every distinct finite solution known (an ill-conditioned
-    /// one may come back nonsingular, and must not count as new), at most
-    /// [`COMPLETION_LOOPS`] loops. Each new end point is refined at the target
-    /// ([`refine_end_point`]) and kept if nonsingular. A loop permutes the solutions, so the
-    /// images of all known ones but the missing one include it unless the loop fixes it.
-    fn complete_by_monodromy(
-        &self,
-        result: &SolveResult,
-        target: &[C64],
-        missing: usize,
-        par: Parallelism,
-    ) -> Vec<PathResult> {
-        let tol = self.options.same_point_tol;
-        let mut all_finite = super::point_set::PointSet::new();
-        let mut seeds = Vec::new();
-        for p in &result.paths {
-            if let Some(x) = p.solution.as_ref().filter(|_| p.status.is_finite())
-                && all_finite.insert(x.clone(), tol)
-            {
-                seeds.push(to_chart(x, &self.coords, &self.charts));
-            }
-        }
-        let options = MonodromyOptions {
-            target_count: Some(seeds.len() + missing),
-            max_stale_loops: COMPLETION_LOOPS,
-            max_loops: COMPLETION_LOOPS,
-            solve: self.options,
-        };
-        // Seeded by the target, so a solve is reproducible.
-        let seed = target.iter().fold(0x636f_6d70_6c65_7465u64, |h, v| {
-            (h ^ v.re.to_bits()).wrapping_mul(0x0100_0000_01b3) ^ v.im.to_bits()
-        });
-        let mut rng = Rng::new(seed);
-        let mono = monodromy_solve(
-            &self.system,
-            &self.coords,
-            target.to_vec(),
-            seeds,
-            &mut rng,
-            &options,
-            par,
-        );
-        let at_target = ParameterHomotopy {
-            system: &self.system,
-            p_start: target.to_vec(),
-            p_target: target.to_vec(),
-        };
-        let mut found = Vec::new();
-        for x in mono.solutions {
-            if found.len() == missing {
-                break;
-            }
-            let Some(p) = refine_end_point(&at_target, x, &self.coords, &self.options, 0) else {
-                continue;
-            };
-            let Some(w) = p.solution.as_ref().filter(|_| p.is_nonsingular()) else {
-                continue;
-            };
-            if all_finite.insert(w.clone(), tol) {
-                found.push(p);
-            }
-        }
-        found
     }
 
     /// Critical points for real parameters: `c` (end point) or `c0 ++ u` (line). Paths that

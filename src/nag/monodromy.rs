@@ -22,6 +22,27 @@ pub struct MonodromyOptions {
     pub max_loops: usize,
     /// Tracking settings.
     pub solve: SolveOptions,
+    /// Where the loops' corners p1, p2 are drawn.
+    pub corners: LoopCorners,
+}
+
+/// Where a loop's corners p1, p2 lie.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LoopCorners {
+    /// Standard complex normal entries (HC.jl's choice; for systems scaled to order one).
+    StandardNormal,
+    /// p0 + r·ζ, ζ standard complex normal, with r = `first`·(1 + ‖p0‖∞) on the first loop,
+    /// times `growth` on each further one: loops of every size from a p0 whose discriminant
+    /// may be near or far. (The ellipse x²/4 + y² = 1, distance from the real point
+    /// (0.7, 0.3): standard normal corners permuted its 4 critical points in 1 of 8 loops,
+    /// corners three times as far in 4 of 8; its discriminant, the evolute, reaches out to
+    /// |c| = 3.)
+    AroundStart {
+        /// Radius of the first loop, relative to 1 + ‖p0‖∞.
+        first: f64,
+        /// Factor per loop.
+        growth: f64,
+    },
 }
 
 impl Default for MonodromyOptions {
@@ -31,6 +52,7 @@ impl Default for MonodromyOptions {
             max_stale_loops: 12,
             max_loops: 200,
             solve: SolveOptions::default(),
+            corners: LoopCorners::StandardNormal,
         }
     }
 }
@@ -94,8 +116,19 @@ pub fn monodromy_solve(
     let reached = |n: usize| options.target_count.is_some_and(|t| n >= t);
     while result.loops < options.max_loops && !reached(solutions.len()) {
         result.loops += 1;
-        let p1 = random_params(p0.len(), rng);
-        let p2 = random_params(p0.len(), rng);
+        let (p1, p2) = match options.corners {
+            LoopCorners::StandardNormal => {
+                (random_params(p0.len(), rng), random_params(p0.len(), rng))
+            }
+            LoopCorners::AroundStart { first, growth } => {
+                let r = first
+                    * (1.0 + super::linalg::norm_inf(&p0))
+                    * growth.powi(result.loops as i32 - 1);
+                let mut corner =
+                    || -> Vec<C64> { p0.iter().map(|a| a + rng.complex_normal() * r).collect() };
+                (corner(), corner())
+            }
+        };
         let mut current = solutions.points().to_vec();
         for (a, b) in [(&p0, &p1), (&p1, &p2), (&p2, &p0)] {
             let r = track_parameter_paths(system, coords, a, b, &current, &options.solve, par);

@@ -1,0 +1,315 @@
+//! Paths of one target homotopy that end on the same solution: one of them jumped, and a
+//! solution is missing. [`DistanceSolver::solve`] separates them after every solve (both
+//! kinds, both charts), looking at every finite end point, fallbacks included
+//! ([`duplicate_groups`]): the groups' members re-tracked in the projective chart, then the
+//! missing solutions taken from a second solve of the target (from the generic start where
+//! the solver starts at a hub, else monodromy loops at the target), and what is still missing
+//! reported as [`PathFailure::Duplicate`]. Every finite end point of a solve is then a
+//! distinct solution (multiple roots, groups of singular points only, aside).
+//!
+//! Found in session 14 and measured in session 15 on the 2000 segments of `fivebar bench nag`
+//! (`docs/nag.md`): 84 segments had a duplicate; independent solvers found all 36 distinct
+//! critical points on 81 of them, the missing ones ordinary (nonsingular, κ ~ 10²–10³), so the
+//! solutions were lost by jumps, not at infinity. With this, 2 segments stay short.
+
+use super::super::C64;
+use super::super::homotopy::ParameterHomotopy;
+use super::super::linalg::{dist_inf, norm_inf};
+use super::super::monodromy::{LoopCorners, MonodromyOptions, monodromy_solve};
+use super::super::point_set::PointSet;
+use super::super::rng::Rng;
+use super::super::solve::{
+    Parallelism, PathFailure, PathResult, PathStatus, SolveResult, duplicate_groups,
+    refine_end_point, track_parameter_paths, track_paths,
+};
+use super::{DistanceSolver, to_chart};
+
+/// Most monodromy loops [`DistanceSolver::solve`] runs at a target to complete solutions
+/// lost to a path jump, where the solver has no second start (see `complete_missing`).
+pub const COMPLETION_LOOPS: usize = 8;
+
+impl DistanceSolver {
+    /// Separates paths that ended on the same solution ([`duplicate_groups`]: one jumped, so a
+    /// critical point is missing). First every member of every group is re-tracked in the
+    /// projective chart from its start solution (either member may be the one that jumped); a
+    /// group whose new ends are finite and distinct from each other and from every other
+    /// path's solution takes them. For the groups left the missing solutions come from a
+    /// second solve ([`Self::complete_missing`]): each new solution found replaces one surplus
+    /// member of a group (marked `retracked`; its path is then not the straight one from its
+    /// start). A surplus member left without one ends as [`PathFailure::Duplicate`], counted
+    /// failed: the batch reports a missing solution rather than a copy. Measured on the 2000
+    /// bench segments: 87 solves with a group, 53 settled by the re-track (54 with a quarter
+    /// of the step and a 1e-12 corrector, at twice the cost), 32 of the rest completed, 2 stay
+    /// short (`docs/nag.md`).
+    ///
+    /// Why whole solves and not detours of single paths: a detour p_start → p_mid → target
+    /// ends where the monodromy loop it makes sends the path — some solution, typically
+    /// another path's — so detours of the group's members separated only 48 of the 84
+    /// duplicated bench segments (branch `wip-duplicate-detours`), whereas all solutions
+    /// tracked along another homotopy arrive at all solutions.
+    pub(super) fn separate_duplicates(
+        &self,
+        result: &mut SolveResult,
+        target: &[C64],
+        par: Parallelism,
+    ) {
+        let tol = self.options.same_point_tol;
+        let groups = duplicate_groups(&result.paths, tol);
+        if groups.is_empty() {
+            return;
+        }
+        let members: Vec<usize> = groups.iter().flatten().copied().collect();
+        let starts: Vec<Vec<C64>> = members
+            .iter()
+            .map(|&i| self.start_solutions[i].clone())
+            .collect();
+        let straight = ParameterHomotopy {
+            system: &self.system,
+            p_start: self.start_params.clone(),
+            p_target: target.to_vec(),
+        };
+        let again = track_paths(&straight, &starts, &self.coords, &self.options, par);
+        let mut retracked: Vec<Option<PathResult>> = vec![None; result.paths.len()];
+        for (&i, mut p) in members.iter().zip(again.paths) {
+            p.index = i;
+            p.retracked = true;
+            retracked[i] = Some(p);
+        }
+        let same = |a: &[C64], b: &[C64]| dist_inf(a, b) <= tol * (1.0 + norm_inf(a));
+        let finite = |p: &PathResult| p.solution.clone().filter(|_| p.status.is_finite());
+        let mut left = Vec::new();
+        for group in groups {
+            let ends: Option<Vec<Vec<C64>>> = group
+                .iter()
+                .map(|&i| retracked[i].as_ref().and_then(finite))
+                .collect();
+            let separated = ends.is_some_and(|ends| {
+                ends.iter().enumerate().all(|(a, x)| {
+                    !ends[..a].iter().any(|y| same(x, y))
+                        && !(0..result.paths.len())
+                            .filter(|j| !group.contains(j))
+                            .filter_map(|j| finite(&result.paths[j]))
+                            .any(|y| same(x, &y))
+                })
+            });
+            if separated {
+                for &i in &group {
+                    result.paths[i] = retracked[i].take().expect("re-tracked");
+                }
+            } else {
+                left.push(group);
+            }
+        }
+        if left.is_empty() {
+            return;
+        }
+        let surplus: Vec<usize> = left.iter().flat_map(|g| g[1..].to_vec()).collect();
+        let mut found = self.complete_missing(result, target, surplus.len(), par);
+        for i in surplus {
+            let steps = result.paths[i].steps;
+            let rejected = result.paths[i].rejected_steps;
+            match found.pop() {
+                Some(mut p) => {
+                    p.index = i;
+                    p.retracked = true;
+                    p.steps = steps;
+                    p.rejected_steps = rejected;
+                    result.paths[i] = p;
+                }
+                None => {
+                    let p = &mut result.paths[i];
+                    p.status = PathStatus::Failed(PathFailure::Duplicate);
+                    p.solution = None;
+                }
+            }
+        }
+    }
+
+    /// Up to `missing` solutions at `target` that no path of `result` has, from a second,
+    /// independent solve of the target: where the target homotopies start at a hub, the generic
+    /// solutions tracked from the generic parameters (projective chart), their new nonsingular
+    /// end points taken. Without a hub that would repeat the first solve, so monodromy runs
+    /// from the target instead: loops target → p1 → p2 → target through random complex
+    /// parameters (projective chart), tracking every distinct finite solution known (an
+    /// ill-conditioned one may come back nonsingular, and must not count as new), at most
+    /// [`COMPLETION_LOOPS`] loops, each new end point refined at the target
+    /// ([`refine_end_point`]) and kept if nonsingular; a loop permutes the solutions, so the
+    /// images of all known ones include the missing one unless the loop fixes it. Measured on
+    /// the 2000 bench segments (`docs/nag.md`): after the generic start's solve, loops found
+    /// nothing more and cost ~20 segment solves on each segment that stays short, so with a
+    /// hub they do not run.
+    fn complete_missing(
+        &self,
+        result: &SolveResult,
+        target: &[C64],
+        missing: usize,
+        par: Parallelism,
+    ) -> Vec<PathResult> {
+        let tol = self.options.same_point_tol;
+        let mut all_finite = PointSet::new();
+        let mut seeds = Vec::new();
+        for p in &result.paths {
+            if let Some(x) = p.solution.as_ref().filter(|_| p.status.is_finite())
+                && all_finite.insert(x.clone(), tol)
+            {
+                seeds.push(to_chart(x, &self.coords, &self.charts));
+            }
+        }
+        let mut found = Vec::new();
+        if self.starts_at_hub() {
+            let second = track_parameter_paths(
+                &self.system,
+                &self.coords,
+                &self.generic.params,
+                target,
+                &self.generic.solutions,
+                &self.options,
+                par,
+            );
+            for p in second.paths {
+                if found.len() < missing
+                    && let Some(w) = p.solution.as_ref().filter(|_| p.is_nonsingular())
+                    && all_finite.insert(w.clone(), tol)
+                {
+                    found.push(p);
+                }
+            }
+            return found;
+        }
+        let options = MonodromyOptions {
+            target_count: Some(seeds.len() + missing),
+            max_stale_loops: COMPLETION_LOOPS,
+            max_loops: COMPLETION_LOOPS,
+            solve: self.options,
+            // Loops growing from half the target's size: a real target can sit far from the
+            // discriminant or close to it.
+            corners: LoopCorners::AroundStart {
+                first: 0.5,
+                growth: 1.5,
+            },
+        };
+        // Seeded by the target, so a solve is reproducible.
+        let seed = target.iter().fold(0x636f_6d70_6c65_7465u64, |h, v| {
+            (h ^ v.re.to_bits()).wrapping_mul(0x0100_0000_01b3) ^ v.im.to_bits()
+        });
+        let mut rng = Rng::new(seed);
+        let mono = monodromy_solve(
+            &self.system,
+            &self.coords,
+            target.to_vec(),
+            seeds,
+            &mut rng,
+            &options,
+            par,
+        );
+        let at_target = ParameterHomotopy {
+            system: &self.system,
+            p_start: target.to_vec(),
+            p_target: target.to_vec(),
+        };
+        for x in mono.solutions {
+            if found.len() == missing {
+                break;
+            }
+            let Some(p) = refine_end_point(&at_target, x, &self.coords, &self.options, 0) else {
+                continue;
+            };
+            let Some(w) = p.solution.as_ref().filter(|_| p.is_nonsingular()) else {
+                continue;
+            };
+            if all_finite.insert(w.clone(), tol) {
+                found.push(p);
+            }
+        }
+        found
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{DistanceKind, TargetSpread};
+    use super::*;
+    use crate::nag::SolveOptions;
+    use crate::poly::Poly;
+
+    /// The ellipse x²/4 + y² = 1 in ℝ²: four critical points of the distance from a
+    /// generic point (its ED degree). (Monodromy saturates below 4 with some seeds — 3 with
+    /// seed 4, 1 with seed 5, the loops returning every known solution to itself — which is
+    /// not understood yet; seeds 0–3 find 4.)
+    fn ellipse_solver() -> DistanceSolver {
+        let (x, y) = (Poly::var(2, 0), Poly::var(2, 1));
+        let ellipse = &(&(&x * &x).scale(0.25) + &(&y * &y)) - &Poly::constant(2, 1.0);
+        DistanceSolver::new(
+            &[ellipse],
+            DistanceKind::Endpoint,
+            None,
+            2,
+            &SolveOptions::default(),
+            Parallelism::Sequential,
+        )
+        .expect("solver")
+    }
+
+    fn real(c: &[f64]) -> Vec<C64> {
+        c.iter().map(|&v| C64::new(v, 0.0)).collect()
+    }
+
+    fn same(a: &[C64], b: &[C64]) -> bool {
+        dist_inf(a, b) <= 1e-8 * (1.0 + norm_inf(a))
+    }
+
+    /// A solution taken out of a solve is found again by the second solve: from the generic
+    /// start where the solver starts at a hub, by monodromy at the target where it does not.
+    #[test]
+    fn a_missing_solution_is_completed_with_and_without_a_hub() {
+        let generic = ellipse_solver();
+        assert_eq!(generic.n_paths(), 4);
+        let spread = TargetSpread {
+            mean: vec![0.0, 0.0],
+            spread: vec![1.5, 1.0],
+        };
+        let hub = generic.with_hub(&spread, 3).expect("hub");
+        for solver in [&generic, &hub] {
+            for c in [[0.7, 0.3], [-2.5, 1.5], [0.1, -0.05]] {
+                let full = solver.solve(&c, Parallelism::Sequential).result;
+                assert_eq!(full.distinct_finite(), 4);
+                for lost in 0..4 {
+                    let mut partial = full.clone();
+                    let x = partial.paths[lost].solution.take().expect("finite");
+                    partial.paths[lost].status = PathStatus::Failed(PathFailure::Duplicate);
+                    let found =
+                        solver.complete_missing(&partial, &real(&c), 1, Parallelism::Sequential);
+                    assert_eq!(found.len(), 1, "hub {} {c:?}", solver.starts_at_hub());
+                    let y = found[0].solution.as_ref().expect("finite");
+                    assert!(same(&x, y), "{x:?} vs {y:?}");
+                    assert!(found[0].is_nonsingular());
+                }
+            }
+        }
+    }
+
+    /// A path made to end on another path's solution is re-tracked back to its own, and a
+    /// solve with nothing duplicated is left as it is.
+    #[test]
+    fn a_copied_end_point_is_separated_by_the_re_track() {
+        let solver = ellipse_solver();
+        let c = [1.2, -0.4];
+        let clean = solver.solve(&c, Parallelism::Sequential).result;
+        let mut untouched = clean.clone();
+        solver.separate_duplicates(&mut untouched, &real(&c), Parallelism::Sequential);
+        assert_eq!(untouched, clean);
+        let mut copied = clean.clone();
+        copied.paths[0] = PathResult {
+            index: 0,
+            ..clean.paths[2].clone()
+        };
+        assert_eq!(copied.distinct_finite(), 3);
+        solver.separate_duplicates(&mut copied, &real(&c), Parallelism::Sequential);
+        assert_eq!(copied.distinct_finite(), 4);
+        assert_eq!(copied.counts().failed, 0);
+        let x = clean.paths[0].solution.as_ref().expect("finite");
+        let y = copied.paths[0].solution.as_ref().expect("finite");
+        assert!(same(x, y), "{x:?} vs {y:?}");
+        assert!(copied.paths[0].retracked);
+    }
+}
