@@ -339,8 +339,8 @@ fn distance_solves_are_identical_sequential_and_parallel() {
 #[test]
 fn random_designs_have_24_and_36_finite_solutions_at_every_sampled_target() {
     // Property test of the tracker (Padé predictor, affine charts with the projective
-    // re-track): every sampled configuration of a random design has 24 finite critical points,
-    // every sampled segment 36, and no path fails — from the generic start and from the hub
+    // re-track): every sampled configuration of a random design has 24 distinct finite
+    // critical points, every sampled segment 36, and no path fails — from the generic start and from the hub
     // the clearance solver moves it to, which must also agree on the nearest critical
     // distance (two different homotopies to the same critical points).
     let mut rng = Rng::new(2026);
@@ -380,6 +380,7 @@ fn random_designs_have_24_and_36_finite_solutions_at_every_sampled_target() {
                 let r = ep.solve(&c, Parallelism::Sequential);
                 assert_eq!(r.counts.failed, 0, "{}: {:?}", d.name(), r.counts);
                 assert_eq!(r.counts.finite, 24, "{} at {c:?}: {:?}", d.name(), r.counts);
+                assert_eq!(r.result.distinct_finite(), 24, "{} at {c:?}", d.name());
                 minima.push(nearest(&r, None));
             }
             assert!(
@@ -397,6 +398,7 @@ fn random_designs_have_24_and_36_finite_solutions_at_every_sampled_target() {
                     let (seg, len) = ln.solve_segment(&c, &c1, Parallelism::Sequential);
                     assert_eq!(seg.counts.failed, 0, "{}: {:?}", d.name(), seg.counts);
                     assert_eq!(seg.counts.finite, 36, "{}: {:?}", d.name(), seg.counts);
+                    assert_eq!(seg.result.distinct_finite(), 36, "{}", d.name());
                     minima.push(nearest(&seg, Some((0.0, len))));
                 }
                 assert!(agree(minima[0], minima[1]), "{}: {minima:?}", d.name());
