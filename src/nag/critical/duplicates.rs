@@ -233,9 +233,10 @@ mod tests {
     use crate::poly::Poly;
 
     /// The ellipse x²/4 + y² = 1 in ℝ²: four critical points of the distance from a
-    /// generic point (its ED degree). (Monodromy saturates below 4 with some seeds — 3 with
-    /// seed 4, 1 with seed 5, the loops returning every known solution to itself — which is
-    /// not understood yet; seeds 0–3 find 4.)
+    /// generic point (its ED degree). (The generic solve's monodromy, whose loop corners are
+    /// standard normal, saturates below 4 with some seeds — 3 with seed 4, 1 with seed 5 —
+    /// as such loops rarely go round the evolute, which reaches out to |c| = 3; seeds 0–3
+    /// find 4. `docs/nag.md`.)
     fn ellipse_solver() -> DistanceSolver {
         let (x, y) = (Poly::var(2, 0), Poly::var(2, 1));
         let ellipse = &(&(&x * &x).scale(0.25) + &(&y * &y)) - &Poly::constant(2, 1.0);
