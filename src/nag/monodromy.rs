@@ -31,9 +31,9 @@ pub struct MonodromyOptions {
 pub enum LoopCorners {
     /// Standard complex normal entries (HC.jl's choice; for systems scaled to order one).
     StandardNormal,
-    /// p0 + r·ζ, ζ standard complex normal, with r = `first`·(1 + ‖p0‖∞) on the first loop,
-    /// times `growth` on each further one: loops of every size from a p0 whose discriminant
-    /// may be near or far. (The ellipse x²/4 + y² = 1, distance from the real point
+    /// p0 + r·ζ, ζ standard complex normal, with r = `first`·(1 + ‖p0‖∞)·`growth`^j on loop
+    /// j + 1, j cycling through 0..`sizes`: loops of several sizes from a p0 whose
+    /// discriminant may be near or far. (The ellipse x²/4 + y² = 1, distance from the real point
     /// (0.7, 0.3): standard normal corners permuted its 4 critical points in 1 of 8 loops,
     /// corners three times as far in 4 of 8; its discriminant, the evolute, reaches out to
     /// |c| = 3.)
@@ -42,6 +42,8 @@ pub enum LoopCorners {
         first: f64,
         /// Factor per loop.
         growth: f64,
+        /// Sizes before the cycle starts again (at least 1).
+        sizes: usize,
     },
 }
 
@@ -120,10 +122,13 @@ pub fn monodromy_solve(
             LoopCorners::StandardNormal => {
                 (random_params(p0.len(), rng), random_params(p0.len(), rng))
             }
-            LoopCorners::AroundStart { first, growth } => {
-                let r = first
-                    * (1.0 + super::linalg::norm_inf(&p0))
-                    * growth.powi(result.loops as i32 - 1);
+            LoopCorners::AroundStart {
+                first,
+                growth,
+                sizes,
+            } => {
+                let j = (result.loops - 1) % sizes.max(1);
+                let r = first * (1.0 + super::linalg::norm_inf(&p0)) * growth.powi(j as i32);
                 let mut corner =
                     || -> Vec<C64> { p0.iter().map(|a| a + rng.complex_normal() * r).collect() };
                 (corner(), corner())

@@ -32,8 +32,10 @@ const MAGIC: &[u8; 15] = b"FIVEBAR-ROADMAP";
 /// can still move an edge that sits at the threshold. Version 7: the same layout; affine
 /// distance paths that reach t = 0 unrefined are refined in the projective chart instead of
 /// by the affine endgame (`nag::critical`), and the line hub is chosen by steps
-/// (`roadmap::clearance`): the same clearances to rounding.
-pub const VERSION: u32 = 7;
+/// (`roadmap::clearance`): the same clearances to rounding. Version 8: the same layout; paths
+/// of a distance solve that end on the same solution are separated and the missing critical
+/// points completed (`nag::critical::duplicates`): a completed point can lower a clearance.
+pub const VERSION: u32 = 8;
 
 /// A built roadmap as stored.
 #[derive(Clone, Debug)]

@@ -156,8 +156,10 @@ fn sample_segments(design: &Design, seed: u64) -> Vec<Vec<f64>> {
 }
 
 impl ClearanceSolver {
-    /// Solves the end-point and line problems at generic parameters (monodromy to
-    /// saturation), then moves the start of both to a hub drawn for C's coordinates
+    /// Solves the end-point and line problems at generic parameters (monodromy until the
+    /// generic counts [`GENERIC_ENDPOINT_PATHS`] and [`GENERIC_SEGMENT_PATHS`] are reached,
+    /// else to saturation: the counts found are reported by the solvers, not assumed), then
+    /// moves the start of both to a hub drawn for C's coordinates
     /// ([`configuration_spread`]): shorter homotopies to every target. Of the draws that keep
     /// every solution, the one that reaches a few seeded sample targets in the fewest steps
     /// ([`DistanceSolver::with_best_hub`]): configurations for end points, short segments in
@@ -170,10 +172,25 @@ impl ClearanceSolver {
     pub fn new(design: &Design, seed: u64, options: &SolveOptions) -> Result<Self, CriticalError> {
         let eqs = input_singularity_equations(design);
         let par = Parallelism::Rayon;
-        let mut endpoint =
-            DistanceSolver::new(&eqs, DistanceKind::Endpoint, None, seed, options, par)?;
-        let mut line =
-            DistanceSolver::new(&eqs, DistanceKind::Line, None, seed ^ 0x5eed, options, par)?;
+        // Monodromy stops at the generic counts (no design has more: special coefficients can
+        // only send solutions to infinity or merge them), else at saturation, as for a
+        // degenerate design; up to the count the loops are the same, so the solutions are.
+        let mut endpoint = DistanceSolver::new(
+            &eqs,
+            DistanceKind::Endpoint,
+            Some(GENERIC_ENDPOINT_PATHS),
+            seed,
+            options,
+            par,
+        )?;
+        let mut line = DistanceSolver::new(
+            &eqs,
+            DistanceKind::Line,
+            Some(GENERIC_SEGMENT_PATHS),
+            seed ^ 0x5eed,
+            options,
+            par,
+        )?;
         if let Some(targets) = configuration_spread(design) {
             let points = sample_points(design, seed);
             if let Ok(moved) = endpoint.with_best_hub(&targets, &points, seed ^ 0x4b0b) {

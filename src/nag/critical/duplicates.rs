@@ -186,6 +186,7 @@ impl DistanceSolver {
             corners: LoopCorners::AroundStart {
                 first: 0.5,
                 growth: 1.5,
+                sizes: COMPLETION_LOOPS,
             },
         };
         // Seeded by the target, so a solve is reproducible.
