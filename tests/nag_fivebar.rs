@@ -29,14 +29,21 @@ fn solvers(d: &Design) -> (DistanceSolver, DistanceSolver) {
     let ep = DistanceSolver::new(
         &eqs,
         DistanceKind::Endpoint,
-        None,
+        Some(24),
         1,
         &o,
         Parallelism::Rayon,
     )
     .expect("endpoint solver");
-    let ln = DistanceSolver::new(&eqs, DistanceKind::Line, None, 2, &o, Parallelism::Rayon)
-        .expect("line solver");
+    let ln = DistanceSolver::new(
+        &eqs,
+        DistanceKind::Line,
+        Some(36),
+        2,
+        &o,
+        Parallelism::Rayon,
+    )
+    .expect("line solver");
     (ep, ln)
 }
 
@@ -348,11 +355,12 @@ fn random_designs_have_24_and_36_finite_solutions_at_every_sampled_target() {
     while designs < 3 {
         let d = random_design(&mut rng);
         let (ep_generic, ln_generic) = solvers(&d);
-        if ep_generic.n_paths() != 24 || ln_generic.n_paths() != 36 {
-            // The generic counts have their own test; a design whose monodromy fell short is
-            // not this test's subject.
-            continue;
-        }
+        assert_eq!(
+            (ep_generic.n_paths(), ln_generic.n_paths()),
+            (24, 36),
+            "{}",
+            d.name()
+        );
         designs += 1;
         let spread = configuration_spread(&d).expect("reachable inputs");
         let ep_hub = ep_generic.with_hub(&spread, 5).expect("end-point hub");
@@ -513,4 +521,18 @@ fn a_segment_whose_solutions_cannot_all_be_separated_reports_the_missing_ones() 
         .count();
     assert_eq!(c.finite + c.at_infinity + c.failed, 36, "{c:?}");
     assert_eq!(duplicates, c.failed, "{c:?}");
+}
+
+/// Monodromy can saturate short of the generic counts from one seed (over 16 random designs,
+/// seed 1 gave design 10's end-point solve 23 of 24 and seed 2 design 15's line solve 34 of
+/// 36, with no path lost); given the count it expects, `DistanceSolver::new` repeats such a
+/// solve from other seeds. Every one of the 16 reaches 24 and 36. Fails without the retry.
+#[test]
+fn generic_solves_of_random_designs_reach_24_and_36() {
+    let mut rng = Rng::new(2026);
+    for i in 0..16 {
+        let d = random_design(&mut rng);
+        let (ep, ln) = solvers(&d);
+        assert_eq!((ep.n_paths(), ln.n_paths()), (24, 36), "random design {i}");
+    }
 }

@@ -84,6 +84,10 @@ pub enum CriticalError {
     },
 }
 
+/// Further generic solves [`DistanceSolver::new`] runs, from other seeds, when one saturates
+/// below the count expected.
+pub const GENERIC_RETRIES: usize = 3;
+
 /// The chart [`DistanceSolver::new`] tracks targets in (end points and lines alike).
 pub const DEFAULT_CHART: DistanceChart = DistanceChart::Affine;
 
@@ -226,8 +230,9 @@ fn seed_pair(eqs: &[Poly], kind: DistanceKind, w: Vec<C64>, rng: &mut Rng) -> (V
 
 impl DistanceSolver {
     /// Sets up the problem for V = {eqs = 0} ⊂ ℝⁿ and solves it at generic parameters by
-    /// monodromy (stopping at `expected_count` if given, else at saturation), tracking
-    /// targets in [`DEFAULT_CHART`].
+    /// monodromy (stopping at `expected_count` if given, else at saturation; a solve that
+    /// saturates below `expected_count` is repeated from up to [`GENERIC_RETRIES`] other
+    /// seeds, the one with the most solutions kept), tracking targets in [`DEFAULT_CHART`].
     pub fn new(
         eqs: &[Poly],
         kind: DistanceKind,
@@ -236,7 +241,27 @@ impl DistanceSolver {
         options: &SolveOptions,
         par: Parallelism,
     ) -> Result<Self, CriticalError> {
-        Self::with_chart(eqs, kind, DEFAULT_CHART, expected_count, seed, options, par)
+        let mut best =
+            Self::with_chart(eqs, kind, DEFAULT_CHART, expected_count, seed, options, par)?;
+        // A generic solve that saturates below the count expected is repeated from other
+        // seeds (other generic parameters and witness slices), the largest kept: over 16
+        // random five-bar designs two saturated short with one seed (23 of 24, 34 of 36) and
+        // reached the count with the next (`docs/nag.md`).
+        let Some(want) = expected_count else {
+            return Ok(best);
+        };
+        for retry in 1..=GENERIC_RETRIES as u64 {
+            if best.n_paths() >= want {
+                break;
+            }
+            let seed = seed.wrapping_add(retry.wrapping_mul(0x9e37_79b9_7f4a_7c15));
+            let again =
+                Self::with_chart(eqs, kind, DEFAULT_CHART, expected_count, seed, options, par)?;
+            if again.n_paths() > best.n_paths() {
+                best = again;
+            }
+        }
+        Ok(best)
     }
 
     /// [`Self::new`] in the given chart. The projective chart keeps paths bounded when

@@ -158,7 +158,8 @@ fn sample_segments(design: &Design, seed: u64) -> Vec<Vec<f64>> {
 impl ClearanceSolver {
     /// Solves the end-point and line problems at generic parameters (monodromy until the
     /// generic counts [`GENERIC_ENDPOINT_PATHS`] and [`GENERIC_SEGMENT_PATHS`] are reached,
-    /// else to saturation: the counts found are reported by the solvers, not assumed), then
+    /// else to saturation, from up to four seeds: the counts found are reported by the
+    /// solvers, not assumed), then
     /// moves the start of both to a hub drawn for C's coordinates
     /// ([`configuration_spread`]): shorter homotopies to every target. Of the draws that keep
     /// every solution, the one that reaches a few seeded sample targets in the fewest steps
@@ -173,8 +174,9 @@ impl ClearanceSolver {
         let eqs = input_singularity_equations(design);
         let par = Parallelism::Rayon;
         // Monodromy stops at the generic counts (no design has more: special coefficients can
-        // only send solutions to infinity or merge them), else at saturation, as for a
-        // degenerate design; up to the count the loops are the same, so the solutions are.
+        // only send solutions to infinity or merge them), else at saturation, repeated from
+        // other seeds (`nag::critical::GENERIC_RETRIES`) — a degenerate design's counts are
+        // lower and stay so. Up to the count the loops are the same, so the solutions are.
         let mut endpoint = DistanceSolver::new(
             &eqs,
             DistanceKind::Endpoint,
