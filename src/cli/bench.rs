@@ -113,6 +113,7 @@ fn fivebar_rows(n_targets: usize, options: &SolveOptions, suffix: &str) -> Resul
             .result
     };
     let summarize = |name: &str, rs: &[SolveResult], t1: f64, ta: f64| {
+        let distinct: Vec<usize> = rs.iter().map(SolveResult::distinct_finite).collect();
         let paths: usize = rs.iter().map(|r| r.paths.len()).sum();
         let steps: f64 = rs
             .iter()
@@ -128,10 +129,11 @@ fn fivebar_rows(n_targets: usize, options: &SolveOptions, suffix: &str) -> Resul
             failed: rs.iter().map(|r| r.counts().failed).sum(),
             nonsingular: rs.iter().map(|r| r.counts().nonsingular).min().unwrap_or(0),
             min_finite: rs.iter().map(|r| r.counts().finite).min().unwrap_or(0),
-            min_distinct: rs.iter().map(|r| r.distinct_finite()).min().unwrap_or(0),
+            min_distinct: distinct.iter().copied().min().unwrap_or(0),
             short_solves: rs
                 .iter()
-                .filter(|r| r.distinct_finite() < r.paths.len())
+                .zip(&distinct)
+                .filter(|(r, d)| **d < r.paths.len())
                 .count(),
         }
     };

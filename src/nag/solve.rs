@@ -157,10 +157,10 @@ pub enum PathFailure {
         /// Where the track stopped.
         t: C64,
     },
-    /// The path ended on a solution another path of the batch also ended on, and
-    /// re-tracking the group (tighter settings, then detours) did not separate them: one
-    /// solution of the batch is missing, and this path reports it rather than a copy
-    /// ([`duplicate_groups`]; the five-bar's distance solves, `super::critical`).
+    /// The path ended on a solution another path of the batch also ended on, and neither
+    /// re-tracking the group nor a second solve of the target supplied the solution missing:
+    /// this path reports it rather than a copy ([`duplicate_groups`]; the distance solves of
+    /// `super::critical`).
     #[error("the path ended on another path's solution, also when re-tracked")]
     Duplicate,
 }
@@ -226,6 +226,11 @@ impl PathResult {
             self.status,
             PathStatus::Failed(PathFailure::Track(_) | PathFailure::Endgame(_))
         )
+    }
+
+    /// The affine solution of a finite end point (`None` for paths at infinity or failed).
+    pub fn finite_solution(&self) -> Option<&Vec<C64>> {
+        self.solution.as_ref().filter(|_| self.status.is_finite())
     }
 
     /// Whether the solution is real (finite paths only), see the module docs.
@@ -322,7 +327,7 @@ impl SolveResult {
     pub fn distinct_finite(&self) -> usize {
         let mut set = super::point_set::PointSet::new();
         for p in &self.paths {
-            if let Some(x) = p.solution.as_ref().filter(|_| p.status.is_finite()) {
+            if let Some(x) = p.finite_solution() {
                 set.insert(x.clone(), self.options.same_point_tol);
             }
         }
@@ -692,7 +697,7 @@ pub fn duplicate_groups(paths: &[PathResult], tol: f64) -> Vec<Vec<usize>> {
         i
     }
     for (i, p) in paths.iter().enumerate() {
-        let Some(x) = p.solution.as_ref().filter(|_| p.status.is_finite()) else {
+        let Some(x) = p.finite_solution() else {
             continue;
         };
         let near: Vec<usize> = set.near(x, tol).map(|j| owner[j]).collect();
@@ -924,7 +929,7 @@ pub fn reroute_failed_paths(
 /// `options`; the end of the second leg, marked `retracked` (steps of both legs), or `None`
 /// if the first leg does not end nonsingular. The homotopy is (system, coordinates, p_start,
 /// p_target).
-pub fn detour_path(
+fn detour_path(
     (system, coords, p_start, p_target): (&PolySystem, &Coordinates, &[C64], &[C64]),
     start: &[C64],
     options: &SolveOptions,

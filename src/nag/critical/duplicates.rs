@@ -14,7 +14,6 @@
 
 use super::super::C64;
 use super::super::homotopy::ParameterHomotopy;
-use super::super::linalg::{dist_inf, norm_inf};
 use super::super::monodromy::{LoopCorners, MonodromyOptions, monodromy_solve};
 use super::super::point_set::PointSet;
 use super::super::rng::Rng;
@@ -75,22 +74,21 @@ impl DistanceSolver {
             p.retracked = true;
             retracked[i] = Some(p);
         }
-        let same = |a: &[C64], b: &[C64]| dist_inf(a, b) <= tol * (1.0 + norm_inf(a));
-        let finite = |p: &PathResult| p.solution.clone().filter(|_| p.status.is_finite());
         let mut left = Vec::new();
         for group in groups {
-            let ends: Option<Vec<Vec<C64>>> = group
-                .iter()
-                .map(|&i| retracked[i].as_ref().and_then(finite))
-                .collect();
-            let separated = ends.is_some_and(|ends| {
-                ends.iter().enumerate().all(|(a, x)| {
-                    !ends[..a].iter().any(|y| same(x, y))
-                        && !(0..result.paths.len())
-                            .filter(|j| !group.contains(j))
-                            .filter_map(|j| finite(&result.paths[j]))
-                            .any(|y| same(x, &y))
-                })
+            // The group's new ends, each tested against every other path's solution and the
+            // ends before it (the same-point test of `PointSet`).
+            let mut known = PointSet::new();
+            for (j, p) in result.paths.iter().enumerate() {
+                if let Some(y) = p.finite_solution().filter(|_| !group.contains(&j)) {
+                    known.push(y.clone());
+                }
+            }
+            let separated = group.iter().all(|&i| {
+                retracked[i]
+                    .as_ref()
+                    .and_then(PathResult::finite_solution)
+                    .is_some_and(|x| known.insert(x.clone(), tol))
             });
             if separated {
                 for &i in &group {
@@ -147,13 +145,8 @@ impl DistanceSolver {
     ) -> Vec<PathResult> {
         let tol = self.options.same_point_tol;
         let mut all_finite = PointSet::new();
-        let mut seeds = Vec::new();
-        for p in &result.paths {
-            if let Some(x) = p.solution.as_ref().filter(|_| p.status.is_finite())
-                && all_finite.insert(x.clone(), tol)
-            {
-                seeds.push(to_chart(x, &self.coords, &self.charts));
-            }
+        for x in result.paths.iter().filter_map(PathResult::finite_solution) {
+            all_finite.insert(x.clone(), tol);
         }
         let mut found = Vec::new();
         if self.starts_at_hub() {
@@ -176,6 +169,12 @@ impl DistanceSolver {
             }
             return found;
         }
+        // Seeds in the chart: every distinct finite solution known.
+        let seeds: Vec<Vec<C64>> = all_finite
+            .points()
+            .iter()
+            .map(|x| to_chart(x, &self.coords, &self.charts))
+            .collect();
         let options = MonodromyOptions {
             target_count: Some(seeds.len() + missing),
             max_stale_loops: COMPLETION_LOOPS,
@@ -228,6 +227,7 @@ impl DistanceSolver {
 
 #[cfg(test)]
 mod tests {
+    use super::super::super::linalg::{dist_inf, norm_inf};
     use super::super::{DistanceKind, TargetSpread};
     use super::*;
     use crate::nag::SolveOptions;
