@@ -134,7 +134,7 @@ impl DistanceSolver {
     /// ([`refine_end_point`]) and kept if nonsingular; a loop permutes the solutions, so the
     /// images of all known ones include the missing one unless the loop fixes it. Measured on
     /// the 2000 bench segments (`docs/nag.md`): after the generic start's solve, loops found
-    /// nothing more and cost ~20 segment solves on each segment that stays short, so with a
+    /// nothing more and cost ~35 segment solves on each segment that stays short, so with a
     /// hub they do not run.
     fn complete_missing(
         &self,
