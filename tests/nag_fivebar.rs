@@ -523,6 +523,20 @@ fn a_segment_whose_solutions_cannot_all_be_separated_reports_the_missing_ones() 
     assert_eq!(duplicates, c.failed, "{c:?}");
 }
 
+/// A bench segment (Case 1, (φ, ψ) = (−2.348464, −2.293065)) whose solve ends one short of
+/// 36 distinct after the separation of duplicates: the missing critical point is the
+/// conjugate of an ill-conditioned one it has (|w| ≈ 1.7·10³, κ ≈ 6·10⁷), and the target is
+/// real, so conjugation restores it (`nag/critical/conjugates.rs`). Fails without that: 35
+/// distinct and one `Duplicate` path.
+#[test]
+fn a_solution_missing_beside_its_conjugate_is_restored() {
+    let seg = bench_segment("case1", -2.348464, -2.293065);
+    let c = seg.counts;
+    assert_eq!(c.failed, 0, "{c:?}");
+    assert_eq!(c.finite, 36, "{c:?}");
+    assert_eq!(seg.result.distinct_finite(), 36, "{c:?}");
+}
+
 /// Monodromy can saturate short of the generic counts from one seed (over 16 random designs,
 /// seed 1 gave design 10's end-point solve 23 of 24 and seed 2 design 15's line solve 34 of
 /// 36, with no path lost); given the count it expects, `DistanceSolver::new` repeats such a

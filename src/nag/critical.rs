@@ -16,11 +16,12 @@
 //! make it a solution, carried to common generic parameters. Every later target is one parameter homotopy with as many paths as
 //! generic solutions, from the start parameters: the generic ones, or a hub nearer the
 //! targets ([`DistanceSolver::with_hub`]); paths that end on the same solution (a jump) are
-//! then re-tracked, or the missing solutions completed by monodromy at the target, or
-//! reported missing — never counted twice.
+//! then re-tracked, or the missing solutions completed (conjugates of the solutions found,
+//! a second solve, monodromy at the target), or reported missing — never counted twice.
 //!
 //! Files: the equations (`equations`: systems, charts, the paper's Fritz John system), the
-//! hub (`hub`), the separation of duplicated end points (`duplicates`); the solver here.
+//! hub (`hub`), the separation of duplicated end points (`duplicates`), the completion by
+//! complex conjugation (`conjugates`); the solver here.
 
 use crate::poly::Poly;
 
@@ -34,6 +35,7 @@ use super::solve::{
 };
 use super::system::PolySystem;
 
+mod conjugates;
 mod duplicates;
 mod equations;
 mod hub;
@@ -504,9 +506,11 @@ impl DistanceSolver {
     }
 
     /// Critical points for real parameters: `c` (end point) or `c0 ++ u` (line). Paths that
-    /// ended on the same solution are separated, or the missing solutions completed by
-    /// monodromy, or reported as [`PathFailure::Duplicate`] (`separate_duplicates`): every
-    /// finite end point of the result is a distinct solution, singular multiple roots aside.
+    /// ended on the same solution are separated, or the missing solutions completed, or
+    /// reported as [`PathFailure::Duplicate`] (`separate_duplicates`): every finite end point
+    /// of the result is a distinct solution, singular multiple roots aside. Paths that still
+    /// did not end finite take the conjugates the solutions lack (`complete_conjugates`: the
+    /// system and the target are real).
     pub fn solve(&self, params: &[f64], par: Parallelism) -> CriticalPoints {
         let target: Vec<C64> = params.iter().map(|&v| C64::new(v, 0.0)).collect();
         let mut result = match &self.affine {
@@ -514,6 +518,7 @@ impl DistanceSolver {
             Some(affine) => self.solve_affine(affine, &target, par),
         };
         self.separate_duplicates(&mut result, &target, par);
+        self.complete_conjugates(&mut result, &target);
         let n = self.n;
         let mut real = Vec::new();
         let mut singular_real = 0;

@@ -2,15 +2,17 @@
 //! solution is missing. [`DistanceSolver::solve`] separates them after every solve (both
 //! kinds, both charts), looking at every finite end point, fallbacks included
 //! ([`duplicate_groups`]): the groups' members re-tracked in the projective chart, then the
-//! missing solutions taken from a second solve of the target (from the generic start where
-//! the solver starts at a hub, else monodromy loops at the target), and what is still missing
-//! reported as [`PathFailure::Duplicate`]. Every finite end point of a solve is then a
+//! missing solutions taken from the conjugates of the solutions found (`conjugates`), then
+//! from a second solve of the target (from the generic start where the solver starts at a
+//! hub, else monodromy loops at the target), and what is still missing reported as
+//! [`PathFailure::Duplicate`]. Every finite end point of a solve is then a
 //! distinct solution (multiple roots, groups of singular points only, aside).
 //!
 //! Found in session 14 and measured in session 15 on the 2000 segments of `fivebar bench nag`
 //! (`docs/nag.md`): 84 segments had a duplicate; independent solvers found all 36 distinct
 //! critical points on 81 of them, the missing ones ordinary (nonsingular, κ ~ 10²–10³), so the
-//! solutions were lost by jumps, not at infinity. With this, 2 segments stay short.
+//! solutions were lost by jumps, not at infinity. With this, 2 segments stayed short, and 1
+//! since the conjugates (session 16).
 
 use super::super::C64;
 use super::super::homotopy::ParameterHomotopy;
@@ -123,7 +125,9 @@ impl DistanceSolver {
         }
     }
 
-    /// Up to `missing` solutions at `target` that no path of `result` has, from a second,
+    /// Up to `missing` solutions at `target` that no path of `result` has: first the
+    /// conjugates the solutions lack ([`Self::missing_conjugates`], exact and a Newton
+    /// refinement each), then from a second,
     /// independent solve of the target: where the target homotopies start at a hub, the generic
     /// solutions tracked from the generic parameters (projective chart), their new nonsingular
     /// end points taken. Without a hub that would repeat the first solve, so monodromy runs
@@ -148,7 +152,11 @@ impl DistanceSolver {
         for x in result.paths.iter().filter_map(PathResult::finite_solution) {
             all_finite.insert(x.clone(), tol);
         }
-        let mut found = Vec::new();
+        // Conjugates first: exact and cheap (a Newton refinement each).
+        let mut found = self.missing_conjugates(&mut all_finite, target, missing);
+        if found.len() == missing {
+            return found;
+        }
         if self.starts_at_hub() {
             let second = track_parameter_paths(
                 &self.system,
@@ -176,7 +184,7 @@ impl DistanceSolver {
             .map(|x| to_chart(x, &self.coords, &self.charts))
             .collect();
         let options = MonodromyOptions {
-            target_count: Some(seeds.len() + missing),
+            target_count: Some(seeds.len() + missing - found.len()),
             max_stale_loops: COMPLETION_LOOPS,
             max_loops: COMPLETION_LOOPS,
             solve: self.options,
@@ -226,7 +234,7 @@ impl DistanceSolver {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::super::super::linalg::{dist_inf, norm_inf};
     use super::super::{DistanceKind, TargetSpread};
     use super::*;
@@ -238,7 +246,7 @@ mod tests {
     /// standard normal, saturates below 4 with some seeds — 3 with seed 4, 1 with seed 5 —
     /// as such loops rarely go round the evolute, which reaches out to |c| = 3; seeds 0–3
     /// find 4. `docs/nag.md`.)
-    fn ellipse_solver() -> DistanceSolver {
+    pub(in crate::nag::critical) fn ellipse_solver() -> DistanceSolver {
         let (x, y) = (Poly::var(2, 0), Poly::var(2, 1));
         let ellipse = &(&(&x * &x).scale(0.25) + &(&y * &y)) - &Poly::constant(2, 1.0);
         DistanceSolver::new(
@@ -252,11 +260,11 @@ mod tests {
         .expect("solver")
     }
 
-    fn real(c: &[f64]) -> Vec<C64> {
+    pub(in crate::nag::critical) fn real(c: &[f64]) -> Vec<C64> {
         c.iter().map(|&v| C64::new(v, 0.0)).collect()
     }
 
-    fn same(a: &[C64], b: &[C64]) -> bool {
+    pub(in crate::nag::critical) fn same(a: &[C64], b: &[C64]) -> bool {
         dist_inf(a, b) <= 1e-8 * (1.0 + norm_inf(a))
     }
 
