@@ -28,8 +28,11 @@
 //!
 //! Defaults (compare HomotopyContinuation.jl's `TrackerOptions`, Bertini 1.5's `MaxStepSize`,
 //! `MaxNewtonIts`): steps in units of |t|, `max_step = 0.1` (at least 10 steps from t = 1 to 0
-//! for RK4; the Padé tracker is allowed 0.25 — its trust region does the limiting); at most 3
-//! Newton iterations per step after the first.
+//! for RK4; the Padé tracker is allowed 0.25 — its trust region does the limiting); at most 5
+//! simplified Newton iterations per step after the first full one (Padé; the step control
+//! sizes steps so that they suffice: 5 against 3 took 13.65 → 11.49 steps and 1.132 → 1.036
+//! million instructions per segment path, `docs/benchmarks.md`, session 16), 3 full ones
+//! for RK4.
 //!
 //! Why one file (856 lines, 57 of them a test): the predictor, the corrector and the step
 //! control share one step's state (the LU factors the corrector made and the next predictor
@@ -44,6 +47,9 @@ use super::pade::PadePredictor;
 
 /// Largest step of the RK4 tracker, in units of |t| (module docs).
 pub const RK4_MAX_STEP: f64 = 0.1;
+
+/// Most (full) Newton iterations of the RK4 tracker's corrector (module docs).
+pub const RK4_CORRECTOR_ITERS: usize = 3;
 
 /// Which predictor the tracker uses (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -75,7 +81,8 @@ pub struct TrackerOptions {
     /// point or one at infinity (each step a small fraction of the |t| left), which the
     /// endgame classifies from the checkpoint instead.
     pub max_steps_past_checkpoint: usize,
-    /// Newton iterations per step.
+    /// Newton iterations per step: simplified ones after the first full one (Padé), full
+    /// ones (RK4).
     pub corrector_iters: usize,
     /// Relative Newton tolerance during tracking.
     pub corrector_tol: f64,
@@ -92,12 +99,13 @@ impl TrackerOptions {
         Self::default().as_rk4()
     }
 
-    /// These settings with the RK4 predictor, its max step [`RK4_MAX_STEP`] (or a smaller one
-    /// already set).
+    /// These settings with the RK4 predictor, its max step [`RK4_MAX_STEP`] and corrector
+    /// iterations [`RK4_CORRECTOR_ITERS`] (or smaller ones already set).
     pub fn as_rk4(self) -> Self {
         Self {
             predictor: PredictorKind::Rk4,
             max_step: self.max_step.min(RK4_MAX_STEP),
+            corrector_iters: self.corrector_iters.min(RK4_CORRECTOR_ITERS),
             ..self
         }
     }
@@ -113,7 +121,7 @@ impl Default for TrackerOptions {
             min_step: 1e-14,
             max_steps: 20_000,
             max_steps_past_checkpoint: 200,
-            corrector_iters: 3,
+            corrector_iters: 5,
             corrector_tol: 1e-8,
             corrector_floor: 1e-6,
             divergence_bound: 1e10,
