@@ -500,27 +500,36 @@ fn paths_that_end_on_another_paths_solution_are_separated() {
     }
 }
 
-/// The session-10 segment (Case 1, (φ, ψ) = (−2.864532, −3.131516)): four of its paths end on
-/// other paths' solutions however they are tracked, and no route found more than 33 distinct
-/// finite critical points (four other generic solves: 32–33, the rest at infinity or failed;
-/// very large solutions, |x| ~ 3·10⁴). Whatever is missing is reported: every finite end
-/// point distinct, the surplus paths failed (`PathFailure::Duplicate`), none dropped.
+/// The session-10 segment (Case 1, (φ, ψ) = (−2.864532, −3.131516)), near parameters where
+/// four critical points are at infinity: those four (two conjugate pairs at |w| ≈ 3.0·10⁴
+/// and 3.3·10⁴, κ ≈ 2–4·10¹⁰) are beyond double precision — four paths end on other paths'
+/// solutions however they are tracked in double, and no double-precision route found more
+/// than 33 — and the double-double track of the groups' members (`nag/precise.rs`) reaches
+/// all four: 36 distinct, nothing failed, the four ill-conditioned (`Singular { winding: 1 }`)
+/// with residuals at the double-double floor. Fails without it (32 distinct, four
+/// `Duplicate`).
 #[test]
-fn a_segment_whose_solutions_cannot_all_be_separated_reports_the_missing_ones() {
+fn a_segment_near_solutions_at_infinity_gets_all_36_in_double_double() {
     use fivebar::nag::PathStatus;
-    use fivebar::nag::solve::PathFailure;
     let seg = bench_segment("case1", -2.864532, -3.131516);
     let c = seg.counts;
-    assert_eq!(seg.result.distinct_finite(), c.finite, "{c:?}");
-    assert!(c.finite >= 32, "{c:?}");
-    let duplicates = seg
+    assert_eq!(c.failed, 0, "{c:?}");
+    assert_eq!(seg.result.distinct_finite(), 36, "{c:?}");
+    let huge: Vec<_> = seg
         .result
         .paths
         .iter()
-        .filter(|p| p.status == PathStatus::Failed(PathFailure::Duplicate))
-        .count();
-    assert_eq!(c.finite + c.at_infinity + c.failed, 36, "{c:?}");
-    assert_eq!(duplicates, c.failed, "{c:?}");
+        .filter(|p| {
+            p.finite_solution()
+                .is_some_and(|x| x[..6].iter().any(|v| v.norm() > 1e4))
+        })
+        .collect();
+    assert_eq!(huge.len(), 4, "{c:?}");
+    for p in huge {
+        assert_eq!(p.status, PathStatus::Singular { winding: 1 }, "{p:?}");
+        assert!(p.condition > 1e10 && p.residual < 1e-25, "{p:?}");
+        assert!(!p.is_real(1e-8), "{p:?}");
+    }
 }
 
 /// A bench segment (Case 1, (φ, ψ) = (−2.348464, −2.293065)) whose solve ends one short of

@@ -17,7 +17,8 @@
 //! generic solutions, from the start parameters: the generic ones, or a hub nearer the
 //! targets ([`DistanceSolver::with_hub`]); paths that end on the same solution (a jump) are
 //! then re-tracked, or the missing solutions completed (conjugates of the solutions found,
-//! a second solve, monodromy at the target), or reported missing — never counted twice.
+//! a second solve, monodromy at the target, a double-double track), or reported missing —
+//! never counted twice.
 //!
 //! Files: the equations (`equations`: systems, charts, the paper's Fritz John system), the
 //! hub (`hub`), the separation of duplicated end points (`duplicates`), the completion by

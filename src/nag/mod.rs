@@ -13,6 +13,8 @@
 //! - [`solve`]: batches (sequential or rayon, identical results), end-point classification,
 //!   total-degree start systems.
 //! - [`point_set`]: near-duplicate queries on sets of points (monodromy, path clashes).
+//! - [`dd`], [`precise`]: double-double numbers and a path tracker in them, the fallback for
+//!   the few paths double precision cannot follow.
 //! - [`parallelism`]: [`Parallelism`], the thread setting every parallel entry point of the
 //!   library takes (here and in `manifold`, `roadmap`), and the pools it installs.
 //!
@@ -24,6 +26,7 @@
 
 pub mod compiled;
 pub mod critical;
+pub mod dd;
 pub mod endgame;
 pub mod homotopy;
 pub mod linalg;
@@ -32,6 +35,7 @@ pub mod multihom;
 pub mod pade;
 pub mod parallelism;
 pub mod point_set;
+pub mod precise;
 pub mod rng;
 pub mod solve;
 pub mod system;

@@ -60,6 +60,10 @@ struct Term {
     len: u32,
 }
 
+/// A term taken apart ([`PolySystem::term_list`]): equation, coefficient, factors as
+/// (input, exponent).
+pub(super) type TermParts = (usize, C64, Vec<(usize, u32)>);
+
 /// A square or non-square polynomial system over ℂ with parameters.
 #[derive(Clone, Debug)]
 pub struct PolySystem {
@@ -250,6 +254,23 @@ impl PolySystem {
     /// Number of terms, all equations together.
     pub fn n_terms(&self) -> usize {
         self.terms.len()
+    }
+
+    /// Every term as (equation, coefficient, factors as (input, exponent)), inputs numbered
+    /// variables first, then parameters: for an evaluator in another number type
+    /// ([`super::precise`]).
+    pub(super) fn term_list(&self) -> Vec<TermParts> {
+        let mut out = Vec::with_capacity(self.terms.len());
+        for (eq, &(a, b)) in self.equations.iter().enumerate() {
+            for term in &self.terms[a as usize..b as usize] {
+                let factors = self.factors[term.start as usize..(term.start + term.len) as usize]
+                    .iter()
+                    .map(|f| (f.input as usize, f.exp))
+                    .collect();
+                out.push((eq, term.coeff, factors));
+            }
+        }
+        out
     }
 
     /// Scratch space for evaluation.

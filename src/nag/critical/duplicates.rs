@@ -4,20 +4,22 @@
 //! ([`duplicate_groups`]): the groups' members re-tracked in the projective chart, then the
 //! missing solutions taken from the conjugates of the solutions found (`conjugates`), then
 //! from a second solve of the target (from the generic start where the solver starts at a
-//! hub, else monodromy loops at the target), and what is still missing reported as
-//! [`PathFailure::Duplicate`]. Every finite end point of a solve is then a
+//! hub, else monodromy loops at the target), then from the groups' paths tracked again in
+//! double-double precision ([`super::super::precise`]), and what is still missing reported
+//! as [`PathFailure::Duplicate`]. Every finite end point of a solve is then a
 //! distinct solution (multiple roots, groups of singular points only, aside).
 //!
 //! Found in session 14 and measured in session 15 on the 2000 segments of `fivebar bench nag`
 //! (`docs/nag.md`): 84 segments had a duplicate; independent solvers found all 36 distinct
 //! critical points on 81 of them, the missing ones ordinary (nonsingular, κ ~ 10²–10³), so the
-//! solutions were lost by jumps, not at infinity. With this, 2 segments stayed short, and 1
-//! since the conjugates (session 16).
+//! solutions were lost by jumps, not at infinity. With this, 2 segments stayed short; with
+//! the conjugates and the double-double track (session 16), none.
 
 use super::super::C64;
 use super::super::homotopy::ParameterHomotopy;
 use super::super::monodromy::{LoopCorners, MonodromyOptions, monodromy_solve};
 use super::super::point_set::PointSet;
+use super::super::precise::{PreciseOptions, track_precisely};
 use super::super::rng::Rng;
 use super::super::solve::{
     Parallelism, PathFailure, PathResult, PathStatus, SolveResult, duplicate_groups,
@@ -34,14 +36,17 @@ impl DistanceSolver {
     /// critical point is missing). First every member of every group is re-tracked in the
     /// projective chart from its start solution (either member may be the one that jumped); a
     /// group whose new ends are finite and distinct from each other and from every other
-    /// path's solution takes them. For the groups left the missing solutions come from a
-    /// second solve ([`Self::complete_missing`]): each new solution found replaces one surplus
-    /// member of a group (marked `retracked`; its path is then not the straight one from its
-    /// start). A surplus member left without one ends as [`PathFailure::Duplicate`], counted
-    /// failed: the batch reports a missing solution rather than a copy. Measured on the 2000
-    /// bench segments: 87 solves with a group, 53 settled by the re-track (54 with a quarter
-    /// of the step and a 1e-12 corrector, at twice the cost), 32 of the rest completed, 2 stay
-    /// short (`docs/nag.md`).
+    /// path's solution takes them. For the groups left the missing solutions come from
+    /// conjugates and a second solve ([`Self::complete_missing`]), then from the groups'
+    /// members tracked in double-double precision ([`Self::track_members_precisely`]): each
+    /// new solution found replaces one surplus member of a group (marked `retracked`; its
+    /// path is then not the straight one from its start). A surplus member left without one
+    /// ends as [`PathFailure::Duplicate`], counted failed: the batch reports a missing
+    /// solution rather than a copy. Measured on the 2000 bench segments: 87 solves with a
+    /// group (session 15), 53 settled by the re-track (54 with a quarter of the step and a
+    /// 1e-12 corrector, at twice the cost), 32 of the rest completed by the second solve, one
+    /// by a conjugate and one by the double-double track (session 16): none short
+    /// (`docs/nag.md`).
     ///
     /// Why whole solves and not detours of single paths: a detour p_start → p_mid → target
     /// ends where the monodromy loop it makes sends the path — some solution, typically
@@ -105,6 +110,17 @@ impl DistanceSolver {
         }
         let surplus: Vec<usize> = left.iter().flat_map(|g| g[1..].to_vec()).collect();
         let mut found = self.complete_missing(result, target, surplus.len(), par);
+        if found.len() < surplus.len() {
+            let members: Vec<usize> = left.iter().flatten().copied().collect();
+            let more = self.track_members_precisely(
+                result,
+                &found,
+                &members,
+                target,
+                surplus.len() - found.len(),
+            );
+            found.extend(more);
+        }
         for i in surplus {
             let steps = result.paths[i].steps;
             let rejected = result.paths[i].rejected_steps;
@@ -123,6 +139,76 @@ impl DistanceSolver {
                 }
             }
         }
+    }
+
+    /// Up to `missing` solutions at `target` that neither `result` nor `found` has, from the
+    /// paths of `members` (the groups no double-precision route separated) tracked again in
+    /// double-double precision from their start solutions in the projective chart
+    /// ([`track_precisely`]). A new end point is nonsingular if its κ is below
+    /// `singular_condition`, else ill-conditioned (`Singular { winding: 1 }`: finite and
+    /// accurate, but beyond what double precision can refine). Measured on the 2000 bench
+    /// segments (`docs/nag.md`): runs on the one segment left short, whose four missing
+    /// critical points (|w| ≈ 3·10⁴, κ ≈ 2–4·10¹⁰) are near solutions at infinity, and finds
+    /// all four.
+    fn track_members_precisely(
+        &self,
+        result: &SolveResult,
+        found: &[PathResult],
+        members: &[usize],
+        target: &[C64],
+        missing: usize,
+    ) -> Vec<PathResult> {
+        let tol = self.options.same_point_tol;
+        let mut known = PointSet::new();
+        for x in result
+            .paths
+            .iter()
+            .chain(found)
+            .filter_map(PathResult::finite_solution)
+        {
+            known.insert(x.clone(), tol);
+        }
+        let mut more = Vec::new();
+        for &i in members {
+            if more.len() == missing {
+                break;
+            }
+            let Ok(end) = track_precisely(
+                &self.system,
+                &self.start_params,
+                target,
+                &self.start_solutions[i],
+                &PreciseOptions::default(),
+            ) else {
+                continue;
+            };
+            let Some(w) = self
+                .coords
+                .dehomogenize(&end.x, self.options.at_infinity_tol)
+            else {
+                continue;
+            };
+            if !known.insert(w.clone(), tol) {
+                continue;
+            }
+            let status = if end.condition < self.options.singular_condition {
+                PathStatus::Nonsingular
+            } else {
+                PathStatus::Singular { winding: 1 }
+            };
+            more.push(PathResult {
+                index: i,
+                status,
+                endpoint: end.x,
+                solution: Some(w),
+                condition: end.condition,
+                residual: end.residual,
+                steps: end.steps,
+                rejected_steps: end.rejected_steps,
+                retracked: true,
+            });
+        }
+        more
     }
 
     /// Up to `missing` solutions at `target` that no path of `result` has: first the
