@@ -290,9 +290,14 @@ fn build_writes_the_cache_that_plan_reads() {
     let common = ["--eps", "0.45", "--threshold", "0", "--cache", cache];
     let mut build = vec!["build", "case2"];
     build.extend(common);
-    let (ok, _, stderr) = fivebar(&build);
+    let (ok, stdout, stderr) = fivebar(&build);
     assert!(ok, "{stderr}");
     assert!(stderr.contains("saved the roadmap to"), "{stderr}");
+    assert!(
+        stdout
+            .contains("clearance homotopies: 24 end-point and 36 line paths (the generic counts)"),
+        "{stdout}"
+    );
     let fk = json(&["fk", "case2", "--phi", "1.2", "--psi", "-0.5", "--json"]);
     let z = |k: usize| -> String {
         fk["solutions"][k]["configuration"]["z"]

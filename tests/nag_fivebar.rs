@@ -546,6 +546,37 @@ fn a_solution_missing_beside_its_conjugate_is_restored() {
     assert_eq!(seg.result.distinct_finite(), 36, "{c:?}");
 }
 
+/// The clearance solvers report the generic counts they reached (`build`'s report prints
+/// them, with a warning when short): 24 and 36 for Case 1, fewer end-point critical points
+/// (16) for a design with equal distal links.
+#[test]
+fn clearance_solvers_report_their_generic_counts() {
+    use fivebar::roadmap::clearance::{
+        ClearanceSolver, GENERIC_ENDPOINT_PATHS, GENERIC_SEGMENT_PATHS,
+    };
+    let options = SolveOptions::default();
+    let case1 = Design::builtin("case1").unwrap();
+    let solver = ClearanceSolver::new(&case1, 1, &options).unwrap();
+    assert_eq!(
+        solver.generic_counts(),
+        [GENERIC_ENDPOINT_PATHS, GENERIC_SEGMENT_PATHS]
+    );
+    let base = *case1.params();
+    let degenerate = Design::new(
+        "equal-distal",
+        DesignParams {
+            l4: base.l2,
+            ..base
+        },
+    )
+    .unwrap();
+    let counts = ClearanceSolver::new(&degenerate, 1, &options)
+        .unwrap()
+        .generic_counts();
+    assert_eq!(counts[0], 16, "{counts:?}");
+    assert!(counts[1] < GENERIC_SEGMENT_PATHS, "{counts:?}");
+}
+
 /// Monodromy can saturate short of the generic counts from one seed (over 16 random designs,
 /// seed 1 gave design 10's end-point solve 23 of 24 and seed 2 design 15's line solve 34 of
 /// 36, with no path lost); given the count it expects, `DistanceSolver::new` repeats such a

@@ -164,6 +164,20 @@ fn build(
         "                 io {:?}",
         &report.component_sizes.io[..report.component_sizes.io.len().min(12)]
     );
+    let [ep, ln] = report.generic_critical_points;
+    let [ep_want, ln_want] = report.generic_critical_points_expected;
+    println!(
+        "clearance homotopies: {ep} end-point and {ln} line paths{}",
+        if [ep, ln] == [ep_want, ln_want] {
+            " (the generic counts)".to_owned()
+        } else {
+            format!(
+                " — WARNING: a generic design has {ep_want} and {ln_want}; every clearance \
+                 homotopy had fewer paths (a degenerate design, or a generic solve that \
+                 saturated short; docs/nag.md)"
+            )
+        }
+    );
     let t = &report.topology;
     for (kind, m) in [("input", &t.input), ("output", &t.output), ("io", &t.io)] {
         println!(

@@ -255,6 +255,14 @@ pub struct BuildReport {
     pub node_clearance_min_median_max: [f64; 3],
     /// Failed paths in node clearances (after retries; the affected brackets start at 0).
     pub node_clearance_failures: usize,
+    /// The generic counts of critical points the clearance solvers reached, [end point,
+    /// line] ([`super::clearance::ClearanceSolver::generic_counts`]).
+    pub generic_critical_points: [usize; 2],
+    /// The counts of a generic design, [`super::clearance::GENERIC_ENDPOINT_PATHS`] and
+    /// [`super::clearance::GENERIC_SEGMENT_PATHS`]: fewer above mean every clearance
+    /// homotopy had fewer paths (a degenerate design, or a generic solve that saturated
+    /// short after every seed).
+    pub generic_critical_points_expected: [usize; 2],
     /// Input modes (components of the pruned graph of at least `min_mode_size` nodes).
     pub input_modes: usize,
     /// Output modes (components after removing output-singularity crossings).
@@ -463,6 +471,24 @@ fn build_stages(
     let t = Instant::now();
     let solvers = Solvers::new(design, options.seed)?;
     times.clearance_setup_ms = ms(t);
+    let generic_critical_points = solvers.primary().generic_counts();
+    let generic_critical_points_expected = [
+        super::clearance::GENERIC_ENDPOINT_PATHS,
+        super::clearance::GENERIC_SEGMENT_PATHS,
+    ];
+    progress(&format!(
+        "clearance solvers: {} end-point and {} line critical points at generic parameters{}",
+        generic_critical_points[0],
+        generic_critical_points[1],
+        if generic_critical_points == generic_critical_points_expected {
+            String::new()
+        } else {
+            format!(
+                " — FEWER than a generic design's {} and {}",
+                generic_critical_points_expected[0], generic_critical_points_expected[1]
+            )
+        }
+    ));
     let t = Instant::now();
     let accel = (options.accel_spacing > 0.0).then(|| {
         let a = AccelClearance::new(design, options.accel_spacing * epsilon);
@@ -545,6 +571,8 @@ fn build_stages(
         edge_stats,
         node_clearance_min_median_max: [sorted[0], sorted[n / 2], sorted[n - 1]],
         node_clearance_failures: node_failures,
+        generic_critical_points,
+        generic_critical_points_expected,
         input_modes: input.count_at_least(min_mode_size),
         output_modes: output.count_at_least(min_mode_size),
         io_modes: io.count_at_least(min_mode_size),

@@ -210,6 +210,14 @@ impl ClearanceSolver {
         })
     }
 
+    /// The generic counts the solvers reached: [end point, line], against
+    /// [`GENERIC_ENDPOINT_PATHS`] and [`GENERIC_SEGMENT_PATHS`] for a generic design. A lower
+    /// count (monodromy saturated short after every seed, or a degenerate design) means every
+    /// target homotopy has fewer paths: reported, not hidden (`BuildReport`).
+    pub fn generic_counts(&self) -> [usize; 2] {
+        [self.endpoint.n_paths(), self.line.n_paths()]
+    }
+
     /// The end-point solver.
     pub fn endpoint_solver(&self) -> &DistanceSolver {
         &self.endpoint

@@ -58,6 +58,11 @@ impl Solvers {
         })
     }
 
+    /// The primary solver.
+    pub fn primary(&self) -> &ClearanceSolver {
+        &self.primary
+    }
+
     /// The solver for attempt 0 or 1 (`None` if the backup could not be set up).
     fn attempt(&self, k: usize) -> Option<&ClearanceSolver> {
         if k == 0 {
