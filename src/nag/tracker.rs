@@ -435,10 +435,15 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                 break;
             }
         }
-        if !self
-            .pade
-            .localize(hom, &mut self.scratch.ws, &self.scratch.lu, x, t0, span)
-        {
+        if !self.pade.localize(
+            hom,
+            &mut self.scratch.ws,
+            &self.scratch.lu,
+            x,
+            t0,
+            span,
+            Some(&self.scratch.dt),
+        ) {
             return Err(TrackFailure::SingularJacobian { t: t0 });
         }
         // Steps taken when the checkpoint was recorded (none: no budget past it yet).
@@ -500,6 +505,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                         x,
                         t0 + span * s,
                         span,
+                        Some(&self.scratch.dt),
                     ) {
                         return Err(TrackFailure::SingularJacobian { t: t0 + span * s });
                     }
