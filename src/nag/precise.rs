@@ -257,6 +257,15 @@ fn norm_inf(x: &[Cdd]) -> f64 {
     x.iter().map(|v| v.norm()).fold(0.0, f64::max)
 }
 
+/// Which right-hand side [`Tracker::solve_at`] takes.
+#[derive(Clone, Copy)]
+enum Rhs {
+    /// H: the Newton update.
+    Values,
+    /// ∂H/∂t: the velocity.
+    Dt,
+}
+
 /// The tracker's state: the homotopy and its buffers.
 struct Tracker {
     h: PreciseHomotopy,
@@ -264,37 +273,31 @@ struct Tracker {
 }
 
 impl Tracker {
-    /// The Newton update −J⁻¹H at (x, t) into `delta`, None where J is singular.
-    fn newton_update(&mut self, x: &[Cdd], t: Dd, delta: &mut [Cdd]) -> Option<()> {
+    /// −J⁻¹·v at (x, t) into `out`, v = H (the Newton update) or ∂H/∂t (the velocity ẋ);
+    /// None where J is singular or the result is not finite.
+    fn solve_at(&mut self, x: &[Cdd], t: Dd, rhs: Rhs, out: &mut [Cdd]) -> Option<()> {
         self.h.evaluate(x, t, &mut self.eval);
         let lu = PreciseLu::factor(&self.eval.jac, self.h.n)?;
-        for (d, v) in delta.iter_mut().zip(&self.eval.values) {
-            *d = -*v;
-        }
-        lu.solve(delta);
-        delta.iter().all(|d| d.is_finite()).then_some(())
-    }
-
-    /// ẋ = −J⁻¹ ∂H/∂t at (x, t) into `out`.
-    fn velocity(&mut self, x: &[Cdd], t: Dd, out: &mut [Cdd]) -> Option<()> {
-        self.h.evaluate(x, t, &mut self.eval);
-        let lu = PreciseLu::factor(&self.eval.jac, self.h.n)?;
-        for (o, v) in out.iter_mut().zip(&self.eval.dt) {
+        let v = match rhs {
+            Rhs::Values => &self.eval.values,
+            Rhs::Dt => &self.eval.dt,
+        };
+        for (o, v) in out.iter_mut().zip(v) {
             *o = -*v;
         }
         lu.solve(out);
         out.iter().all(|d| d.is_finite()).then_some(())
     }
 
-    /// Newton at t from x: up to `iters` full steps; returns the last update's size relative
-    /// to 1 + ‖x‖∞ and whether every update contracted by half, and the first update's size.
+    /// Newton at t from x: up to `iters` full steps, each contracting by half; on convergence
+    /// to `tol`·(1 + ‖x‖∞) the first update's size and the last one's relative to 1 + ‖x‖∞.
     fn correct(&mut self, x: &mut [Cdd], t: Dd, iters: usize, tol: f64) -> Option<(f64, f64)> {
         let n = self.h.n;
         let mut delta = vec![Cdd::ZERO; n];
         let mut first = f64::NAN;
         let mut prev = f64::INFINITY;
         for it in 0..iters {
-            self.newton_update(x, t, &mut delta)?;
+            self.solve_at(x, t, Rhs::Values, &mut delta)?;
             let size = norm_inf(&delta);
             if it == 0 {
                 first = size;
@@ -359,19 +362,19 @@ pub fn track_precisely(
         let td = Dd::from_f64(t);
         // RK4 on dx/dt.
         let ok = (|| {
-            tracker.velocity(&x, td, &mut k[0])?;
+            tracker.solve_at(&x, td, Rhs::Dt, &mut k[0])?;
             for i in 0..n {
                 stage[i] = x[i] + k[0][i].scale(half);
             }
-            tracker.velocity(&stage, td + half, &mut k[1])?;
+            tracker.solve_at(&stage, td + half, Rhs::Dt, &mut k[1])?;
             for i in 0..n {
                 stage[i] = x[i] + k[1][i].scale(half);
             }
-            tracker.velocity(&stage, td + half, &mut k[2])?;
+            tracker.solve_at(&stage, td + half, Rhs::Dt, &mut k[2])?;
             for i in 0..n {
                 stage[i] = x[i] + k[2][i].scale(dt);
             }
-            tracker.velocity(&stage, td + dt, &mut k[3])?;
+            tracker.solve_at(&stage, td + dt, Rhs::Dt, &mut k[3])?;
             let sixth = dt / Dd::from_f64(6.0);
             for i in 0..n {
                 let two = Dd::from_f64(2.0);
@@ -416,7 +419,7 @@ pub fn track_precisely(
     let mut update = f64::INFINITY;
     for _ in 0..8 {
         tracker
-            .newton_update(&x, Dd::ZERO, &mut delta)
+            .solve_at(&x, Dd::ZERO, Rhs::Values, &mut delta)
             .ok_or(PreciseFailure::SingularJacobian { t: 0.0 })?;
         let size = norm_inf(&delta) / (1.0 + norm_inf(&x));
         for (xi, d) in x.iter_mut().zip(&delta) {
