@@ -7,9 +7,7 @@
 //! x(s) = x₀ + x₁ s + x₂ s² + …, the s^k coefficient of H(x₀ + … + x_{k−1} s^{k−1}, t(s))
 //! plus J x_k must vanish (J = ∂H/∂x at x₀), so each order costs one series evaluation
 //! ([`super::Homotopy::taylor_coefficient`]) and one solve with the factorisation the corrector
-//! already made — no new factorisation. The first order's right-hand side, ∂H/∂t·dt, comes
-//! from the evaluation that made the factors (session 16: −1.0 % instructions per segment
-//! path, −0.4 % per end-point path, the same steps and results to rounding).
+//! already made — no new factorisation.
 //!
 //! Per coordinate the approximant is x₀ + Δ(x₁ + Δ x₂ / (1 − Δ x₃/x₂)), which matches the
 //! Taylor series to order 3 (local error O(Δ⁴)) and has a pole at Δ = x₂/x₃. The trust region
@@ -46,10 +44,7 @@ impl PadePredictor {
     }
 
     /// Computes x₁ … x₃ at x (on the path at t0, direction dt = dt/ds) with `lu`, a
-    /// factorisation of ∂H/∂x at or next to x. `dh_dt`, where given, is ∂H/∂t at the point
-    /// the factors belong to (the evaluation that made them computed it): the first order's
-    /// right-hand side is then ∂H/∂t·dt without a series evaluation — off by the same
-    /// relative O(ω‖Δx₀‖) as the factors themselves. False if a coefficient is not finite.
+    /// factorisation of ∂H/∂x at or next to x. False if a coefficient is not finite.
     #[allow(clippy::too_many_arguments)]
     pub fn localize<H: Homotopy>(
         &mut self,
@@ -59,21 +54,13 @@ impl PadePredictor {
         x: &[C64],
         t0: C64,
         dt: C64,
-        dh_dt: Option<&[C64]>,
     ) -> bool {
         for (s, xi) in self.tx.iter_mut().zip(x) {
             *s = SERIES_ZERO;
             s[0] = *xi;
         }
         for k in 1..=ORDER {
-            match dh_dt.filter(|_| k == 1) {
-                Some(d) => {
-                    for (r, v) in self.rhs.iter_mut().zip(d) {
-                        *r = v * dt;
-                    }
-                }
-                None => homotopy.taylor_coefficient(&self.tx, t0, dt, k, ws, &mut self.rhs),
-            }
+            homotopy.taylor_coefficient(&self.tx, t0, dt, k, ws, &mut self.rhs);
             for r in self.rhs.iter_mut() {
                 *r = -*r;
             }
@@ -158,7 +145,7 @@ mod tests {
         let mut lu = Lu::new(n);
         assert!(lu.factor(&jac));
         let mut p = PadePredictor::new(n);
-        assert!(p.localize(&h, &mut ws, &lu, &x, t0, dt, None));
+        assert!(p.localize(&h, &mut ws, &lu, &x, t0, dt));
         let step = 1e-3;
         let at = |s: f64, tracker: &mut Tracker<'_, _>| {
             let mut y = vec![C64::default(); n];

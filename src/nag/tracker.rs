@@ -435,15 +435,10 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                 break;
             }
         }
-        if !self.pade.localize(
-            hom,
-            &mut self.scratch.ws,
-            &self.scratch.lu,
-            x,
-            t0,
-            span,
-            Some(&self.scratch.dt),
-        ) {
+        if !self
+            .pade
+            .localize(hom, &mut self.scratch.ws, &self.scratch.lu, x, t0, span)
+        {
             return Err(TrackFailure::SingularJacobian { t: t0 });
         }
         // Steps taken when the checkpoint was recorded (none: no budget past it yet).
@@ -505,7 +500,6 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                         x,
                         t0 + span * s,
                         span,
-                        Some(&self.scratch.dt),
                     ) {
                         return Err(TrackFailure::SingularJacobian { t: t0 + span * s });
                     }
