@@ -228,6 +228,18 @@ impl PathResult {
         )
     }
 
+    /// This solution, found by another route, in the place of `slot`, the path at `index`:
+    /// its index and step counts, marked `retracked`.
+    pub fn in_place_of(self, index: usize, slot: &PathResult) -> PathResult {
+        PathResult {
+            index,
+            steps: slot.steps,
+            rejected_steps: slot.rejected_steps,
+            retracked: true,
+            ..self
+        }
+    }
+
     /// The affine solution of a finite end point (`None` for paths at infinity or failed).
     pub fn finite_solution(&self) -> Option<&Vec<C64>> {
         self.solution.as_ref().filter(|_| self.status.is_finite())
@@ -325,13 +337,16 @@ impl SolveResult {
     /// than `counts().finite` where paths ended on the same point (a multiple root, or a
     /// path jump not caught: [`duplicate_groups`]).
     pub fn distinct_finite(&self) -> usize {
+        self.finite_point_set().len()
+    }
+
+    /// The distinct finite solutions (affine, the same-point tolerance `same_point_tol`).
+    pub fn finite_point_set(&self) -> super::point_set::PointSet {
         let mut set = super::point_set::PointSet::new();
-        for p in &self.paths {
-            if let Some(x) = p.finite_solution() {
-                set.insert(x.clone(), self.options.same_point_tol);
-            }
+        for x in self.paths.iter().filter_map(PathResult::finite_solution) {
+            set.insert(x.clone(), self.options.same_point_tol);
         }
-        set.len()
+        set
     }
 
     /// Mean accepted steps per path.

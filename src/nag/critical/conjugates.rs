@@ -83,18 +83,10 @@ impl DistanceSolver {
         if slots.is_empty() {
             return;
         }
-        let tol = self.options.same_point_tol;
-        let mut known = PointSet::new();
-        for x in result.paths.iter().filter_map(PathResult::finite_solution) {
-            known.insert(x.clone(), tol);
-        }
+        let mut known = result.finite_point_set();
         let found = self.missing_conjugates(&mut known, target, slots.len());
-        for (i, mut p) in slots.into_iter().zip(found) {
-            p.index = i;
-            p.retracked = true;
-            p.steps = result.paths[i].steps;
-            p.rejected_steps = result.paths[i].rejected_steps;
-            result.paths[i] = p;
+        for (i, p) in slots.into_iter().zip(found) {
+            result.paths[i] = p.in_place_of(i, &result.paths[i]);
         }
     }
 }

@@ -122,16 +122,8 @@ impl DistanceSolver {
             found.extend(more);
         }
         for i in surplus {
-            let steps = result.paths[i].steps;
-            let rejected = result.paths[i].rejected_steps;
             match found.pop() {
-                Some(mut p) => {
-                    p.index = i;
-                    p.retracked = true;
-                    p.steps = steps;
-                    p.rejected_steps = rejected;
-                    result.paths[i] = p;
-                }
+                Some(p) => result.paths[i] = p.in_place_of(i, &result.paths[i]),
                 None => {
                     let p = &mut result.paths[i];
                     p.status = PathStatus::Failed(PathFailure::Duplicate);
@@ -159,13 +151,8 @@ impl DistanceSolver {
         missing: usize,
     ) -> Vec<PathResult> {
         let tol = self.options.same_point_tol;
-        let mut known = PointSet::new();
-        for x in result
-            .paths
-            .iter()
-            .chain(found)
-            .filter_map(PathResult::finite_solution)
-        {
+        let mut known = result.finite_point_set();
+        for x in found.iter().filter_map(PathResult::finite_solution) {
             known.insert(x.clone(), tol);
         }
         let mut more = Vec::new();
@@ -234,10 +221,7 @@ impl DistanceSolver {
         par: Parallelism,
     ) -> Vec<PathResult> {
         let tol = self.options.same_point_tol;
-        let mut all_finite = PointSet::new();
-        for x in result.paths.iter().filter_map(PathResult::finite_solution) {
-            all_finite.insert(x.clone(), tol);
-        }
+        let mut all_finite = result.finite_point_set();
         // Conjugates first: exact and cheap (a Newton refinement each).
         let mut found = self.missing_conjugates(&mut all_finite, target, missing);
         if found.len() == missing {
