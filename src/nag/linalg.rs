@@ -1,6 +1,7 @@
 //! Small dense complex linear algebra: LU with partial pivoting into reusable buffers (its row
-//! update in AVX2 + FMA on x86-64-v3 builds), and the (row- and column-scaled) ∞-norm
-//! condition number from the factors.
+//! update in AVX2 + FMA on x86-64-v3 builds; the sizes 11–14 the tracker meets with the size a
+//! compile-time constant), and the (row- and column-scaled) ∞-norm condition number from the
+//! factors.
 //!
 //! The triangular solves of these small systems are bound by their dependency chain (each
 //! unknown waits for the one before), not by arithmetic: U is stored with its rows divided by
@@ -38,7 +39,70 @@ impl Lu {
     }
 
     /// Factors `a` (row-major). Returns `false` if a pivot is exactly zero or not finite.
+    /// The sizes the tracker meets (11–14: the five-bar's distance systems, affine and in
+    /// their chart) have instances with the size a constant ([`Self::factor_fixed`]).
     pub fn factor(&mut self, a: &[C64]) -> bool {
+        match self.n {
+            11 => self.factor_fixed::<11>(a),
+            12 => self.factor_fixed::<12>(a),
+            13 => self.factor_fixed::<13>(a),
+            14 => self.factor_fixed::<14>(a),
+            _ => self.factor_any_size(a),
+        }
+    }
+
+    /// [`Self::factor`] for n = N known at compile time: the same operations in the same
+    /// order (bit-identical factors; a test compares them), with every loop bound and row
+    /// length a constant, so that the row updates unroll and lose their bounds checks
+    /// (27 % fewer instructions at n = 12; the triangular solves gained nothing this way,
+    /// being bound by their dependency chain: module docs).
+    #[inline(never)]
+    fn factor_fixed<const N: usize>(&mut self, a: &[C64]) -> bool {
+        let lu = &mut self.lu[..N * N];
+        lu.copy_from_slice(&a[..N * N]);
+        let (rows, _) = lu.as_chunks_mut::<N>();
+        let rows: &mut [[C64; N]; N] = rows.try_into().expect("N rows of N");
+        let piv: &mut [usize; N] = (&mut self.piv[..N]).try_into().expect("N pivots");
+        let inv_diag: &mut [C64; N] = (&mut self.inv_diag[..N]).try_into().expect("N pivots");
+        for k in 0..N {
+            let mut p = k;
+            let mut best = rows[k][k].l1_norm();
+            for (i, row) in rows.iter().enumerate().skip(k + 1) {
+                let v = row[k].l1_norm();
+                if v > best {
+                    best = v;
+                    p = i;
+                }
+            }
+            piv[k] = p;
+            if best <= 0.0 || !best.is_finite() {
+                return false;
+            }
+            if p != k {
+                rows.swap(k, p);
+            }
+            let inv = C64::new(1.0, 0.0) / rows[k][k];
+            inv_diag[k] = inv;
+            let (upper, lower) = rows.split_at_mut(k + 1);
+            let pivot_row = &mut upper[k][k + 1..];
+            for u in pivot_row.iter_mut() {
+                *u *= inv;
+            }
+            let pivot_row = &*pivot_row;
+            for row in lower.iter_mut() {
+                let a = row[k];
+                row[k] = a * inv;
+                if a != C64::new(0.0, 0.0) {
+                    sub_scaled(&mut row[k + 1..], a, pivot_row);
+                }
+            }
+        }
+        true
+    }
+
+    /// [`Self::factor`] with the size a runtime value (every size without a fixed-size
+    /// instance; public for the test and the benchmark that compare the two).
+    pub fn factor_any_size(&mut self, a: &[C64]) -> bool {
         let n = self.n;
         self.lu.copy_from_slice(&a[..n * n]);
         for k in 0..n {
@@ -330,6 +394,30 @@ mod tests {
                     "n = {n}, j = {j}"
                 );
             }
+        }
+    }
+
+    /// The fixed-size factorisations give the same factors as the size-generic one, bit for
+    /// bit (same operations in the same order), at every size with an instance, and so the
+    /// same solutions.
+    #[test]
+    fn fixed_size_factors_equal_the_generic_ones_bit_for_bit() {
+        let mut rng = crate::nag::Rng::new(17);
+        for n in 10..=15 {
+            let a: Vec<C64> = (0..n * n).map(|_| rng.complex_normal()).collect();
+            let mut fixed = Lu::new(n);
+            let mut generic = Lu::new(n);
+            assert!(fixed.factor(&a));
+            assert!(generic.factor_any_size(&a));
+            assert_eq!(fixed.lu, generic.lu, "n = {n}");
+            assert_eq!(fixed.piv, generic.piv, "n = {n}");
+            assert_eq!(fixed.inv_diag, generic.inv_diag, "n = {n}");
+            // A matrix with a zero column is refused by both.
+            let zero_col: Vec<C64> = (0..n * n)
+                .map(|k| if k % n == 0 { C64::new(0.0, 0.0) } else { a[k] })
+                .collect();
+            assert!(!fixed.factor(&zero_col), "n = {n}");
+            assert!(!generic.factor_any_size(&zero_col), "n = {n}");
         }
     }
 
