@@ -653,6 +653,8 @@ pub fn track_paths<H: Homotopy>(
         strict.tracker.max_step *= 0.25;
         strict.tracker.initial_step *= 0.25;
         strict.tracker.corrector_tol = strict.tracker.corrector_tol.min(1e-12);
+        strict.tracker.corrector_tol_before_endgame =
+            strict.tracker.corrector_tol_before_endgame.min(1e-12);
         for mut p in track_all(strict, &clashes) {
             p.retracked = true;
             let i = p.index;

@@ -20,11 +20,18 @@
 //! Acceptance (both predictors): the first Newton correction is at most a quarter of the
 //! predicted move (plus the known error of the current point: the predictor was accurate and
 //! the corrector did not jump to another path), the corrections contract (by half for full
-//! Newton; θ ≤ 1/2 for simplified), and the point is within `corrector_tol · (1 + ‖x‖∞)` =
-//! 1e-8 (Bertini tracks at 1e-5 before its endgame; end points are refined separately) — or,
-//! where Newton stalls at the rounding floor of an ill-conditioned point, within
-//! `corrector_floor` = 1e-6. Each rejection halves the step; below `min_step` the path is
-//! declared failed (never silently dropped).
+//! Newton; θ ≤ 1/2 for simplified), and the point is within `tol · (1 + ‖x‖∞)` — or, where
+//! Newton stalls at the rounding floor of an ill-conditioned point, within `corrector_floor`
+//! = 1e-6. Each rejection halves the step; below `min_step` the path is declared failed
+//! (never silently dropped). The tolerance: `corrector_tol` = 1e-8 from the checkpoint of
+//! [`Tracker::track_through`] on (a path's endgame zone, t ≤ 0.1; the step that lands on the
+//! checkpoint included, so the endgame starts from a point that accurate) and in
+//! [`Tracker::track`]; `corrector_tol_before_endgame` = 1e-6 before it, where the predictor's
+//! error, not the point's, limits the steps (Bertini tracks at 1e-5 before its endgame and
+//! 1e-6 during it; end points are refined separately). On the 2000 segments of `fivebar
+//! bench nag` the looser tolerance took 1.33 → 1.22 million factorisations, 6.74 → 5.89
+//! million solves and 2.06 → 1.43 million value evaluations, with the same real critical
+//! points and minimum distances to 2.4e-15 relative (`docs/benchmarks.md`, session 17).
 //!
 //! Defaults (compare HomotopyContinuation.jl's `TrackerOptions`, Bertini 1.5's `MaxStepSize`,
 //! `MaxNewtonIts`): steps in units of |t|, `max_step = 0.1` (at least 10 steps from t = 1 to 0
@@ -34,7 +41,7 @@
 //! million instructions per segment path, `docs/benchmarks.md`, session 16), 3 full ones
 //! for RK4.
 //!
-//! Why one file (856 lines, 57 of them a test): the predictor, the corrector and the step
+//! Why one file (894 lines, 57 of them a test): the predictor, the corrector and the step
 //! control share one step's state (the LU factors the corrector made and the next predictor
 //! reuses, the contraction θ that sizes the next step, the Padé trust region); split apart,
 //! that state would have to be passed around or made public, and the
@@ -84,8 +91,16 @@ pub struct TrackerOptions {
     /// Newton iterations per step: simplified ones after the first full one (Padé), full
     /// ones (RK4).
     pub corrector_iters: usize,
-    /// Relative Newton tolerance during tracking.
+    /// Relative Newton tolerance during tracking (Padé: from the checkpoint of
+    /// [`Tracker::track_through`] on, and on the step that lands on it; everywhere in
+    /// [`Tracker::track`]).
     pub corrector_tol: f64,
+    /// Relative Newton tolerance of the Padé tracker before the checkpoint of
+    /// [`Tracker::track_through`] (for a path, before the endgame zone): Bertini's
+    /// `TrackTolBeforeEG` against its `TrackTolDuringEG`. The predictor's error, not the
+    /// point's, limits the steps there; the point the endgame starts from, and every point
+    /// after it, is corrected to `corrector_tol`.
+    pub corrector_tol_before_endgame: f64,
     /// Relative accuracy at which a stalled corrector (rounding floor of an ill-conditioned
     /// point) is still accepted.
     pub corrector_floor: f64,
@@ -123,6 +138,7 @@ impl Default for TrackerOptions {
             max_steps_past_checkpoint: 200,
             corrector_iters: 5,
             corrector_tol: 1e-8,
+            corrector_tol_before_endgame: 1e-6,
             corrector_floor: 1e-6,
             divergence_bound: 1e10,
         }
@@ -418,6 +434,18 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
         // earlier segment), and the corrector's first-step test needs its accuracy. The last
         // factorisation serves the first predictor.
         let scale = 1.0 + norm_inf(x);
+        // The tolerance of the current step (module docs).
+        let tol_at = |checkpoint: &Option<(f64, &mut [C64])>, lands_on_it: bool| {
+            if checkpoint.is_some() && !lands_on_it {
+                o.corrector_tol_before_endgame.max(o.corrector_tol)
+            } else {
+                o.corrector_tol
+            }
+        };
+        let start_tol = tol_at(
+            checkpoint,
+            checkpoint.as_ref().is_some_and(|(s, _)| *s <= 0.0),
+        );
         for _ in 0..3 {
             self.scratch.eval(hom, x, t0);
             if !self.scratch.lu.factor(&self.scratch.jac) {
@@ -431,7 +459,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                 x[i] += self.delta[i];
             }
             self.point_accuracy = size;
-            if size <= o.corrector_tol * scale {
+            if size <= start_tol * scale {
                 break;
             }
         }
@@ -470,9 +498,10 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                 ds = s_mid - s;
             }
             let t_new = t0 + span * (s + ds);
+            let tol = tol_at(checkpoint, to_mid.is_some());
             self.pade.predict(ds, &mut self.x_new);
             let moved = dist_inf(&self.x_new, x);
-            match self.correct_simplified(t_new, moved) {
+            match self.correct_simplified(t_new, moved, tol) {
                 Some((first, theta)) => {
                     x.copy_from_slice(&self.x_new);
                     s += ds;
@@ -508,7 +537,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
                     // Take the largest r for which θ stays below the target and the corrector
                     // still reaches the tolerance within its iterations.
                     let factor = if theta > 0.0 {
-                        let tol = 0.25 * o.corrector_tol * (1.0 + norm_inf(x));
+                        let tol = 0.25 * tol_at(checkpoint, false) * (1.0 + norm_inf(x));
                         let m = o.corrector_iters as i32;
                         let r_budget = (tol / (first * theta.powi(m))).powf(1.0 / f64::from(m + 1));
                         let r_theta = o.target_contraction / theta;
@@ -537,9 +566,10 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
 
     /// Corrector of the Padé tracker on `x_new` at t: one full Newton step (the step's one
     /// factorisation, kept in `scratch.lu`), then simplified Newton with the same factors.
-    /// Returns ‖Δx₀‖ and the contraction θ = ‖Δx₁‖/‖Δx₀‖ on acceptance (θ = 0 when Δx₀ is at
-    /// the rounding floor and says nothing), `None` on rejection.
-    fn correct_simplified(&mut self, t: C64, predicted_move: f64) -> Option<(f64, f64)> {
+    /// `tol`: the relative tolerance of this step. Returns ‖Δx₀‖ and the contraction
+    /// θ = ‖Δx₁‖/‖Δx₀‖ on acceptance (θ = 0 when Δx₀ is at the rounding floor and says
+    /// nothing), `None` on rejection.
+    fn correct_simplified(&mut self, t: C64, predicted_move: f64, tol: f64) -> Option<(f64, f64)> {
         let o = self.options;
         let n = self.n;
         let hom = self.homotopy;
@@ -551,7 +581,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
         let first = sc.newton_update(&mut self.delta);
         let scale = 1.0 + norm_inf(&self.x_new);
         let noise = 4.0 * self.point_accuracy;
-        if !first.is_finite() || first > 0.25 * predicted_move + o.corrector_tol * scale + noise {
+        if !first.is_finite() || first > 0.25 * predicted_move + tol * scale + noise {
             return None;
         }
         for i in 0..n {
@@ -607,7 +637,7 @@ impl<'h, H: Homotopy> Tracker<'h, H> {
             }
             // Error left after this update ≈ θ/(1 − θ)·‖Δx‖ (linear convergence).
             let left = size * theta / (1.0 - theta);
-            if size <= o.corrector_tol * scale || left <= o.corrector_tol * scale {
+            if size <= tol * scale || left <= tol * scale {
                 self.point_accuracy = left.max(size * f64::EPSILON);
                 return Some((first, theta0));
             }
