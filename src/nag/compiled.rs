@@ -16,7 +16,8 @@
 //! For the predictor's Taylor coefficients ([`ExpandedTerms::taylor_coefficient`]) the terms
 //! of degree ≤ 2 are also kept sorted by how many of their inputs are parameters: on a path's
 //! series (the variables' known below the order asked for, the parameters' affine in s)
-//! most of a term's series products are zero and are left out.
+//! most of a term's series products are zero and are left out; so are those of the terms of
+//! degree 3 with one variable (x·p·p).
 
 use super::C64;
 use super::system::{MAX_SERIES_ORDER, Series, series_mul_n};
@@ -47,8 +48,20 @@ struct TaylorTerm {
     b: u32,
 }
 
-/// The terms of degree ≤ 2 sorted by how many of their inputs are parameters, for the Taylor
-/// coefficients of a path (see [`ExpandedTerms::taylor_coefficient`]).
+/// A term c·x_a·p_b·p_c for [`ExpandedTerms::taylor_coefficient`].
+#[derive(Clone, Copy, Debug)]
+struct TaylorTermXpp {
+    coeff: C64,
+    eq: u32,
+    a: u32,
+    b: u32,
+    c: u32,
+}
+
+/// The terms of degree ≤ 2 sorted by how many of their inputs are parameters, and those of
+/// degree 3 with one variable, for the Taylor coefficients of a path (see
+/// [`ExpandedTerms::taylor_coefficient`]); the other terms of degree 3 (and those of degree
+/// 4) take the general series product.
 #[derive(Clone, Debug, Default)]
 struct TaylorTerms {
     /// c·p.
@@ -59,6 +72,10 @@ struct TaylorTerms {
     xp: Vec<TaylorTerm>,
     /// c·p_a·p_b.
     pp: Vec<TaylorTerm>,
+    /// c·x_a·p_b·p_c (the line's s·u_i·u_i in the five-bar's segment system).
+    xpp: Vec<TaylorTermXpp>,
+    /// The other terms of degree 3.
+    d3_general: Vec<Monomial<3>>,
 }
 
 /// The terms of a system in expanded form (see the module docs).
@@ -149,6 +166,19 @@ impl ExpandedTerms {
                     .pp
                     .push(tt(inputs[0] - n_vars, inputs[1] - n_vars)),
             },
+            3 if !is_param(inputs[0]) && is_param(inputs[1]) => {
+                self.taylor.xpp.push(TaylorTermXpp {
+                    coeff,
+                    eq: eq32,
+                    a: inputs[0],
+                    b: inputs[1] - n_vars,
+                    c: inputs[2] - n_vars,
+                })
+            }
+            3 => self
+                .taylor
+                .d3_general
+                .push(mono(coeff, eq32, n_vars, &inputs)),
             _ => {}
         }
         match d {
@@ -234,8 +264,11 @@ impl ExpandedTerms {
     /// parameters' affine in s (zero from 2 up), as the predictor's are. The same result as
     /// [`Self::series_top`]`::<order + 1, 1>`, without the products that are zero then: for a
     /// term x_a·x_b only Σ_{0<i<order} a_i b_{order−i}, for x_a·p_b only a_{order−1}·b_1, for
-    /// x_a alone nothing. (On the end-point distance system, all of whose terms have degree
-    /// ≤ 2, that is 3 products per term over the orders 1–3 instead of 9.)
+    /// x_a·p_b·p_c only x_{order−1}·q_1 + x_{order−2}·q_2 (q = p_b·p_c), for x_a alone
+    /// nothing. (On the end-point distance system, all of whose terms have degree ≤ 2, that
+    /// is 3 products per term over the orders 1–3 instead of 9; the segment system's terms
+    /// of degree 3 are all x·p·p, and before they had their own case, copying the inputs and
+    /// multiplying out their series took about half of the segment paths' Taylor work.)
     pub fn taylor_coefficient(
         &self,
         order: usize,
@@ -278,9 +311,18 @@ impl ExpandedTerms {
                 out[m.eq as usize] += m.coeff * v;
             }
         }
-        // Degrees 3 and 4: the general product on the inputs side by side (its zero terms
-        // are few).
-        if self.d3.is_empty() && self.d4.is_empty() {
+        // x·p·p: with q = p_b·p_c (degree 2 in s), Σ_{i<order} x_i q_{order−i}.
+        for m in &t.xpp {
+            let (x, b, c) = (&x[m.a as usize], &p[m.b as usize], &p[m.c as usize]);
+            let q1 = b[0] * c[1] + b[1] * c[0];
+            let mut v = x[order - 1] * q1;
+            if order >= 2 {
+                v += x[order - 2] * (b[1] * c[1]);
+            }
+            out[m.eq as usize] += m.coeff * v;
+        }
+        // The other terms of degrees 3 and 4: the general product on the inputs side by side.
+        if t.d3_general.is_empty() && self.d4.is_empty() {
             return;
         }
         inputs[..x.len()].copy_from_slice(x);
@@ -295,7 +337,7 @@ impl ExpandedTerms {
     }
 
     fn higher_degrees<const N: usize>(&self, s: &[Series], out: &mut [[C64; 1]]) {
-        series_accumulate::<3, N, 1>(&self.d3, s, out);
+        series_accumulate::<3, N, 1>(&self.taylor.d3_general, s, out);
         series_accumulate::<4, N, 1>(&self.d4, s, out);
     }
 }
