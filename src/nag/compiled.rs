@@ -3,8 +3,10 @@
 //!
 //! A term c·x^α·p^β is stored as its coefficient, its equation, and its inputs listed with
 //! repetition (x₀²·p₁ → [x₀, x₀, p₁]; inputs are the variables followed by the parameters),
-//! grouped by degree. Each degree has its own loop whose product and partial derivatives
-//! unroll: no power table, no exponent arithmetic, no per-factor branch. The derivative with
+//! grouped by degree and by how many of them are variables. Each group has its own loop whose
+//! product and partial derivatives unroll: no power table, no exponent arithmetic, no
+//! per-factor branch (2.4 % fewer instructions per segment path with the variable count a
+//! constant of the loop than read from each term, session 17). The derivative with
 //! respect to a repeated input is the sum over its positions (∂(x₀·x₀)/∂x₀ = x₀ + x₀), so
 //! exponents need no special case. A variable's partial goes to its precomputed slot of the
 //! Jacobian, a parameter's is multiplied into Σ ∂f/∂p·dp at once (no buffer of parameter
@@ -84,10 +86,12 @@ pub struct ExpandedTerms {
     /// Inputs below this index are variables, the others parameters.
     n_vars: usize,
     constants: Vec<(u32, C64)>,
-    d1: Vec<Monomial<1>>,
-    d2: Vec<Monomial<2>>,
-    d3: Vec<Monomial<3>>,
-    d4: Vec<Monomial<4>>,
+    /// The terms of degree D, by how many of their inputs are variables (`dD[n_x]`): the
+    /// Jacobian loop of each class has a constant trip count ([`accumulate`]).
+    d1: [Vec<Monomial<1>>; 2],
+    d2: [Vec<Monomial<2>>; 3],
+    d3: [Vec<Monomial<3>>; 4],
+    d4: [Vec<Monomial<4>>; 5],
     taylor: TaylorTerms,
 }
 
@@ -97,10 +101,10 @@ impl ExpandedTerms {
         Self {
             n_vars,
             constants: Vec::new(),
-            d1: Vec::new(),
-            d2: Vec::new(),
-            d3: Vec::new(),
-            d4: Vec::new(),
+            d1: Default::default(),
+            d2: Default::default(),
+            d3: Default::default(),
+            d4: Default::default(),
             taylor: TaylorTerms::default(),
         }
     }
@@ -183,10 +187,22 @@ impl ExpandedTerms {
         }
         match d {
             0 => self.constants.push((eq32, coeff)),
-            1 => self.d1.push(mono(coeff, eq32, n_vars, &inputs)),
-            2 => self.d2.push(mono(coeff, eq32, n_vars, &inputs)),
-            3 => self.d3.push(mono(coeff, eq32, n_vars, &inputs)),
-            _ => self.d4.push(mono(coeff, eq32, n_vars, &inputs)),
+            1 => {
+                let m = mono(coeff, eq32, n_vars, &inputs);
+                self.d1[m.n_x as usize].push(m)
+            }
+            2 => {
+                let m = mono(coeff, eq32, n_vars, &inputs);
+                self.d2[m.n_x as usize].push(m)
+            }
+            3 => {
+                let m = mono(coeff, eq32, n_vars, &inputs);
+                self.d3[m.n_x as usize].push(m)
+            }
+            _ => {
+                let m = mono(coeff, eq32, n_vars, &inputs);
+                self.d4[m.n_x as usize].push(m)
+            }
         }
         true
     }
@@ -211,10 +227,21 @@ impl ExpandedTerms {
             values[eq as usize] += c;
         }
         let dp = dp.unwrap_or(&[]);
-        accumulate(&self.d1, v, dp, values, jac, dvalues_dp);
-        accumulate(&self.d2, v, dp, values, jac, dvalues_dp);
-        accumulate(&self.d3, v, dp, values, jac, dvalues_dp);
-        accumulate(&self.d4, v, dp, values, jac, dvalues_dp);
+        let out = &mut (values, jac, dvalues_dp);
+        accumulate::<1, 0>(&self.d1[0], v, dp, out);
+        accumulate::<1, 1>(&self.d1[1], v, dp, out);
+        accumulate::<2, 0>(&self.d2[0], v, dp, out);
+        accumulate::<2, 1>(&self.d2[1], v, dp, out);
+        accumulate::<2, 2>(&self.d2[2], v, dp, out);
+        accumulate::<3, 0>(&self.d3[0], v, dp, out);
+        accumulate::<3, 1>(&self.d3[1], v, dp, out);
+        accumulate::<3, 2>(&self.d3[2], v, dp, out);
+        accumulate::<3, 3>(&self.d3[3], v, dp, out);
+        accumulate::<4, 0>(&self.d4[0], v, dp, out);
+        accumulate::<4, 1>(&self.d4[1], v, dp, out);
+        accumulate::<4, 2>(&self.d4[2], v, dp, out);
+        accumulate::<4, 3>(&self.d4[3], v, dp, out);
+        accumulate::<4, 4>(&self.d4[4], v, dp, out);
     }
 
     /// Values only.
@@ -223,10 +250,18 @@ impl ExpandedTerms {
         for &(eq, c) in &self.constants {
             values[eq as usize] += c;
         }
-        accumulate_values(&self.d1, v, values);
-        accumulate_values(&self.d2, v, values);
-        accumulate_values(&self.d3, v, values);
-        accumulate_values(&self.d4, v, values);
+        for class in &self.d1 {
+            accumulate_values(class, v, values);
+        }
+        for class in &self.d2 {
+            accumulate_values(class, v, values);
+        }
+        for class in &self.d3 {
+            accumulate_values(class, v, values);
+        }
+        for class in &self.d4 {
+            accumulate_values(class, v, values);
+        }
     }
 
     /// The coefficients N − TOP … N − 1 of each equation on the series inputs `s` (only
@@ -243,16 +278,22 @@ impl ExpandedTerms {
                 out[eq as usize][0] += c;
             }
         }
-        for t in &self.d1 {
+        for t in self.d1.iter().flatten() {
             let a = &s[t.inputs[0] as usize];
             let o = &mut out[t.eq as usize];
             for c in 0..TOP {
                 o[c] += t.coeff * a[N - TOP + c];
             }
         }
-        series_accumulate::<2, N, TOP>(&self.d2, s, out);
-        series_accumulate::<3, N, TOP>(&self.d3, s, out);
-        series_accumulate::<4, N, TOP>(&self.d4, s, out);
+        for class in &self.d2 {
+            series_accumulate::<2, N, TOP>(class, s, out);
+        }
+        for class in &self.d3 {
+            series_accumulate::<3, N, TOP>(class, s, out);
+        }
+        for class in &self.d4 {
+            series_accumulate::<4, N, TOP>(class, s, out);
+        }
     }
 }
 
@@ -322,7 +363,7 @@ impl ExpandedTerms {
             out[m.eq as usize] += m.coeff * v;
         }
         // The other terms of degrees 3 and 4: the general product on the inputs side by side.
-        if t.d3_general.is_empty() && self.d4.is_empty() {
+        if t.d3_general.is_empty() && self.d4.iter().all(Vec::is_empty) {
             return;
         }
         inputs[..x.len()].copy_from_slice(x);
@@ -338,7 +379,9 @@ impl ExpandedTerms {
 
     fn higher_degrees<const N: usize>(&self, s: &[Series], out: &mut [[C64; 1]]) {
         series_accumulate::<3, N, 1>(&self.taylor.d3_general, s, out);
-        series_accumulate::<4, N, 1>(&self.d4, s, out);
+        for class in &self.d4 {
+            series_accumulate::<4, N, 1>(class, s, out);
+        }
     }
 }
 
@@ -424,19 +467,21 @@ impl EquationSums {
     }
 }
 
-/// Values, ∂/∂x and Σ ∂/∂p·dp of the terms of degree D (`dp` empty: no parameter
-/// direction, its partials skipped).
+/// Values, ∂/∂x and Σ ∂/∂p·dp of the terms of degree D with NX variables among their inputs
+/// (the first NX; `dp` empty: no parameter direction, its partials skipped), into `out` =
+/// (values, Jacobian, Σ ∂/∂p·dp). With NX a constant the partials stay in registers and
+/// every loop unrolls (with the count read from each term, they went through the stack).
 #[inline(always)]
-fn accumulate<const D: usize>(
+fn accumulate<const D: usize, const NX: usize>(
     terms: &[Monomial<D>],
     v: &[C64],
     dp: &[C64],
-    values: &mut [C64],
-    jac: &mut [C64],
-    dvalues_dp: &mut [C64],
+    out: &mut (&mut [C64], &mut [C64], &mut [C64]),
 ) {
     let zero = C64::new(0.0, 0.0);
+    let (values, jac, dvalues_dp) = out;
     for t in terms {
+        debug_assert_eq!(t.n_x as usize, NX);
         let mut f = [zero; D];
         for k in 0..D {
             f[k] = v[t.inputs[k] as usize];
@@ -456,13 +501,12 @@ fn accumulate<const D: usize>(
             partial[k] = prefix[k] * suffix;
             suffix *= f[k];
         }
-        let n_x = t.n_x as usize;
-        for k in 0..n_x {
+        for k in 0..NX {
             jac[t.dest[k] as usize] += partial[k];
         }
-        if n_x < D && !dp.is_empty() {
+        if NX < D && !dp.is_empty() {
             let mut d = zero;
-            for k in n_x..D {
+            for k in NX..D {
                 d += partial[k] * dp[t.dest[k] as usize];
             }
             dvalues_dp[t.eq as usize] += d;
