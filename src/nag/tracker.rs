@@ -41,7 +41,7 @@
 //! million instructions per segment path, `docs/benchmarks.md`, session 16), 3 full ones
 //! for RK4.
 //!
-//! Why one file (894 lines, 57 of them a test): the predictor, the corrector and the step
+//! Why one file (934 lines, 97 of them tests): the predictor, the corrector and the step
 //! control share one step's state (the LU factors the corrector made and the next predictor
 //! reuses, the contraction θ that sizes the next step, the Padé trust region); split apart,
 //! that state would have to be passed around or made public, and the
@@ -890,5 +890,45 @@ mod tests {
         let (mut x, mut x_mid) = (vec![one], vec![zero]);
         let long = unbounded.track_through(&mut x, one, mid, zero, &mut x_mid);
         assert!(long.stats.accepted + long.stats.rejected > taken + budget);
+    }
+
+    /// Before the checkpoint the Padé tracker corrects to `corrector_tol_before_endgame`,
+    /// the point it records there and the end point to `corrector_tol`: on katsura-3's
+    /// total-degree paths, with the looser tolerance set to 1e-3, the points at t = 0.1 and
+    /// at the end are as close to their paths as with 1e-8 throughout. "Close" is a Newton
+    /// update there below 1e-7 relative: the corrector stops on its estimate θ/(1 − θ)·‖Δx‖
+    /// of the error left, which the update measures; with 1e-8 everywhere it measures up to
+    /// 2.9e-8 on these paths, and with the step onto the checkpoint corrected to the loose
+    /// tolerance (the mistake this guards against) 1.6e-7 at t = 0.1.
+    #[test]
+    fn the_loose_tolerance_stops_at_the_checkpoint() {
+        use crate::nag::Rng;
+        use crate::nag::solve::total_degree_homotopy;
+        use crate::nag::systems::katsura;
+        let mut rng = Rng::new(3);
+        let (h, starts, _) = total_degree_homotopy(&katsura(3), &mut rng);
+        let n = starts[0].len();
+        let (one, mid, end) = (C64::new(1.0, 0.0), C64::new(0.1, 0.0), C64::new(0.01, 0.0));
+        let options = |before: f64| TrackerOptions {
+            corrector_tol_before_endgame: before,
+            ..TrackerOptions::default()
+        };
+        for start in &starts {
+            for before in [1e-8, 1e-3] {
+                let mut tracker = Tracker::new(&h, options(before));
+                let (mut x, mut x_mid) = (start.clone(), vec![C64::default(); n]);
+                let out = tracker.track_through(&mut x, one, mid, end, &mut x_mid);
+                assert!(out.result.is_ok() && out.reached_mid, "{out:?}");
+                for (point, t) in [(&x_mid, mid), (&x, end)] {
+                    let mut y = point.clone();
+                    let report = tracker.newton(&mut y, t, 1, 1e-15);
+                    let relative = report.last_update / (1.0 + norm_inf(point));
+                    assert!(
+                        relative <= 1e-7,
+                        "update {relative:e} at t = {t}, tolerance before {before:e}"
+                    );
+                }
+            }
+        }
     }
 }
