@@ -62,8 +62,8 @@ struct TaylorTermXpp {
 
 /// The terms of degree ≤ 2 sorted by how many of their inputs are parameters, and those of
 /// degree 3 with one variable, for the Taylor coefficients of a path (see
-/// [`ExpandedTerms::taylor_coefficient`]); the other terms of degree 3 (and those of degree
-/// 4) take the general series product.
+/// [`ExpandedTerms::taylor_coefficient`]); the other terms of degrees 3 and 4 take the general
+/// series product over their classes in [`ExpandedTerms`].
 #[derive(Clone, Debug, Default)]
 struct TaylorTerms {
     /// c·p.
@@ -74,10 +74,9 @@ struct TaylorTerms {
     xp: Vec<TaylorTerm>,
     /// c·p_a·p_b.
     pp: Vec<TaylorTerm>,
-    /// c·x_a·p_b·p_c (the line's s·u_i·u_i in the five-bar's segment system).
+    /// c·x_a·p_b·p_c (the line's s·u_i·u_i in the five-bar's segment system): the class
+    /// `d3[1]`, with the parameters indexed from 0.
     xpp: Vec<TaylorTermXpp>,
-    /// The other terms of degree 3.
-    d3_general: Vec<Monomial<3>>,
 }
 
 /// The terms of a system in expanded form (see the module docs).
@@ -179,10 +178,6 @@ impl ExpandedTerms {
                     c: inputs[2] - n_vars,
                 })
             }
-            3 => self
-                .taylor
-                .d3_general
-                .push(mono(coeff, eq32, n_vars, &inputs)),
             _ => {}
         }
         match d {
@@ -363,7 +358,7 @@ impl ExpandedTerms {
             out[m.eq as usize] += m.coeff * v;
         }
         // The other terms of degrees 3 and 4: the general product on the inputs side by side.
-        if t.d3_general.is_empty() && self.d4.iter().all(Vec::is_empty) {
+        if self.d3_but_xpp().iter().all(|c| c.is_empty()) && self.d4.iter().all(Vec::is_empty) {
             return;
         }
         inputs[..x.len()].copy_from_slice(x);
@@ -377,8 +372,18 @@ impl ExpandedTerms {
         }
     }
 
+    /// The classes of degree 3 the Taylor kernel takes by the general series product: all but
+    /// x·p·p (one variable), which has its own formula.
+    fn d3_but_xpp(&self) -> [&Vec<Monomial<3>>; 3] {
+        [&self.d3[0], &self.d3[2], &self.d3[3]]
+    }
+
+    /// The terms of degree 3 other than x·p·p and those of degree 4, by the general series
+    /// product.
     fn higher_degrees<const N: usize>(&self, s: &[Series], out: &mut [[C64; 1]]) {
-        series_accumulate::<3, N, 1>(&self.taylor.d3_general, s, out);
+        for class in self.d3_but_xpp() {
+            series_accumulate::<3, N, 1>(class, s, out);
+        }
         for class in &self.d4 {
             series_accumulate::<4, N, 1>(class, s, out);
         }

@@ -101,8 +101,8 @@ impl Lu {
     }
 
     /// [`Self::factor`] with the size a runtime value (every size without a fixed-size
-    /// instance; public for the test and the benchmark that compare the two).
-    pub fn factor_any_size(&mut self, a: &[C64]) -> bool {
+    /// instance).
+    fn factor_any_size(&mut self, a: &[C64]) -> bool {
         let n = self.n;
         self.lu.copy_from_slice(&a[..n * n]);
         for k in 0..n {
