@@ -40,9 +40,9 @@ fn bench_app_frame(c: &mut Criterion) {
     app.set_grid_per_axis(GRID_PER_AXIS).unwrap();
     let cache = std::env::temp_dir().join("fivebar-bench-app-cache");
     let _ = std::fs::remove_dir_all(&cache);
-    app.cache_dir = cache;
+    app.shared.cache_dir = cache;
     // A build that runs for minutes: the workers are busy while `turn_while_building` runs.
-    app.eps_text = "0.04".into();
+    app.panels.roadmap.eps_text = "0.04".into();
     let rs_ui = rs.clone();
     let mut h = Harness::builder()
         .with_size(egui::Vec2::new(1400.0, 900.0))

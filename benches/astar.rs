@@ -16,7 +16,7 @@ fn dist(a: &[f64; 6], b: &[f64; 6]) -> f64 {
 
 fn bench_astar(c: &mut Criterion) {
     let design = Design::builtin("case1").unwrap();
-    let b = build_roadmap(
+    let (b, _) = build_roadmap(
         &design,
         &BuildOptions {
             epsilon: Some(0.08),
@@ -25,8 +25,8 @@ fn bench_astar(c: &mut Criterion) {
         &mut |_| {},
     )
     .unwrap();
-    let g = &b.graph;
-    let mask = directed_mask(g, &b.keep);
+    let g = &b.graph();
+    let mask = directed_mask(g, b.keep());
     let mut edges: Vec<(u32, u32, f64)> = Vec::new();
     for u in 0..g.nodes.len() {
         let row = g.offsets[u] as usize..g.offsets[u + 1] as usize;
@@ -43,7 +43,7 @@ fn bench_astar(c: &mut Criterion) {
     let csr: Csr<(), f64, petgraph::Directed, u32> =
         Csr::from_sorted_edges(&edges).expect("sorted by source, then target");
     // Queries between far-apart nodes of the largest input mode.
-    let labels = fivebar::roadmap::graph::components(g, &b.keep, true).labels;
+    let labels = fivebar::roadmap::graph::components(g, b.keep(), true).labels;
     let in_mode: Vec<usize> = (0..g.nodes.len())
         .filter(|&i| labels[i] == Some(0))
         .collect();

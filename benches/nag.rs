@@ -3,8 +3,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fivebar::model::Design;
+use fivebar::nag::benchmark_systems::katsura;
 use fivebar::nag::linalg::Lu;
-use fivebar::nag::systems::katsura;
 use fivebar::nag::{C64, Parallelism, Rng, SolveOptions, solve_total_degree};
 use fivebar::roadmap::clearance::ClearanceSolver;
 use std::hint::black_box;

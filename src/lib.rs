@@ -2,12 +2,16 @@
 //! and motion planning that switches output modes while keeping clear of input singularities.
 //!
 //! Layers, each importing only those above it in this list:
-//! - [`poly`]: sparse real polynomials (algebra only).
+//! - [`poly`]: sparse real polynomials (algebra only); [`progress`]: progress counters and
+//!   cancel for every long job; [`store`]: atomic file writes and the hash behind cache keys.
 //! - [`model`]: the five-bar (design, frames, FK/IK, F and g, singularities and their curves,
 //!   ellipses).
 //! - [`nag`]: homotopy continuation (general: polynomial systems, not five-bars).
 //! - [`manifold`]: weak-feature-size estimate and ε-sample of C.
-//! - [`roadmap`]: radius graph, clearance to I, modes, planning, cache, case studies.
+//! - [`roadmap`]: the [`roadmap::Roadmap`] (radius graph, clearance to I, modes), its build
+//!   and cache, planning and path shortening.
+//! - [`cases`]: the paper's case-study questions about one design (Case 1's ellipse pair,
+//!   Case 2's ceiling over floor).
 //! - `render` (feature `gui`): wgpu offscreen rendering of the views, PNG/GIF export.
 //! - `app` (feature `gui`): the eframe desktop app.
 //!
@@ -17,10 +21,13 @@
 #[cfg(feature = "gui")]
 pub mod app;
 
+pub mod cases;
 pub mod manifold;
 pub mod model;
 pub mod nag;
 pub mod poly;
+pub mod progress;
 #[cfg(feature = "gui")]
 pub mod render;
 pub mod roadmap;
+pub mod store;

@@ -79,11 +79,11 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
     let mut app = FivebarApp::new("case2").unwrap();
     // A coarse roadmap keeps the test short: ε = 0.45, and T = 0 keeps every edge without
     // edge solves (node clearances are still computed, 24 paths each).
-    app.eps_text = "0.45".into();
-    app.threshold_text = "0".into();
+    app.panels.roadmap.eps_text = "0.45".into();
+    app.panels.roadmap.threshold_text = "0".into();
     let cache = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-cache/app");
     let _ = std::fs::remove_dir_all(&cache);
-    app.cache_dir = cache;
+    app.shared.cache_dir = cache;
     let rs = render_state();
     let mut h = Harness::builder()
         .with_size(egui::Vec2::new(1400.0, 900.0))
@@ -113,18 +113,19 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
     h.run_steps(2);
     assert!(
         h.state()
+            .shared
             .status
             .last()
             .unwrap()
             .contains("outside the workspace"),
         "{:?}",
-        h.state().status.last()
+        h.state().shared.status.last()
     );
 
     h.get_by_label("Build roadmap").click();
     h.run_steps(2);
     h.state_mut().wait_for_jobs(Duration::from_secs(600));
-    assert!(h.state().has_roadmap(), "{:?}", h.state().status);
+    assert!(h.state().has_roadmap(), "{:?}", h.state().shared.status);
     show_picture(&mut h);
 
     // Start: the first IK solution at one workspace point; goal: the second at another.
@@ -142,7 +143,10 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
     h.run_steps(2);
     h.get_by_label("goal 2").click();
     h.run_steps(1);
-    let (s, g) = (h.state().start.unwrap(), h.state().goal.unwrap());
+    let (s, g) = (
+        h.state().shared.start.unwrap(),
+        h.state().shared.goal.unwrap(),
+    );
     // The picks are the IK solutions at the clicked points (to the picture's pixel size).
     let px = (ws.x_range[1] - ws.x_range[0]) / ws.rect.w as f64;
     assert!((s.z[0] + 0.2).abs() < 2.0 * px && (s.z[1] + 0.9).abs() < 2.0 * px);
@@ -151,7 +155,7 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
     h.get_by_label("Plan").click();
     h.run_steps(2);
     h.state_mut().wait_for_jobs(Duration::from_secs(120));
-    let (avoid, free) = h.state().plans.clone().expect("planned");
+    let (avoid, free) = h.state().shared.plans.clone().expect("planned");
     let free = free.expect("the unpruned radius graph connects them");
     assert!(free.path_length >= free.ambient_distance - 1e-9);
     // At T = 0 avoidance removes no edge (clearances are ≥ 0) and keeps no clearance, so the
@@ -194,14 +198,14 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
     // A fixed, relative stem (cargo runs tests from the crate root): the status line that
     // names it is in the snapshot.
     let stem = std::path::PathBuf::from("target/test-cache/app-trajectory");
-    h.state_mut().export_path = stem.to_str().unwrap().to_string();
+    h.state_mut().shared.export_stem = stem.to_str().unwrap().to_string();
     h.get_by_label("path CSV/JSON").click();
     h.run_steps(1);
     let csv = std::fs::read_to_string(format!("{}.csv", stem.display())).unwrap();
     assert_eq!(csv, tr.to_csv());
     let _ = std::fs::remove_file(format!("{}.csv", stem.display()));
     let _ = std::fs::remove_file(format!("{}.json", stem.display()));
-    h.state_mut().export_path = "fivebar-export".into();
+    h.state_mut().shared.export_stem = "fivebar-export".into();
     h.run_steps(2);
     let img = h.render().expect("render the window");
     if let Err(e) = common::snapshot::check_snapshot("app_trajectory", "kittest-wgpu", &img) {
@@ -210,16 +214,18 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
 
     // The T slider re-prunes from the stored brackets (no rebuild): the status says how many
     // edges needed a solve and the modes are recounted.
-    h.state_mut().threshold_value = 0.2;
-    h.state_mut().apply_threshold();
+    h.state_mut().apply_threshold(0.2);
     h.state_mut().wait_for_jobs(Duration::from_secs(600));
     h.run_steps(2);
-    let last = h.state().status.last().unwrap().clone();
+    let last = h.state().shared.status.last().unwrap().clone();
     assert!(
         last.starts_with("T = 0.2000") && last.contains("solved anew"),
         "{last}"
     );
-    assert!(h.state().plans.is_none(), "plans at the old T are dropped");
+    assert!(
+        h.state().shared.plans.is_none(),
+        "plans at the old T are dropped"
+    );
 
     // The method step by step: each stage is drawn with its numbers in the title, and the
     // pruned graph at T = 0.2 shows its pruned edges (snapshot).
@@ -247,7 +253,7 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
 #[test]
 fn a_bad_field_reaches_the_ui_as_a_typed_error() {
     let mut app = FivebarApp::new("case2").unwrap();
-    app.eps_text = "-0.2".into();
+    app.panels.roadmap.eps_text = "-0.2".into();
     let mut h = harness(app);
     h.run_steps(1);
     h.get_by_label("Build roadmap").click();
@@ -260,7 +266,7 @@ fn a_bad_field_reaches_the_ui_as_a_typed_error() {
         other => panic!("expected a field error, got {other:?}"),
     }
     assert!(!h.state().has_roadmap());
-    assert!(h.state().status.last().unwrap().starts_with("ε:"));
+    assert!(h.state().shared.status.last().unwrap().starts_with("ε:"));
 }
 
 /// Dragging the start's marker in the workspace out past the reach of its working mode: the
@@ -277,7 +283,7 @@ fn dragging_the_start_stops_at_the_output_singularity() {
             fivebar::model::WorkingMode { left: -1, right: 1 },
         )
         .unwrap();
-    app.start = Some(start);
+    app.shared.start = Some(start);
     let mut h = harness(app);
     show_picture(&mut h);
     let rect = h.state().picture_rect().expect("picture shown");
@@ -296,13 +302,14 @@ fn dragging_the_start_stops_at_the_output_singularity() {
         panic!("{e}");
     }
     let app = h.state();
-    let moved = app.start.expect("start kept");
+    let moved = app.shared.start.expect("start kept");
     assert!(
-        app.status
+        app.shared
+            .status
             .iter()
             .any(|l| l.starts_with("drag: stopped at an output singularity")),
         "{:?}",
-        app.status
+        app.shared.status
     );
     assert!(
         (moved.z[0] - 0.9).hypot(moved.z[1] + 0.2) > 0.05,
@@ -328,7 +335,7 @@ fn turning_the_view_writes_cameras_only_and_the_png_export_matches_the_screen() 
     std::fs::create_dir_all(&out).unwrap();
     let stem = out.join("app_export");
     let _ = std::fs::remove_file(stem.with_extension("png"));
-    app.export_path = stem.display().to_string();
+    app.shared.export_stem = stem.display().to_string();
     let mut h = harness(app);
     show_picture(&mut h);
     let (frames0, counts0) = h.state().gpu_stats().expect("views on the device");

@@ -1,8 +1,8 @@
 //! Root counts of standard systems by the total-degree homotopy, with residual checks and a
 //! second solve with another γ and chart whose solution set must match.
 
+use fivebar::nag::benchmark_systems::{cyclic, dense_random, katsura};
 use fivebar::nag::rng::Rng;
-use fivebar::nag::systems::{cyclic, dense_random, katsura};
 use fivebar::nag::{C64, Parallelism, PolySystem, SolveOptions, SolveResult, solve_total_degree};
 use fivebar::poly::Poly;
 

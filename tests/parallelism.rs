@@ -19,16 +19,16 @@ fn the_roadmap_does_not_depend_on_the_threads() {
         };
         build_roadmap(&design, &options, &mut |_| {}).unwrap()
     };
-    let one = build(Parallelism::Sequential);
-    assert!(one.graph.nodes.len() > 100 && one.keep.iter().any(|k| !k));
+    let (one, one_report) = build(Parallelism::Sequential);
+    assert!(one.graph().nodes.len() > 100 && one.keep().iter().any(|k| !k));
     for par in [Parallelism::Threads(2), Parallelism::Rayon] {
-        let other = build(par);
-        assert_eq!(one.graph.nodes, other.graph.nodes, "{par:?}");
-        assert_eq!(one.keep, other.keep, "{par:?}");
-        assert_eq!(one.node_clearance.lo, other.node_clearance.lo, "{par:?}");
-        assert_eq!(one.node_clearance.hi, other.node_clearance.hi, "{par:?}");
-        assert_eq!(one.crosses_output, other.crosses_output, "{par:?}");
-        assert_eq!(one.report.input_modes, other.report.input_modes, "{par:?}");
+        let (other, other_report) = build(par);
+        assert_eq!(one.graph().nodes, other.graph().nodes, "{par:?}");
+        assert_eq!(one.keep(), other.keep(), "{par:?}");
+        assert_eq!(one.node_clearance(), other.node_clearance(), "{par:?}");
+        assert_eq!(one.edge_clearance(), other.edge_clearance(), "{par:?}");
+        assert_eq!(one.crosses_output(), other.crosses_output(), "{par:?}");
+        assert_eq!(one_report.input_modes, other_report.input_modes, "{par:?}");
     }
 }
 

@@ -6,9 +6,9 @@
 
 use fivebar::model::{Config, Design};
 use fivebar::nag::{Parallelism, SolveOptions};
+use fivebar::progress::Control;
 use fivebar::roadmap::build::{BuildOptions, build_roadmap};
 use fivebar::roadmap::clearance::ClearanceSolver;
-use fivebar::roadmap::graph::Control;
 use fivebar::roadmap::plan::Planner;
 use fivebar::roadmap::shorten::{ShortenOptions, Shortener};
 
@@ -32,14 +32,15 @@ fn shortened_paths_keep_t_stay_on_c_and_are_shorter_on_both_designs() {
             epsilon: Some(eps),
             ..BuildOptions::default()
         };
-        let b = build_roadmap(&design, &opts, &mut |_| {}).unwrap();
-        let t = b.report.threshold;
-        let planner = Planner::new(&design, &b.graph, &b.node_clearance.hi, &b.keep);
+        let (b, report) = build_roadmap(&design, &opts, &mut |_| {}).unwrap();
+        let b = std::sync::Arc::new(b);
+        let t = report.threshold;
+        let planner = Planner::new(&design, b.clone());
         let shortener = Shortener::new(&design, ShortenOptions::new(t)).unwrap();
         let free = Shortener::new(&design, ShortenOptions::new(0.0)).unwrap();
         let check = ClearanceSolver::new(&design, 7, &SolveOptions::default()).unwrap();
         let labels = &planner.input_modes().labels;
-        let in_mode: Vec<usize> = (0..b.graph.nodes.len())
+        let in_mode: Vec<usize> = (0..b.graph().nodes.len())
             .filter(|&i| labels[i] == Some(0))
             .collect();
         let mut rng = Rng(0x5407_2026);
@@ -55,17 +56,17 @@ fn shortened_paths_keep_t_stay_on_c_and_are_shorter_on_both_designs() {
             );
             let (s, g) = (
                 Config {
-                    z: b.graph.nodes[i],
+                    z: b.graph().nodes[i],
                 },
                 Config {
-                    z: b.graph.nodes[j],
+                    z: b.graph().nodes[j],
                 },
             );
             if s.distance(&g) < 0.5 {
                 continue;
             }
             let p = planner
-                .plan_shortened(&s, &g, true, t, &shortener, &Control::default())
+                .plan_shortened(&s, &g, true, &shortener, &Control::default())
                 .unwrap();
             let sh = p.shortening.clone().unwrap();
             if sh.graph_segments_below_threshold > 0 {
@@ -121,7 +122,7 @@ fn shortened_paths_keep_t_stay_on_c_and_are_shorter_on_both_designs() {
             );
             // Without avoidance: no longer than its graph path, on C, continuous.
             let q = planner
-                .plan_shortened(&s, &g, false, t, &free, &Control::default())
+                .plan_shortened(&s, &g, false, &free, &Control::default())
                 .unwrap();
             assert!(q.path_length <= q.path_length_graph + 1e-12, "{name}");
             assert!(q.shortening.unwrap().min_clearance.is_none());
@@ -135,7 +136,7 @@ fn shortened_paths_keep_t_stay_on_c_and_are_shorter_on_both_designs() {
 #[test]
 fn a_shortener_for_the_wrong_threshold_is_refused() {
     let design = Design::builtin("case1").unwrap();
-    let b = build_roadmap(
+    let (b, _) = build_roadmap(
         &design,
         &BuildOptions {
             epsilon: Some(0.2),
@@ -144,17 +145,18 @@ fn a_shortener_for_the_wrong_threshold_is_refused() {
         &mut |_| {},
     )
     .unwrap();
-    let planner = Planner::new(&design, &b.graph, &b.node_clearance.hi, &b.keep);
+    let b = std::sync::Arc::new(b);
+    let planner = Planner::new(&design, b.clone());
     let free = Shortener::new(&design, ShortenOptions::new(0.0)).unwrap();
     let (s, g) = (
         Config {
-            z: b.graph.nodes[0],
+            z: b.graph().nodes[0],
         },
         Config {
-            z: b.graph.nodes[1],
+            z: b.graph().nodes[1],
         },
     );
-    let r = planner.plan_shortened(&s, &g, true, b.report.threshold, &free, &Control::default());
+    let r = planner.plan_shortened(&s, &g, true, &free, &Control::default());
     assert!(
         matches!(
             r,
@@ -166,12 +168,12 @@ fn a_shortener_for_the_wrong_threshold_is_refused() {
 
 #[test]
 fn the_case1_pair_differs_in_both_working_modes_and_its_paths_cross_both_singularities() {
-    use fivebar::roadmap::ellipse_candidates::ellipse_candidates;
+    use fivebar::cases::ellipse_pair::ellipse_candidates;
     let design = Design::builtin("case1").unwrap();
     let r = ellipse_candidates(&design, 4.0, 60).unwrap();
     let c = &r.candidates[r.chosen];
     assert!(c.modes[0][0] != c.modes[1][0] && c.modes[0][1] != c.modes[1][1]);
-    let b = build_roadmap(
+    let (b, _) = build_roadmap(
         &design,
         &BuildOptions {
             epsilon: Some(0.12),
@@ -180,14 +182,14 @@ fn the_case1_pair_differs_in_both_working_modes_and_its_paths_cross_both_singula
         &mut |_| {},
     )
     .unwrap();
-    let planner = Planner::new(&design, &b.graph, &b.node_clearance.hi, &b.keep);
+    let b = std::sync::Arc::new(b);
+    let planner = Planner::new(&design, b.clone());
     let free = Shortener::new(&design, ShortenOptions::new(0.0)).unwrap();
     let p = planner
         .plan_shortened(
             &c.configs[0],
             &c.configs[1],
             false,
-            b.report.threshold,
             &free,
             &Control::default(),
         )
@@ -202,13 +204,13 @@ fn the_case1_pair_differs_in_both_working_modes_and_its_paths_cross_both_singula
 
 #[test]
 fn from_inside_the_kerf_the_path_climbs_out_then_keeps_t() {
-    use fivebar::roadmap::ellipse_candidates::ellipse_candidates;
+    use fivebar::cases::ellipse_pair::ellipse_candidates;
     // The Case 1 pair lies inside a kerf of T = 0.3 (its ends are 0.26 and 0.17 from I).
     let design = Design::builtin("case1").unwrap();
     let r = ellipse_candidates(&design, 4.0, 60).unwrap();
     let c = &r.candidates[r.chosen];
     let t = 0.3;
-    let b = build_roadmap(
+    let (b, _) = build_roadmap(
         &design,
         &BuildOptions {
             epsilon: Some(0.12),
@@ -218,14 +220,14 @@ fn from_inside_the_kerf_the_path_climbs_out_then_keeps_t() {
         &mut |_| {},
     )
     .unwrap();
-    let planner = Planner::new(&design, &b.graph, &b.node_clearance.hi, &b.keep);
+    let b = std::sync::Arc::new(b);
+    let planner = Planner::new(&design, b.clone());
     let shortener = Shortener::new(&design, ShortenOptions::new(t)).unwrap();
     let p = planner
         .plan_shortened(
             &c.configs[0],
             &c.configs[1],
             true,
-            t,
             &shortener,
             &Control::default(),
         )

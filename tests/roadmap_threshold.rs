@@ -2,35 +2,19 @@
 //! a fresh build at that T, and solves only the edges whose bracket contains T.
 
 use fivebar::model::Design;
+use fivebar::progress::Control;
+use fivebar::roadmap::Roadmap;
 use fivebar::roadmap::build::{BuildOptions, build_roadmap};
-use fivebar::roadmap::cache::CachedRoadmap;
-use fivebar::roadmap::graph::{Control, rethreshold};
+use fivebar::roadmap::graph::rethreshold;
 
-fn cached(
-    design: &Design,
-    eps: f64,
-    t: f64,
-) -> (CachedRoadmap, fivebar::roadmap::graph::EdgeStats) {
+fn cached(design: &Design, eps: f64, t: f64) -> (Roadmap, fivebar::roadmap::graph::EdgeStats) {
     let opts = BuildOptions {
         epsilon: Some(eps),
         threshold: Some(t),
         ..BuildOptions::default()
     };
-    let b = build_roadmap(design, &opts, &mut |_| {}).unwrap();
-    let stats = b.report.edge_stats;
-    (
-        CachedRoadmap {
-            epsilon: b.report.epsilon,
-            threshold: b.report.threshold,
-            graph: b.graph,
-            node_clearance: b.node_clearance.hi,
-            node_clearance_lo: b.node_clearance.lo,
-            keep: b.keep,
-            edge_clearance: b.edge_clearance,
-            crosses_output: b.crosses_output,
-        },
-        stats,
-    )
+    let (roadmap, report) = build_roadmap(design, &opts, &mut |_| {}).unwrap();
+    (roadmap, report.edge_stats)
 }
 
 #[test]
@@ -62,38 +46,38 @@ fn changing_t_reuses_the_brackets_and_matches_a_fresh_build() {
     );
     // Brackets are ordered, exact where solved.
     assert!(
-        r1.edge_clearance
+        r1.edge_clearance()
             .lo
             .iter()
-            .zip(&r1.edge_clearance.hi)
+            .zip(&r1.edge_clearance().hi)
             .all(|(l, h)| l <= h)
     );
-    let (_, undecided) = rethreshold(&r1.edge_clearance, t2);
+    let (_, undecided) = rethreshold(r1.edge_clearance(), t2);
     let (r2, solved) = r1
         .with_threshold(&design, t2, &BuildOptions::default(), &Control::default())
         .unwrap();
     // The exact solves are a small part of the edges whose stored bracket contains T2 (most
     // are settled by the accelerated bracket), and of all edges.
     assert!(
-        solved <= undecided.len() && solved < r1.keep.len() / 20,
+        solved <= undecided.len() && solved < r1.keep().len() / 20,
         "{solved} exact solves for {} undecided of {} edges",
         undecided.len(),
-        r1.keep.len()
+        r1.keep().len()
     );
     println!(
         "T = {t1}: {s1:?}; re-pruning at T = {t2}: {solved} exact solves, {} edges",
-        r1.keep.len()
+        r1.keep().len()
     );
     let (fresh, _) = cached(&design, 0.45, t2);
-    assert_eq!(fresh.graph.nodes, r2.graph.nodes, "same sample");
+    assert_eq!(fresh.graph().nodes, r2.graph().nodes, "same sample");
     let differ = fresh
-        .keep
+        .keep()
         .iter()
-        .zip(&r2.keep)
+        .zip(r2.keep())
         .filter(|(a, b)| a != b)
         .count();
     assert_eq!(differ, 0, "{differ} edges decided differently");
     // And T ≤ 0 keeps everything without any solve.
-    let (keep0, und0) = rethreshold(&r1.edge_clearance, 0.0);
+    let (keep0, und0) = rethreshold(r1.edge_clearance(), 0.0);
     assert!(keep0.iter().all(|&k| k) && und0.is_empty());
 }

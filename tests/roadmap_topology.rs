@@ -17,7 +17,7 @@ fn build(name: &str, eps: f64, threshold: Option<f64>, follow_c: bool) -> BuildR
         follow_c,
         ..BuildOptions::default()
     };
-    build_roadmap(&design, &opts, &mut |_| {}).unwrap().report
+    build_roadmap(&design, &opts, &mut |_| {}).unwrap().1
 }
 
 /// Counts agree mode for mode, and every mode's nodes lie in its exact mode (nodes within a

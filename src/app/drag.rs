@@ -4,8 +4,9 @@
 //! configuration stays at the boundary and the status line says which singularity; the other
 //! views follow live (the overlay is repainted every frame from the configuration).
 
-use super::FivebarApp;
-use crate::model::{Config, DragStop};
+use super::picture::Picture;
+use super::shared::Shared;
+use crate::model::DragStop;
 
 /// Which configuration a drag moves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -37,14 +38,14 @@ pub(super) struct Drag {
 /// Grab radius around a marker, pixels.
 const GRAB_PX: f32 = 10.0;
 
-impl FivebarApp {
+impl Picture {
     /// The start or goal whose marker is within reach of `px` (picture pixels), and the view.
-    pub(super) fn grab_at(&self, px: [f32; 2]) -> Option<(DragTarget, DragView)> {
+    pub(super) fn grab_at(&self, px: [f32; 2], shared: &Shared) -> Option<(DragTarget, DragView)> {
         let l = &self.layout;
         let near = |q: [f32; 2]| (q[0] - px[0]).hypot(q[1] - px[1]) <= GRAB_PX;
         for (target, c) in [
-            (DragTarget::Start, self.start),
-            (DragTarget::Goal, self.goal),
+            (DragTarget::Start, shared.start),
+            (DragTarget::Goal, shared.goal),
         ] {
             let Some(c) = c else { continue };
             if let Some(cam) = l.workspace.filter(|c| c.rect.contains(px))
@@ -62,13 +63,13 @@ impl FivebarApp {
     }
 
     /// Move the dragged configuration towards the pointer at `px` (picture pixels).
-    pub(super) fn drag_to(&mut self, px: [f32; 2]) {
+    pub(super) fn drag_to(&mut self, px: [f32; 2], shared: &mut Shared) {
         let Some(drag) = self.drag.clone() else {
             return;
         };
         let current = match drag.target {
-            DragTarget::Start => self.start,
-            DragTarget::Goal => self.goal,
+            DragTarget::Start => shared.start,
+            DragTarget::Goal => shared.goal,
         };
         let Some(current) = current else { return };
         let result = match drag.view {
@@ -76,18 +77,18 @@ impl FivebarApp {
                 let Some(cam) = self.layout.workspace else {
                     return;
                 };
-                self.design.drag_end_effector(&current, cam.from_px(px))
+                shared.design().drag_end_effector(&current, cam.from_px(px))
             }
             DragView::Input => {
                 let Some(cam) = self.layout.input else { return };
-                self.design.drag_inputs(&current, cam.from_px(px))
+                shared.design().drag_inputs(&current, cam.from_px(px))
             }
         };
-        self.set_endpoint(drag.target, result.config);
+        shared.set_endpoint(drag.target, result.config);
         if result.stopped != drag.stopped {
             if let Some(why) = &result.stopped {
                 let c = result.config;
-                self.say(format!(
+                shared.say(format!(
                     "drag: stopped at an {why}: P ({:.3}, {:.3}), φ {:.3}, ψ {:.3}",
                     c.z[0],
                     c.z[1],
@@ -98,21 +99,6 @@ impl FivebarApp {
             if let Some(d) = &mut self.drag {
                 d.stopped = result.stopped;
             }
-        }
-    }
-
-    /// Set start or goal; a plan for other end points is dropped.
-    pub(super) fn set_endpoint(&mut self, target: DragTarget, c: Config) {
-        match target {
-            DragTarget::Start => self.start = Some(c),
-            DragTarget::Goal => self.goal = Some(c),
-        }
-        if self.plans.is_some() {
-            self.plans = None;
-            self.anim = None;
-            self.trajectory = None;
-            self.rebuild_scene();
-            self.say("plan dropped: its end points moved (Plan again)");
         }
     }
 }

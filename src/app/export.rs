@@ -4,13 +4,29 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use super::FivebarApp;
+use super::shared::Shared;
 use super::worker::{RenderJob, RenderWorker};
+use crate::render::Gpu;
 
-impl FivebarApp {
+impl Shared {
+    /// An export's message, if one finished (non-blocking).
+    pub(super) fn poll_exports(&mut self) {
+        if let Some(msg) = self.exporter.as_ref().and_then(|w| w.try_recv()) {
+            self.say(msg.unwrap_or_else(|e| e));
+        }
+    }
+
+    /// Block until an export finishes (tests).
+    pub fn wait_for_export(
+        &mut self,
+        timeout: std::time::Duration,
+    ) -> Option<Result<String, String>> {
+        self.exporter.as_ref()?.recv_timeout(timeout)
+    }
+
     /// Render the four views as the picture shows them into a PNG, on the export thread.
     pub(super) fn export_png(&mut self) {
-        let path = PathBuf::from(format!("{}.png", self.export_path));
+        let path = PathBuf::from(format!("{}.png", self.export_stem));
         if self.picture_size[0] == 0 {
             return self.say("PNG: nothing shown yet");
         }
@@ -25,10 +41,11 @@ impl FivebarApp {
     /// Queue an export on the export thread (started on first use, on the app's device).
     fn send_export(&mut self, job: RenderJob, started: &str) {
         if self.exporter.is_none() {
-            let Some(views) = &self.device_views else {
+            let Some(g) = &self.gpu else {
                 return self.say("export: no GPU device (see the adapter line)");
             };
-            self.exporter = Some(RenderWorker::spawn(views.gpu()));
+            let gpu = Gpu::from_parts(g.device.clone(), g.queue.clone(), g.adapter_info.clone());
+            self.exporter = Some(RenderWorker::spawn(gpu));
         }
         if self.exporter.as_ref().is_some_and(|w| w.try_send(job)) {
             self.say(started);
@@ -43,7 +60,7 @@ impl FivebarApp {
         let Some(tr) = &self.trajectory else {
             return self.say("path: no successful plan to export");
         };
-        let stem = self.export_path.clone();
+        let stem = self.export_stem.clone();
         let r1 = std::fs::write(format!("{stem}.csv"), tr.to_csv());
         let r2 = serde_json::to_string_pretty(tr)
             .map_err(std::io::Error::other)
@@ -64,7 +81,7 @@ impl FivebarApp {
         let mut s = (*self.scene).clone();
         s.draw_linkage = true;
         s.paths.reverse();
-        let path = PathBuf::from(format!("{}.gif", self.export_path));
+        let path = PathBuf::from(format!("{}.gif", self.export_stem));
         let job = RenderJob::Gif {
             scene: Arc::new(s),
             path,

@@ -1,22 +1,28 @@
 //! The app's worker jobs: roadmap builds (cache or build), re-pruning at a new T, plans
-//! (with and without avoidance, each shortened on C), and how their outcomes reach the UI.
-//! Each job runs on a named thread ([`super::worker::Job`]) with a [`Control`] for progress
-//! and cancel; the UI thread only polls. Failures arrive typed ([`JobError`]); the status line
-//! shows their message and [`FivebarApp::last_error`] keeps the value.
+//! (with and without avoidance, each shortened on C), and how their outcomes reach the
+//! shared state. Each job runs on a named thread ([`super::worker::Job`]) with a [`Control`]
+//! for progress and cancel; the UI thread only polls. Failures arrive typed ([`JobError`]);
+//! the status line shows their message and `last_error` keeps the value.
+//!
+//! The planner and both shorteners are built once per roadmap ([`PlanningKit`]): the first
+//! plan on a roadmap builds them on its worker and hands them back with its result, every
+//! later plan on the same roadmap reuses them; a new roadmap (a build, a new T, a new
+//! design) drops them.
 
 use std::sync::Arc;
 use std::time::Duration;
 
-use super::FivebarApp;
 use super::animation::Animation;
+use super::shared::Shared;
 use super::worker::Job;
-use crate::model::Config;
-use crate::nag::critical::CriticalError;
+use crate::model::{Config, Design};
+use crate::progress::Control;
 use crate::render::coloring::Coloring;
 use crate::render::export::resample_by_arc_length;
-use crate::roadmap::build::{BuildError, BuildOptions, min_mode_size, node_modes};
-use crate::roadmap::cache::{CachedRoadmap, Provenance, load_or_build};
-use crate::roadmap::graph::Control;
+use crate::roadmap::Roadmap;
+use crate::roadmap::build::{BuildError, BuildOptions};
+use crate::roadmap::cache::{Provenance, load_or_build};
+use crate::roadmap::modes::min_mode_size;
 use crate::roadmap::plan::{PlanError, PlanResult, Planner};
 use crate::roadmap::shorten::{ShortenError, ShortenOptions, Shortener};
 
@@ -28,7 +34,7 @@ pub enum JobError {
     Build(#[from] BuildError),
     /// Re-pruning at a new threshold (the exact clearance solvers).
     #[error("threshold: {0}")]
-    Threshold(#[from] CriticalError),
+    Threshold(BuildError),
     /// Planning.
     #[error("plan: {0}")]
     Plan(#[from] PlanError),
@@ -45,20 +51,73 @@ pub enum JobError {
     },
 }
 
-pub(super) type BuildOutcome = Result<(CachedRoadmap, Provenance), Arc<JobError>>;
-pub(super) type ThresholdOutcome = Result<(CachedRoadmap, usize), Arc<JobError>>;
+pub(super) type BuildOutcome = Result<(Roadmap, Provenance), Arc<JobError>>;
+pub(super) type ThresholdOutcome = Result<(Roadmap, usize), Arc<JobError>>;
 /// The plans with and without avoidance.
 pub type PlanOutcome = (
     Result<PlanResult, Arc<JobError>>,
     Result<PlanResult, Arc<JobError>>,
 );
+/// A plan job's result: the plans and the planning kit they used (kept for the next plan).
+pub(super) type PlanJobOutcome = (PlanOutcome, Option<Arc<PlanningKit>>);
 
-impl FivebarApp {
-    pub(super) fn start_build(&mut self) {
-        let (eps, threshold) = match (
-            parse_opt(&self.eps_text, "ε"),
-            parse_opt(&self.threshold_text, "T"),
-        ) {
+/// The planner and the two shorteners (keeping T when avoiding, 0 when not) of one roadmap,
+/// built once and kept while that roadmap is the app's.
+pub struct PlanningKit {
+    planner: Planner,
+    avoiding: Shortener,
+    free: Shortener,
+}
+
+impl PlanningKit {
+    /// Builds the planner and both shorteners for `roadmap` (the shorteners' set-up solves
+    /// the clearance homotopies' generic systems: a fraction of a second).
+    pub fn new(design: &Design, roadmap: Arc<Roadmap>) -> Result<Self, ShortenError> {
+        let seed = BuildOptions::default().seed;
+        let threshold = roadmap.threshold();
+        Ok(Self {
+            avoiding: Shortener::new(design, ShortenOptions::for_plan(true, threshold, seed))?,
+            free: Shortener::new(design, ShortenOptions::for_plan(false, threshold, seed))?,
+            planner: Planner::new(design, roadmap),
+        })
+    }
+
+    /// Whether it was built for `roadmap` (the same value, not an equal one).
+    pub fn serves(&self, roadmap: &Arc<Roadmap>) -> bool {
+        Arc::ptr_eq(self.planner.roadmap(), roadmap)
+    }
+
+    /// Both plans from `start` to `goal`, each shortened on C.
+    pub fn plan_both(&self, start: &Config, goal: &Config, control: &Control) -> PlanOutcome {
+        let run = |avoid: bool| {
+            let shortener = if avoid { &self.avoiding } else { &self.free };
+            self.planner
+                .plan_shortened(start, goal, avoid, shortener, control)
+                .map_err(|e| Arc::new(JobError::from(e)))
+        };
+        (run(true), run(false))
+    }
+}
+
+/// The jobs running on workers, each with its progress and cancel.
+#[derive(Default)]
+pub(super) struct Jobs {
+    pub(super) build: Option<(Job<BuildOutcome>, Arc<Control>)>,
+    pub(super) plan: Option<(Job<PlanJobOutcome>, Arc<Control>)>,
+    pub(super) threshold: Option<(Job<ThresholdOutcome>, Arc<Control>)>,
+}
+
+impl Jobs {
+    /// Whether a build, plan or re-pruning runs.
+    pub(super) fn busy(&self) -> bool {
+        self.build.is_some() || self.plan.is_some() || self.threshold.is_some()
+    }
+}
+
+impl Shared {
+    /// Load or build the roadmap with ε and T from the fields (empty: the defaults).
+    pub(super) fn start_build(&mut self, eps_text: &str, threshold_text: &str) {
+        let (eps, threshold) = match (parse_opt(eps_text, "ε"), parse_opt(threshold_text, "T")) {
             (Ok(e), Ok(t)) => (e, t),
             (Err(e), _) | (_, Err(e)) => return self.fail(Arc::new(e)),
         };
@@ -75,54 +134,62 @@ impl FivebarApp {
             load_or_build(&design, &opts, &cache, &mut |_| {}, &c)
                 .map_err(|e| Arc::new(JobError::from(e)))
         });
-        self.build = Some((job, control));
+        self.jobs.build = Some((job, control));
         self.say("roadmap: loading from the cache or building…");
     }
 
+    /// Plan with and without avoidance on a worker, with the held planning kit (or one made
+    /// there, for a new roadmap).
     pub(super) fn start_plan(&mut self) {
         let (Some(s), Some(g), Some(r)) = (self.start, self.goal, self.roadmap.clone()) else {
             return self.say("plan: pick a start, a goal and build the roadmap first");
         };
+        let held = self.planning.clone().filter(|k| k.serves(&r));
         let design = self.design.clone();
         let control = Arc::new(Control::default());
         let c = control.clone();
-        let job = Job::spawn("plan", "planning and shortening", move || {
-            let planner = Planner::new(&design, &r.graph, &r.node_clearance, &r.keep);
-            let run = |avoid: bool| -> Result<PlanResult, Arc<JobError>> {
-                let seed = BuildOptions::default().seed;
-                let options = ShortenOptions::for_plan(avoid, r.threshold, seed);
-                let shortener =
-                    Shortener::new(&design, options).map_err(|e| Arc::new(JobError::from(e)))?;
-                planner
-                    .plan_shortened(&s, &g, avoid, r.threshold, &shortener, &c)
-                    .map_err(|e| Arc::new(JobError::from(e)))
+        let label = if held.is_some() {
+            "planning and shortening"
+        } else {
+            "preparing the planner, planning and shortening"
+        };
+        let job = Job::spawn("plan", label, move || {
+            let kit = match held {
+                Some(k) => k,
+                None => match PlanningKit::new(&design, r) {
+                    Ok(k) => Arc::new(k),
+                    Err(e) => {
+                        let e = Arc::new(JobError::from(e));
+                        return ((Err(e.clone()), Err(e)), None);
+                    }
+                },
             };
-            (run(true), run(false))
+            (kit.plan_both(&s, &g, &c), Some(kit))
         });
-        self.plan_job = Some((job, control));
+        self.jobs.plan = Some((job, control));
     }
 
     /// Block until the running build or plan is done (for tests and scripted use).
     pub fn wait_for_jobs(&mut self, timeout: Duration) {
-        if let Some((job, _)) = &self.build
+        if let Some((job, _)) = &self.jobs.build
             && let Some(r) = job.wait(timeout)
         {
             self.finish_build(r);
         }
-        if let Some((job, _)) = &self.plan_job
+        if let Some((job, _)) = &self.jobs.plan
             && let Some(r) = job.wait(timeout)
         {
             self.finish_plan(r);
         }
-        if let Some((job, _)) = &self.threshold_job
+        if let Some((job, _)) = &self.jobs.threshold
             && let Some(r) = job.wait(timeout)
         {
             self.finish_threshold(r);
         }
     }
 
-    pub(super) fn finish_build(&mut self, r: BuildOutcome) {
-        self.build = None;
+    fn finish_build(&mut self, r: BuildOutcome) {
+        self.jobs.build = None;
         match r {
             Ok((roadmap, prov)) => {
                 let how = match prov {
@@ -133,12 +200,11 @@ impl FivebarApp {
                 };
                 let line = format!(
                     "roadmap {how}: {} nodes, ε = {:.4}, T = {:.4}",
-                    roadmap.graph.nodes.len(),
-                    roadmap.epsilon,
-                    roadmap.threshold,
+                    roadmap.graph().nodes.len(),
+                    roadmap.epsilon(),
+                    roadmap.threshold(),
                 );
-                self.threshold_value = roadmap.threshold;
-                self.coloring = Coloring::IoMode;
+                self.view.coloring = Coloring::IoMode;
                 let modes = self.install_roadmap(roadmap);
                 self.say(format!("{line}; {modes}"));
             }
@@ -146,8 +212,13 @@ impl FivebarApp {
         }
     }
 
-    pub(super) fn finish_plan(&mut self, r: PlanOutcome) {
-        self.plan_job = None;
+    fn finish_plan(&mut self, (r, kit): PlanJobOutcome) {
+        self.jobs.plan = None;
+        if let (Some(kit), Some(roadmap)) = (kit, &self.roadmap)
+            && kit.serves(roadmap)
+        {
+            self.planning = Some(kit);
+        }
         for (res, name) in [(&r.0, "with avoidance"), (&r.1, "without avoidance")] {
             let line = match res {
                 Ok(p) => format!(
@@ -191,42 +262,39 @@ impl FivebarApp {
         self.rebuild_scene();
     }
 
-    /// Re-prune at the slider's T from the stored clearance brackets (solving only the edges
-    /// whose bracket contains T, on a worker).
-    pub fn apply_threshold(&mut self) {
+    /// Re-prune at `threshold` from the stored clearance brackets (solving only the edges
+    /// whose bracket contains it, on a worker).
+    pub(super) fn apply_threshold(&mut self, threshold: f64) {
         let Some(r) = self.roadmap.clone() else {
             return;
         };
-        let t = self.threshold_value;
-        let (_, undecided) = crate::roadmap::graph::rethreshold(&r.edge_clearance, t);
+        let (_, undecided) = crate::roadmap::graph::rethreshold(r.edge_clearance(), threshold);
         let control = Arc::new(Control::default());
         let c = control.clone();
         let design = self.design.clone();
         let job = Job::spawn(
             "threshold",
-            format!("T = {t:.4}: solving {} edges", undecided.len()),
+            format!("T = {threshold:.4}: solving {} edges", undecided.len()),
             move || {
-                r.with_threshold(&design, t, &BuildOptions::default(), &c)
-                    .map_err(|e| Arc::new(JobError::from(e)))
+                r.with_threshold(&design, threshold, &BuildOptions::default(), &c)
+                    .map_err(|e| Arc::new(JobError::Threshold(e)))
             },
         );
-        self.threshold_job = Some((job, control));
+        self.jobs.threshold = Some((job, control));
     }
 
-    pub(super) fn finish_threshold(&mut self, r: ThresholdOutcome) {
-        self.threshold_job = None;
+    fn finish_threshold(&mut self, r: ThresholdOutcome) {
+        self.jobs.threshold = None;
         match r {
             Ok((roadmap, solved)) => {
-                let pruned = roadmap.keep.iter().filter(|k| !**k).count();
+                let pruned = roadmap.keep().iter().filter(|k| !**k).count();
                 let line = format!(
                     "T = {:.4}: {pruned} of {} edges pruned ({solved} solved anew, the rest from \
                      stored brackets)",
-                    roadmap.threshold,
-                    roadmap.keep.len(),
+                    roadmap.threshold(),
+                    roadmap.keep().len(),
                 );
-                self.plans = None;
-                self.anim = None;
-                self.trajectory = None;
+                self.drop_plans();
                 let modes = self.install_roadmap(roadmap);
                 self.say(format!("{line}; {modes}"));
             }
@@ -234,10 +302,11 @@ impl FivebarApp {
         }
     }
 
-    /// Make `roadmap` the current one: its modes, the scene; returns the mode counts as text.
-    fn install_roadmap(&mut self, roadmap: CachedRoadmap) -> String {
-        let modes = node_modes(&roadmap.graph, &roadmap.keep, &roadmap.crosses_output);
-        let n = roadmap.graph.nodes.len();
+    /// Make `roadmap` the current one (the planning kit of the old one goes): its modes, the
+    /// scene; returns the mode counts as text.
+    fn install_roadmap(&mut self, roadmap: Roadmap) -> String {
+        let modes = roadmap.modes();
+        let n = roadmap.graph().nodes.len();
         let min = min_mode_size(BuildOptions::default().min_mode_fraction, n);
         let line = format!(
             "{} input, {} output, {} io modes",
@@ -245,39 +314,28 @@ impl FivebarApp {
             modes.output.count_at_least(min),
             modes.io.count_at_least(min)
         );
-        self.modes = Some(modes);
         self.roadmap = Some(Arc::new(roadmap));
+        self.planning = None;
         self.rebuild_scene();
         line
     }
 
     /// Poll the jobs (non-blocking).
     pub(super) fn poll_jobs(&mut self) {
-        if let Some(r) = self.build.as_ref().and_then(|(j, _)| j.try_take()) {
+        if let Some(r) = self.jobs.build.as_ref().and_then(|(j, _)| j.try_take()) {
             self.finish_build(r);
         }
-        if let Some(r) = self.plan_job.as_ref().and_then(|(j, _)| j.try_take()) {
+        if let Some(r) = self.jobs.plan.as_ref().and_then(|(j, _)| j.try_take()) {
             self.finish_plan(r);
         }
-        if let Some(r) = self.threshold_job.as_ref().and_then(|(j, _)| j.try_take()) {
+        if let Some(r) = self.jobs.threshold.as_ref().and_then(|(j, _)| j.try_take()) {
             self.finish_threshold(r);
         }
     }
 
-    /// Whether a job is running.
     /// Whether a build, plan or re-pruning runs on the workers.
     pub fn is_busy(&self) -> bool {
-        self.busy()
-    }
-
-    pub(super) fn busy(&self) -> bool {
-        self.build.is_some() || self.plan_job.is_some() || self.threshold_job.is_some()
-    }
-
-    /// Record a failure: its message on the status line, the value in `last_error`.
-    pub(super) fn fail(&mut self, e: Arc<JobError>) {
-        self.say(e.to_string());
-        self.last_error = Some(e);
+        self.jobs.busy()
     }
 }
 

@@ -9,12 +9,16 @@
 //! software adapter. Numerics (roadmap builds, plans) and exports (PNG, GIF) run on named
 //! worker threads with progress and cancel; the UI thread only polls bounded channels.
 //!
-//! Files, by responsibility (egui's app struct + panels shape): this one holds the state
-//! ([`FivebarApp`]), the frame ([`FivebarApp::ui`]) and the window; [`jobs`] the worker jobs
-//! and their typed failures; [`panels`] one file per control panel; [`picture`] the central
-//! panel; [`probe`] what lies under the pointer; [`drag`] dragging start and goal; [`overlay`] what egui paints on the picture;
-//! [`animation`] playing the path; [`trajectory_plot`] the joint trajectories; [`export`] PNG, GIF and path files; [`device_views`] the
-//! views on eframe's device; [`worker`] the export thread and job threads.
+//! State, the way egui's demo app keeps it: [`FivebarApp`] holds the [`Shared`] state (design,
+//! roadmap and its held planner, start/goal, plans, scene, jobs; [`shared`]), one struct per
+//! control panel ([`panels`]: each owns its fields and draws from them with the shared state
+//! handed down), and the central [`picture::Picture`] (device views, layout, pointer, drag).
+//! No panel reads another panel's fields. Files: [`jobs`] the worker jobs and their typed
+//! failures; [`probe`] what lies under the pointer; [`drag`] dragging start and goal;
+//! [`overlay`] what egui paints on the picture; [`animation`] playing the path;
+//! [`trajectory_plot`] the joint trajectories; [`export`] PNG, GIF and path files;
+//! [`device_views`] the views on eframe's device; [`worker`] the export thread and job
+//! threads.
 
 mod animation;
 mod device_views;
@@ -22,297 +26,171 @@ pub mod drag;
 mod export;
 pub mod jobs;
 mod overlay;
-mod panels;
-mod picture;
+pub mod panels;
+pub mod picture;
 mod probe;
+pub mod shared;
 mod trajectory_plot;
 pub mod worker;
 
-use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
 
-use crate::model::{Config, Design, DesignParams};
-use crate::render::coloring::{Coloring, scene_points};
-use crate::render::stages::{Stage, stage_scene};
+use crate::render::stages::Stage;
 use crate::render::views::Layout;
-use crate::render::{Scene, ScenePath, palette};
-use crate::roadmap::build::{BuildOptions, NodeModes};
-use crate::roadmap::cache::CachedRoadmap;
-use crate::roadmap::graph::Control;
-use animation::Animation;
-use jobs::{BuildOutcome, ThresholdOutcome};
 pub use jobs::{JobError, PlanOutcome};
-use probe::Probe;
-use worker::{Job, RenderWorker};
+use panels::Panels;
+use picture::Picture;
+pub use shared::{DEFAULT_GRID_PER_AXIS, MAX_GRID_PER_AXIS, Shared};
 
-/// The app state.
+/// The app: the shared state, the control panels, the picture (module doc).
 pub struct FivebarApp {
-    design: Design,
-    /// Design file path or built-in name.
-    pub design_source: String,
-    params_edit: DesignParams,
-    /// ε for builds ("" = from W).
-    pub eps_text: String,
-    /// T for builds ("" = r(ε)).
-    pub threshold_text: String,
-    /// Cache folder.
-    pub cache_dir: PathBuf,
-    coloring: Coloring,
-    roadmap: Option<Arc<CachedRoadmap>>,
-    modes: Option<NodeModes>,
-    build: Option<(Job<BuildOutcome>, Arc<Control>)>,
-    plan_job: Option<(Job<PlanOutcome>, Arc<Control>)>,
-    threshold_job: Option<(Job<ThresholdOutcome>, Arc<Control>)>,
-    /// The T slider's value.
-    pub threshold_value: f64,
-    /// The views on eframe's device (made on the first frame with its render state).
-    device_views: Option<device_views::DeviceViews>,
-    /// The export thread (made on the first PNG or GIF export).
-    exporter: Option<RenderWorker>,
-    /// The adapter, in one line ("" until known).
-    adapter: String,
-    layout: Layout,
-    picture_size: [u32; 2],
-    scene: Arc<Scene>,
-    scene_version: u64,
-    picks: Vec<Config>,
-    probe: Option<Probe>,
-    /// Start configuration.
-    pub start: Option<Config>,
-    /// Goal configuration.
-    pub goal: Option<Config>,
-    /// Last plans (avoiding, not avoiding).
-    pub plans: Option<PlanOutcome>,
-    anim: Option<Animation>,
-    /// Status line (errors and results), newest last.
-    pub status: Vec<String>,
-    /// File stem of exports (PNG, GIF, path CSV/JSON, design TOML).
-    pub export_path: String,
-    picture_rect: Option<egui::Rect>,
-    last_error: Option<Arc<JobError>>,
-    drag: Option<drag::Drag>,
-    /// The method's stage shown instead of the normal picture (needs a roadmap).
-    stage: Option<Stage>,
-    trajectory: Option<crate::roadmap::trajectory::Trajectory>,
-    /// Whether the joint-trajectory window is open.
-    pub show_trajectory: bool,
-    /// Input-grid points per axis of the picture's sample of C before a roadmap is built
-    /// (each assemblable (φ, ψ) gives its two configurations).
-    grid_per_axis: usize,
+    /// What every panel reads and changes.
+    pub shared: Shared,
+    /// The control panels, each with its own state.
+    pub panels: Panels,
+    /// The central panel.
+    pub picture: Picture,
 }
 
-/// Input-grid points per axis by default (about 20k configurations for the built-in designs).
-pub const DEFAULT_GRID_PER_AXIS: usize = 120;
-/// Largest input grid the app accepts (about 1.5M configurations at most).
-pub const MAX_GRID_PER_AXIS: usize = 1000;
-
 impl FivebarApp {
-    /// The app on a built-in design.
+    /// The app on a design file or built-in name.
     pub fn new(design_name: &str) -> Result<Self, crate::model::DesignError> {
-        let design = Design::from_file_or_builtin(design_name)?;
-        let mut app = Self {
-            params_edit: *design.params(),
-            design: design.clone(),
-            design_source: design_name.to_string(),
-            eps_text: String::new(),
-            threshold_text: String::new(),
-            cache_dir: PathBuf::from(".fivebar-cache"),
-            coloring: Coloring::WorkingMode,
-            roadmap: None,
-            modes: None,
-            build: None,
-            plan_job: None,
-            threshold_job: None,
-            threshold_value: 0.0,
-            device_views: None,
-            exporter: None,
-            adapter: String::new(),
-            layout: Layout::default(),
-            picture_size: [0, 0],
-            scene: Arc::new(Scene::new(&design)),
-            scene_version: 0,
-            picks: Vec::new(),
-            probe: None,
-            start: None,
-            goal: None,
-            plans: None,
-            anim: None,
-            status: vec![format!("design `{}` loaded", design.name())],
-            export_path: "fivebar-export".into(),
-            picture_rect: None,
-            last_error: None,
-            drag: None,
-            stage: None,
-            trajectory: None,
-            show_trajectory: false,
-            grid_per_axis: DEFAULT_GRID_PER_AXIS,
-        };
-        app.rebuild_scene();
-        Ok(app)
-    }
-
-    fn say(&mut self, line: impl Into<String>) {
-        self.status.push(line.into());
-        if self.status.len() > 200 {
-            self.status.remove(0);
-        }
+        let design = crate::model::Design::from_file_or_builtin(design_name)?;
+        let shared = Shared::new(design);
+        Ok(Self {
+            panels: Panels::new(design_name, &shared),
+            shared,
+            picture: Picture::default(),
+        })
     }
 
     /// Set the input grid of the picture's sample (points per axis, 2 to
     /// [`MAX_GRID_PER_AXIS`]); the scene is rebuilt when no roadmap replaces the grid.
     pub fn set_grid_per_axis(&mut self, n: usize) -> Result<(), String> {
-        if !(2..=MAX_GRID_PER_AXIS).contains(&n) {
-            return Err(format!(
-                "grid points per axis must be 2 to {MAX_GRID_PER_AXIS}, got {n}"
-            ));
-        }
-        if n != self.grid_per_axis {
-            self.grid_per_axis = n;
-            if self.roadmap.is_none() {
-                self.rebuild_scene();
-            }
-        }
-        Ok(())
+        self.shared.set_grid_per_axis(n)
     }
 
     /// Configurations in the picture's sample of C.
     pub fn points_shown(&self) -> usize {
-        self.scene.points.len()
+        self.shared.scene.points.len()
     }
 
     /// The design shown.
-    pub fn design(&self) -> &Design {
-        &self.design
+    pub fn design(&self) -> &crate::model::Design {
+        self.shared.design()
     }
 
     /// Whether a roadmap is loaded.
     pub fn has_roadmap(&self) -> bool {
-        self.roadmap.is_some()
+        self.shared.roadmap.is_some()
+    }
+
+    /// Whether a planner is held for the current roadmap (made by the first plan on it).
+    pub fn has_planner(&self) -> bool {
+        match (&self.shared.planning, &self.shared.roadmap) {
+            (Some(k), Some(r)) => k.serves(r),
+            _ => false,
+        }
     }
 
     /// Where each view is in the current picture (picture pixels).
     pub fn layout(&self) -> Layout {
-        self.layout
+        self.picture.layout
     }
 
     /// Show one stage of the method (`None`: the normal picture); needs a roadmap.
     pub fn set_stage(&mut self, stage: Option<Stage>) {
-        self.stage = stage;
-        self.rebuild_scene();
+        let mut view = self.shared.view;
+        view.stage = stage;
+        self.shared.set_view(view);
     }
 
     /// The camera of the 3D view.
     pub fn scene_orbit(&self) -> crate::render::Orbit {
-        self.scene.orbit
+        self.shared.scene.orbit
+    }
+
+    /// Turn the 3D view (see [`Shared::turn_view`]).
+    pub fn turn_view(&mut self, d_yaw_rad: f32, d_pitch_rad: f32) {
+        self.shared.turn_view(d_yaw_rad, d_pitch_rad);
     }
 
     /// The title of the scene shown (a stage's numbers when one is shown).
     pub fn scene_title(&self) -> &str {
-        &self.scene.title
+        &self.shared.scene.title
     }
 
     /// The last failure of a job, as the library reported it.
     pub fn last_error(&self) -> Option<&JobError> {
-        self.last_error.as_deref()
+        self.shared.last_error.as_deref()
     }
 
-    fn set_design(&mut self, design: Design) {
-        self.stage = None;
-        self.params_edit = *design.params();
-        self.design = design;
-        self.roadmap = None;
-        self.modes = None;
-        self.start = None;
-        self.goal = None;
-        self.plans = None;
-        self.anim = None;
-        self.trajectory = None;
-        self.picks.clear();
-        if self.coloring.needs_roadmap() {
-            self.coloring = Coloring::WorkingMode;
-        }
-        self.rebuild_scene();
-        let name = self.design.name().to_string();
-        self.say(format!("design `{name}` loaded"));
+    /// The trajectory of the current plan, if any.
+    pub fn trajectory(&self) -> Option<&crate::roadmap::trajectory::Trajectory> {
+        self.shared.trajectory.as_ref()
     }
 
-    fn rebuild_scene(&mut self) {
-        // The camera the user turned the 3D view to survives new scenes.
-        let orbit = self.scene.orbit;
-        if let (Some(stage), Some(r)) = (self.stage, self.roadmap.clone()) {
-            let path = self
-                .plans
-                .as_ref()
-                .and_then(|(a, b)| a.as_ref().or(b.as_ref()).ok())
-                .map(|p| p.path.clone());
-            match stage_scene(
-                &self.design,
-                &r,
-                path.as_deref(),
-                stage,
-                BuildOptions::default().min_mode_fraction,
-            ) {
-                Ok(mut s) => {
-                    s.draw_linkage = false;
-                    s.orbit = orbit;
-                    self.scene = Arc::new(s);
-                    self.scene_version += 1;
-                    return;
-                }
-                Err(e) => self.say(format!("stage: {e}")),
-            }
-        }
-        let mut s = Scene::new(&self.design);
-        s.draw_linkage = false;
-        s.orbit = orbit;
-        match scene_points(
-            &self.design,
-            self.roadmap.as_deref(),
-            self.coloring,
-            BuildOptions::default().min_mode_fraction,
-            self.grid_per_axis,
-        ) {
-            Ok((p, c, l)) => s.set_points(p, c, l),
-            Err(e) => self.say(format!("colouring: {e}")),
-        }
-        s.splat_px = if s.points.len() > 20_000 { 1.5 } else { 2.4 };
-        if let Some((a, b)) = &self.plans {
-            for (r, color, label) in [
-                (b, palette::PATH_NO_AVOID, "without"),
-                (a, palette::PATH, "with"),
-            ] {
-                if let Ok(p) = r {
-                    s.paths.push(ScenePath {
-                        configs: p.path.iter().map(|z| Config { z: *z }).collect(),
-                        color,
-                        label: format!("path {label} avoidance ({:.3})", p.path_length),
-                        ellipses: label == "with",
-                    });
-                }
-            }
-        }
-        self.scene = Arc::new(s);
-        self.scene_version += 1;
+    /// Whether the picture on screen shows the current scene at the current size.
+    pub fn picture_is_current(&self) -> bool {
+        self.picture.is_current(&self.shared)
     }
 
-    /// The current animation configuration.
-    fn current(&self) -> Option<Config> {
-        self.anim.as_ref()?.current()
+    /// Frames drawn on the GPU so far and what their uploads wrote (tests, benchmarks).
+    pub fn gpu_stats(&self) -> Option<(u64, crate::render::gpu_canvas::UploadCounts)> {
+        self.picture.gpu_stats()
+    }
+
+    /// Screen rectangle of the picture in the last frame.
+    pub fn picture_rect(&self) -> Option<egui::Rect> {
+        self.picture.rect()
+    }
+
+    /// Re-prune at `threshold` from the stored clearance brackets, as the T slider does when
+    /// it is set to that value.
+    pub fn apply_threshold(&mut self, threshold: f64) {
+        self.panels.roadmap.threshold_value = threshold;
+        self.shared.apply_threshold(threshold);
+    }
+
+    /// Whether a build, plan or re-pruning runs on the workers.
+    pub fn is_busy(&self) -> bool {
+        self.shared.is_busy()
+    }
+
+    /// Block until the running build or plan is done (for tests and scripted use).
+    pub fn wait_for_jobs(&mut self, timeout: Duration) {
+        self.shared.wait_for_jobs(timeout);
+    }
+
+    /// Block until an export finishes (tests).
+    pub fn wait_for_export(&mut self, timeout: Duration) -> Option<Result<String, String>> {
+        self.shared.wait_for_export(timeout)
     }
 
     /// One frame of the UI, with eframe's wgpu render state (the views are drawn on its
     /// device; without one the picture says so).
     pub fn frame(&mut self, ui: &mut egui::Ui, render_state: Option<&egui_wgpu::RenderState>) {
         let ctx = ui.ctx().clone();
-        self.attach_device(render_state);
-        self.poll_exports();
-        self.poll_jobs();
+        let Self {
+            shared,
+            panels,
+            picture,
+        } = self;
+        picture.attach_device(render_state, shared);
+        shared.poll_exports();
+        shared.poll_jobs();
         egui::Panel::left("controls")
             .resizable(false)
             .exact_size(300.0)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    ui.heading("Fivebar");
+                    ui.label(format!("adapter: {}", picture.adapter()));
+                    ui.separator();
+                    panels.ui(ui, shared);
+                    picture.readout_ui(ui, shared);
+                });
             });
         egui::Panel::bottom("status")
             .exact_size(64.0)
@@ -320,17 +198,17 @@ impl FivebarApp {
                 egui::ScrollArea::vertical()
                     .stick_to_bottom(true)
                     .show(ui, |ui| {
-                        for l in &self.status {
+                        for l in &shared.status {
                             ui.label(l);
                         }
                     });
             });
-        egui::CentralPanel::default().show(ui, |ui| self.views(ui));
-        self.trajectory_window(&ctx);
-        let busy = self.busy() || !self.picture_is_current();
-        if self.anim.as_ref().is_some_and(|a| a.playing) {
+        egui::CentralPanel::default().show(ui, |ui| picture.ui(ui, shared));
+        panels.animation.window(&ctx, shared);
+        let busy = shared.is_busy() || !picture.is_current(shared);
+        if shared.anim.as_ref().is_some_and(|a| a.playing) {
             let dt = ctx.input(|i| i.stable_dt).min(0.1) as f64;
-            if let Some(a) = &mut self.anim {
+            if let Some(a) = &mut shared.anim {
                 a.advance(dt);
             }
             ctx.request_repaint();

@@ -5,93 +5,94 @@
 
 use egui::{Color32, Pos2, Stroke};
 
-use super::FivebarApp;
+use super::shared::Shared;
 use crate::model::Config;
 use crate::render::camera::project;
 use crate::render::linkage::linkage_shapes;
 use crate::render::palette;
+use crate::render::views::Layout;
 
 /// An egui colour from one of the renderer's sRGB bytes.
 pub(super) fn c32(c: crate::render::Rgba) -> Color32 {
     Color32::from_rgba_unmultiplied(c[0], c[1], c[2], c[3])
 }
 
-impl FivebarApp {
-    pub(super) fn paint_marker(
-        &self,
-        painter: &egui::Painter,
-        to_screen: &dyn Fn([f32; 2]) -> Pos2,
-        c: &Config,
-        color: Color32,
-        r: f32,
-    ) {
-        let l = &self.layout;
-        let mut at = Vec::new();
-        if let Some(cam) = l.workspace {
-            at.push(cam.to_px([c.z[0], c.z[1]]));
-        }
-        if let Some(cam) = l.input {
-            at.push(cam.to_px([c.phi_rad(), c.psi_rad()]));
-        }
-        if let Some(rect) = l.manifold {
-            let clip = self.scene.orbit.clip_from_world(rect.w / rect.h);
-            if let Some(q) = project(clip, rect, self.scene.manifold_world(&c.z)) {
-                at.push(q);
-            }
-        }
-        if let Some(cam) = l.mechanism {
-            at.push(cam.to_px(self.design.joints(c).p));
-        }
-        for q in at {
-            painter.circle(to_screen(q), r, color, Stroke::new(1.5, Color32::BLACK));
+/// The markers of `c` in every view of layout `l`.
+pub(super) fn paint_marker(
+    l: &Layout,
+    shared: &Shared,
+    painter: &egui::Painter,
+    to_screen: &dyn Fn([f32; 2]) -> Pos2,
+    c: &Config,
+    color: Color32,
+    r: f32,
+) {
+    let mut at = Vec::new();
+    if let Some(cam) = l.workspace {
+        at.push(cam.to_px([c.z[0], c.z[1]]));
+    }
+    if let Some(cam) = l.input {
+        at.push(cam.to_px([c.phi_rad(), c.psi_rad()]));
+    }
+    if let Some(rect) = l.manifold {
+        let clip = shared.scene.orbit.clip_from_world(rect.w / rect.h);
+        if let Some(q) = project(clip, rect, shared.scene.manifold_world(&c.z)) {
+            at.push(q);
         }
     }
+    if let Some(cam) = l.mechanism {
+        at.push(cam.to_px(shared.design().joints(c).p));
+    }
+    for q in at {
+        painter.circle(to_screen(q), r, color, Stroke::new(1.5, Color32::BLACK));
+    }
+}
 
-    /// The linkage of `c` in the mechanism view, from the shapes the renderer draws
-    /// ([`linkage_shapes`]); `ghost` draws it faint (picked but not chosen).
-    pub(super) fn paint_linkage(
-        &self,
-        painter: &egui::Painter,
-        to_screen: &dyn Fn([f32; 2]) -> Pos2,
-        c: &Config,
-        ghost: bool,
-    ) {
-        let Some(cam) = self.layout.mechanism else {
-            return;
+/// The linkage of `c` in the mechanism view of layout `l`, from the shapes the renderer
+/// draws ([`linkage_shapes`]); `ghost` draws it faint (picked but not chosen).
+pub(super) fn paint_linkage(
+    l: &Layout,
+    shared: &Shared,
+    painter: &egui::Painter,
+    to_screen: &dyn Fn([f32; 2]) -> Pos2,
+    c: &Config,
+    ghost: bool,
+) {
+    let Some(cam) = l.mechanism else {
+        return;
+    };
+    let shade = |rgba: crate::render::Rgba| {
+        let col = c32(rgba);
+        if ghost { col.gamma_multiply(0.35) } else { col }
+    };
+    let p = |q: [f64; 2]| to_screen(cam.to_px(q));
+    let extent = cam.x_range[1] - cam.x_range[0];
+    let shapes = linkage_shapes(shared.design(), c, 0.08 * extent);
+    let w = 4.0;
+    for bar in &shapes.bars {
+        painter.line_segment(
+            [p(bar.from), p(bar.to)],
+            Stroke::new(bar.width * w, shade(bar.color)),
+        );
+    }
+    for joint in &shapes.joints {
+        let fill = if joint.ground {
+            palette::GROUND
+        } else {
+            palette::PAPER
         };
-        let shade = |rgba: crate::render::Rgba| {
-            let col = c32(rgba);
-            if ghost { col.gamma_multiply(0.35) } else { col }
-        };
-        let p = |q: [f64; 2]| to_screen(cam.to_px(q));
-        let extent = cam.x_range[1] - cam.x_range[0];
-        let shapes = linkage_shapes(&self.design, c, 0.08 * extent);
-        let w = 4.0;
-        for bar in &shapes.bars {
-            painter.line_segment(
-                [p(bar.from), p(bar.to)],
-                Stroke::new(bar.width * w, shade(bar.color)),
-            );
-        }
-        for joint in &shapes.joints {
-            let fill = if joint.ground {
-                palette::GROUND
-            } else {
-                palette::PAPER
-            };
-            painter.circle(
-                p(joint.at),
-                4.0,
-                shade(fill),
-                Stroke::new(1.5, shade(palette::INK)),
-            );
-        }
-        if !shapes.ellipse.is_empty() {
-            let pts: Vec<Pos2> = shapes.ellipse.iter().map(|&q| p(q)).collect();
-            painter.add(egui::Shape::line(
-                pts,
-                Stroke::new(2.0, shade(palette::ELLIPSE)),
-            ));
-        }
+        painter.circle(
+            p(joint.at),
+            4.0,
+            shade(fill),
+            Stroke::new(1.5, shade(palette::INK)),
+        );
+    }
+    if !shapes.ellipse.is_empty() {
+        let pts: Vec<Pos2> = shapes.ellipse.iter().map(|&q| p(q)).collect();
+        painter.add(egui::Shape::line(
+            pts,
+            Stroke::new(2.0, shade(palette::ELLIPSE)),
+        ));
     }
 }

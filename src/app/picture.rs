@@ -1,27 +1,47 @@
 //! The central panel: the picture of the four views (drawn on eframe's own device by
 //! [`super::device_views`] and shown as a native texture), the instant overlays painted by
-//! egui on top of it, and turning the 3D view by dragging it.
+//! egui on top of it, and turning the 3D view by dragging it. [`Picture`] owns what only
+//! the picture needs (the device views, the layout of the last frame, what the pointer is
+//! over or dragging); the scene it shows and the configurations it marks are shared.
 
 use egui::{Color32, Pos2, Vec2};
 
-use super::FivebarApp;
 use super::device_views::DeviceViews;
+use super::drag::Drag;
+use super::overlay::{c32, paint_linkage, paint_marker};
 use super::probe::Probe;
+use super::shared::Shared;
 use crate::model::Config;
 use crate::render::palette;
-
-use super::overlay::c32;
+use crate::render::views::Layout;
 
 /// Radians of yaw (and pitch) per point of pointer travel when the 3D view is turned.
 const ORBIT_RAD_PER_POINT: f32 = 0.01;
 
-impl FivebarApp {
+/// The central panel's own state.
+#[derive(Default)]
+pub struct Picture {
+    /// The views on eframe's device (made on the first frame with its render state).
+    device_views: Option<DeviceViews>,
+    /// The adapter, in one line ("" until known).
+    adapter: String,
+    /// Where each view was in the last frame (picture pixels).
+    pub(super) layout: Layout,
+    /// Screen rectangle of the picture in the last frame.
+    rect: Option<egui::Rect>,
+    /// What lies under the pointer.
+    pub(super) probe: Option<Probe>,
+    /// The start or goal being dragged.
+    pub(super) drag: Option<Drag>,
+}
+
+impl Picture {
     /// Whether the picture on screen shows the current scene at the current size (it is
     /// drawn in the frame that finds it stale, so this holds after one frame).
-    pub fn picture_is_current(&self) -> bool {
+    pub fn is_current(&self, shared: &Shared) -> bool {
         self.device_views
             .as_ref()
-            .is_some_and(|d| d.shows(self.scene_version, self.picture_size))
+            .is_some_and(|d| d.shows(shared.scene_version, shared.picture_size))
     }
 
     /// Frames drawn on the GPU so far and what their uploads wrote (tests, benchmarks).
@@ -29,22 +49,23 @@ impl FivebarApp {
         self.device_views.as_ref().map(|d| d.stats())
     }
 
-    /// Screen rectangle of the picture in the last frame, and its pixel size.
-    pub fn picture_rect(&self) -> Option<egui::Rect> {
-        self.picture_rect
+    /// Screen rectangle of the picture in the last frame.
+    pub fn rect(&self) -> Option<egui::Rect> {
+        self.rect
     }
 
-    /// Turn the 3D view by `d_yaw_rad` and `d_pitch_rad` (pitch kept within ±80°); only the
-    /// camera changes, not the scene's data.
-    pub fn turn_view(&mut self, d_yaw_rad: f32, d_pitch_rad: f32) {
-        let scene = std::sync::Arc::make_mut(&mut self.scene);
-        scene.orbit.yaw_rad += d_yaw_rad;
-        let limit = 80f32.to_radians();
-        scene.orbit.pitch_rad = (scene.orbit.pitch_rad + d_pitch_rad).clamp(-limit, limit);
+    /// The adapter, in one line ("" until known).
+    pub fn adapter(&self) -> &str {
+        &self.adapter
     }
 
-    /// Make the device views on the first frame that has eframe's wgpu render state.
-    pub(super) fn attach_device(&mut self, render_state: Option<&egui_wgpu::RenderState>) {
+    /// Make the device views on the first frame that has eframe's wgpu render state; the
+    /// shared state gets the device for exports.
+    pub(super) fn attach_device(
+        &mut self,
+        render_state: Option<&egui_wgpu::RenderState>,
+        shared: &mut Shared,
+    ) {
         if self.device_views.is_some() {
             return;
         }
@@ -52,6 +73,7 @@ impl FivebarApp {
             Some(rs) => {
                 let views = DeviceViews::new(rs);
                 self.adapter = views.describe();
+                shared.gpu = Some(views.gpu());
                 self.device_views = Some(views);
             }
             None => {
@@ -59,29 +81,14 @@ impl FivebarApp {
                     self.adapter =
                         "none: eframe gave no wgpu render state (the app needs its wgpu renderer)"
                             .into();
-                    let line = format!("render: {}", self.adapter);
-                    self.say(line);
+                    shared.say(format!("render: {}", self.adapter));
                 }
             }
         }
     }
 
-    /// An export's message, if one finished (non-blocking).
-    pub(super) fn poll_exports(&mut self) {
-        if let Some(msg) = self.exporter.as_ref().and_then(|w| w.try_recv()) {
-            self.say(msg.unwrap_or_else(|e| e));
-        }
-    }
-
-    /// Block until an export finishes (tests).
-    pub fn wait_for_export(
-        &mut self,
-        timeout: std::time::Duration,
-    ) -> Option<Result<String, String>> {
-        self.exporter.as_ref()?.recv_timeout(timeout)
-    }
-
-    pub(super) fn views(&mut self, ui: &mut egui::Ui) {
+    /// The central panel: the picture, picking, dragging, turning, the overlays.
+    pub(super) fn ui(&mut self, ui: &mut egui::Ui, shared: &mut Shared) {
         let avail = ui.available_size();
         let size = [(avail.x.max(200.0)) as u32, (avail.y.max(150.0)) as u32];
         let Some(views) = self.device_views.as_mut() else {
@@ -90,18 +97,18 @@ impl FivebarApp {
             });
             return;
         };
-        let tex = match views.show(&self.scene, self.scene_version, size) {
+        let tex = match views.show(&shared.scene, shared.scene_version, size) {
             Ok((tex, layout)) => {
                 if let Some(l) = layout {
                     self.layout = l;
                 }
-                self.picture_size = size;
+                shared.picture_size = size;
                 tex
             }
             Err(e) => {
                 let line = format!("render: {e}");
-                if self.status.last() != Some(&line) {
-                    self.say(line);
+                if shared.status.last() != Some(&line) {
+                    shared.say(line);
                 }
                 return;
             }
@@ -110,7 +117,7 @@ impl FivebarApp {
         let response =
             ui.add(egui::Image::new((tex, img_size)).sense(egui::Sense::click_and_drag()));
         let origin = response.rect.min;
-        self.picture_rect = Some(response.rect);
+        self.rect = Some(response.rect);
         let to_screen = |px: [f32; 2]| Pos2::new(origin.x + px[0], origin.y + px[1]);
         let painter = ui.painter_at(response.rect);
         // Drag start or goal by its marker.
@@ -118,19 +125,17 @@ impl FivebarApp {
         if response.drag_started()
             && let Some(pos) = response.interact_pointer_pos()
         {
-            self.drag = self
-                .grab_at(px_of(pos))
-                .map(|(target, view)| super::drag::Drag {
-                    target,
-                    view,
-                    stopped: None,
-                });
+            self.drag = self.grab_at(px_of(pos), shared).map(|(target, view)| Drag {
+                target,
+                view,
+                stopped: None,
+            });
         }
         if self.drag.is_some()
             && response.dragged()
             && let Some(pos) = response.interact_pointer_pos()
         {
-            self.drag_to(px_of(pos));
+            self.drag_to(px_of(pos), shared);
         } else if self.drag.is_none()
             && response.dragged()
             && let Some(pos) = response.interact_pointer_pos()
@@ -138,7 +143,7 @@ impl FivebarApp {
         {
             // Dragging the 3D view (not a marker) turns it.
             let d = response.drag_delta();
-            self.turn_view(-d.x * ORBIT_RAD_PER_POINT, d.y * ORBIT_RAD_PER_POINT);
+            shared.turn_view(-d.x * ORBIT_RAD_PER_POINT, d.y * ORBIT_RAD_PER_POINT);
         }
         if response.drag_stopped() {
             self.drag = None;
@@ -146,30 +151,33 @@ impl FivebarApp {
         // Hover and click.
         self.probe = response
             .hover_pos()
-            .and_then(|pos| self.probe_at([pos.x - origin.x, pos.y - origin.y]));
+            .and_then(|pos| self.probe_at([pos.x - origin.x, pos.y - origin.y], shared));
         if response.clicked()
             && let Some(probe) = self.probe.clone()
         {
             match &probe {
                 Probe::Workspace(_, Err(e)) => {
-                    self.say(format!("pick: outside the workspace: {e}"))
+                    shared.say(format!("pick: outside the workspace: {e}"))
                 }
                 Probe::Input(_, Err(e)) => {
-                    self.say(format!("pick: these inputs cannot be assembled: {e}"))
+                    shared.say(format!("pick: these inputs cannot be assembled: {e}"))
                 }
                 _ => {
-                    self.picks = probe.configs();
-                    let n = self.picks.len();
-                    self.say(format!(
+                    shared.picks = probe.configs();
+                    let n = shared.picks.len();
+                    shared.say(format!(
                         "pick: {n} configuration(s); choose start/goal in the panel"
                     ));
                 }
             }
         }
         // Overlays.
+        let l = &self.layout;
         let highlight: Vec<Config> = self.probe.as_ref().map(|p| p.configs()).unwrap_or_default();
         for c in &highlight {
-            self.paint_marker(
+            paint_marker(
+                l,
+                shared,
                 &painter,
                 &to_screen,
                 c,
@@ -177,22 +185,49 @@ impl FivebarApp {
                 5.0,
             );
         }
-        for c in self.picks.clone() {
-            self.paint_linkage(&painter, &to_screen, &c, true);
-            self.paint_marker(&painter, &to_screen, &c, Color32::from_rgb(90, 90, 90), 4.0);
+        for c in &shared.picks {
+            paint_linkage(l, shared, &painter, &to_screen, c, true);
+            paint_marker(
+                l,
+                shared,
+                &painter,
+                &to_screen,
+                c,
+                Color32::from_rgb(90, 90, 90),
+                4.0,
+            );
         }
         for (c, col) in [
-            (self.start, Color32::from_rgb(0, 160, 80)),
-            (self.goal, Color32::from_rgb(200, 40, 40)),
+            (shared.start, Color32::from_rgb(0, 160, 80)),
+            (shared.goal, Color32::from_rgb(200, 40, 40)),
         ] {
             if let Some(c) = c {
-                self.paint_marker(&painter, &to_screen, &c, col, 6.0);
+                paint_marker(l, shared, &painter, &to_screen, &c, col, 6.0);
             }
         }
-        let shown = self.current().or(self.start);
+        let shown = shared.current().or(shared.start);
         if let Some(c) = shown {
-            self.paint_linkage(&painter, &to_screen, &c, false);
-            self.paint_marker(&painter, &to_screen, &c, c32(palette::MARKER), 6.0);
+            paint_linkage(l, shared, &painter, &to_screen, &c, false);
+            paint_marker(
+                l,
+                shared,
+                &painter,
+                &to_screen,
+                &c,
+                c32(palette::MARKER),
+                6.0,
+            );
         }
+    }
+}
+
+impl Shared {
+    /// Turn the 3D view by `d_yaw_rad` and `d_pitch_rad` (pitch kept within ±80°); only the
+    /// camera changes, not the scene's data.
+    pub fn turn_view(&mut self, d_yaw_rad: f32, d_pitch_rad: f32) {
+        let scene = std::sync::Arc::make_mut(&mut self.scene);
+        scene.orbit.yaw_rad += d_yaw_rad;
+        let limit = 80f32.to_radians();
+        scene.orbit.pitch_rad = (scene.orbit.pitch_rad + d_pitch_rad).clamp(-limit, limit);
     }
 }

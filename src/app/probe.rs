@@ -1,7 +1,8 @@
 //! Pointer interaction: what lies under the pointer in each view (IK in the workspace, FK
 //! on the input square, the nearest drawn point of the manifold), and the readout of it.
 
-use super::FivebarApp;
+use super::picture::Picture;
+use super::shared::Shared;
 use crate::model::Config;
 use crate::render::camera::project;
 
@@ -26,13 +27,13 @@ impl Probe {
     }
 }
 
-impl FivebarApp {
-    pub(super) fn probe_at(&self, px: [f32; 2]) -> Option<Probe> {
+impl Picture {
+    pub(super) fn probe_at(&self, px: [f32; 2], shared: &Shared) -> Option<Probe> {
         let l = &self.layout;
         if let Some(cam) = l.workspace.filter(|c| c.rect.contains(px)) {
             let p = cam.from_px(px);
-            let r = self
-                .design
+            let r = shared
+                .design()
                 .inverse_kinematics(p[0], p[1])
                 .map(|v| v.into_iter().map(|s| s.config).collect())
                 .map_err(|e| e.to_string());
@@ -43,21 +44,21 @@ impl FivebarApp {
             if a[0].abs() > std::f64::consts::PI || a[1].abs() > std::f64::consts::PI {
                 return None;
             }
-            let r = self
-                .design
+            let r = shared
+                .design()
                 .forward_kinematics(a[0], a[1])
                 .map(|v| v.into_iter().map(|s| s.config).collect())
                 .map_err(|e| e.to_string());
             return Some(Probe::Input(a, r));
         }
         if let Some(rect) = l.manifold.filter(|r| r.contains(px)) {
-            let clip = self.scene.orbit.clip_from_world(rect.w / rect.h);
-            let best = self
+            let clip = shared.scene.orbit.clip_from_world(rect.w / rect.h);
+            let best = shared
                 .scene
                 .points
                 .iter()
                 .filter_map(|z| {
-                    let q = project(clip, rect, self.scene.manifold_world(z))?;
+                    let q = project(clip, rect, shared.scene.manifold_world(z))?;
                     Some((z, (q[0] - px[0]).hypot(q[1] - px[1])))
                 })
                 .min_by(|a, b| a.1.total_cmp(&b.1))?;
@@ -66,7 +67,8 @@ impl FivebarApp {
         None
     }
 
-    pub(super) fn probe_info(&self, ui: &mut egui::Ui) {
+    /// The readout of what lies under the pointer (below the panels).
+    pub(super) fn readout_ui(&self, ui: &mut egui::Ui, shared: &Shared) {
         let Some(probe) = &self.probe else {
             ui.label("Hover a view to read a configuration.");
             return;
@@ -86,11 +88,12 @@ impl FivebarApp {
             }
             _ => {}
         }
-        let system = self.design.system();
+        let design = shared.design();
+        let system = design.system();
         for c in probe.configs().iter().take(4) {
-            let s = self.design.singularities(c);
-            let g = self.design.g(&system, c);
-            let e = self.design.velocity_ellipse(&system, c);
+            let s = design.singularities(c);
+            let g = design.g(&system, c);
+            let e = design.velocity_ellipse(&system, c);
             let mut text = format!(
                 "x {:.4}  y {:.4}  φ {:.4}  ψ {:.4}\ng {:.3e}  ACP {:+.4}  BDF {:+.4}",
                 c.z[0],
@@ -109,9 +112,10 @@ impl FivebarApp {
                     e.major_axis_angle_rad.to_degrees()
                 );
             }
-            if let (Some(r), Some(m)) = (&self.roadmap, &self.modes) {
+            if let Some(r) = &shared.roadmap {
+                let m = r.modes();
                 let (k, d) = r
-                    .graph
+                    .graph()
                     .nodes
                     .iter()
                     .enumerate()
@@ -121,7 +125,7 @@ impl FivebarApp {
                 let lab = |x: Option<u32>| x.map_or("—".to_string(), |v| (v + 1).to_string());
                 text += &format!(
                     "\nnearest node at {d:.3}: clearance {:.4}, modes in {} / out {} / io {}",
-                    r.node_clearance[k],
+                    r.node_clearance().hi[k],
                     lab(m.input.labels[k]),
                     lab(m.output.labels[k]),
                     lab(m.io.labels[k])

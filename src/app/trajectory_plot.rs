@@ -5,7 +5,6 @@
 
 use egui::{Color32, Pos2, Rect, Stroke};
 
-use super::FivebarApp;
 use super::overlay::c32;
 use crate::render::palette;
 use crate::roadmap::trajectory::{OutputSingularity, Trajectory};
@@ -14,53 +13,44 @@ use crate::roadmap::trajectory::{OutputSingularity, Trajectory};
 const FIRST: Color32 = Color32::from_rgb(200, 80, 20);
 const SECOND: Color32 = Color32::from_rgb(40, 90, 200);
 
-impl FivebarApp {
-    /// The window, when it is open and there is a trajectory.
-    pub(super) fn trajectory_window(&mut self, ctx: &egui::Context) {
-        let (Some(tr), true) = (self.trajectory.clone(), self.show_trajectory) else {
-            return;
-        };
-        let cursor = self.anim.as_ref().map(|a| a.t);
-        let mut open = true;
-        egui::Window::new("Joint trajectories")
-            .open(&mut open)
-            .default_size([560.0, 380.0])
-            .default_pos([320.0, 420.0])
-            .show(ctx, |ui| {
-                ui.label(format!(
-                    "length {:.4} in R⁶, {} samples, {} output singularities crossed \
-                     (ACP blue, BDF green)",
-                    tr.length(),
-                    tr.samples.len(),
-                    tr.crossings.len()
-                ));
-                let plot = |ui: &mut egui::Ui,
-                            title: &str,
-                            names: [&str; 2],
-                            get: &dyn Fn(usize) -> [f64; 2]| {
-                    ui.label(title);
-                    let (rect, _) = ui.allocate_exact_size(
-                        egui::vec2(ui.available_width().max(200.0), 140.0),
-                        egui::Sense::hover(),
-                    );
-                    draw_plot(ui.painter_at(rect), rect, &tr, names, get, cursor);
-                };
-                plot(ui, "inputs (rad, unwrapped)", ["φ", "ψ"], &|k| {
-                    [tr.samples[k].phi_rad, tr.samples[k].psi_rad]
-                });
-                plot(ui, "end effector (base frame)", ["x", "y"], &|k| {
-                    [tr.samples[k].x, tr.samples[k].y]
-                });
+/// The window for trajectory `tr` with the animation's time `cursor`; `open` is cleared when
+/// the user closes it.
+pub(super) fn trajectory_window(
+    ctx: &egui::Context,
+    tr: &Trajectory,
+    cursor: Option<f64>,
+    open: &mut bool,
+) {
+    egui::Window::new("Joint trajectories")
+        .open(open)
+        .default_size([560.0, 380.0])
+        .default_pos([320.0, 420.0])
+        .show(ctx, |ui| {
+            ui.label(format!(
+                "length {:.4} in R⁶, {} samples, {} output singularities crossed \
+                 (ACP blue, BDF green)",
+                tr.length(),
+                tr.samples.len(),
+                tr.crossings.len()
+            ));
+            let plot = |ui: &mut egui::Ui,
+                        title: &str,
+                        names: [&str; 2],
+                        get: &dyn Fn(usize) -> [f64; 2]| {
+                ui.label(title);
+                let (rect, _) = ui.allocate_exact_size(
+                    egui::vec2(ui.available_width().max(200.0), 140.0),
+                    egui::Sense::hover(),
+                );
+                draw_plot(ui.painter_at(rect), rect, tr, names, get, cursor);
+            };
+            plot(ui, "inputs (rad, unwrapped)", ["φ", "ψ"], &|k| {
+                [tr.samples[k].phi_rad, tr.samples[k].psi_rad]
             });
-        if !open {
-            self.show_trajectory = false;
-        }
-    }
-
-    /// The trajectory of the current plan, if any.
-    pub fn trajectory(&self) -> Option<&Trajectory> {
-        self.trajectory.as_ref()
-    }
+            plot(ui, "end effector (base frame)", ["x", "y"], &|k| {
+                [tr.samples[k].x, tr.samples[k].y]
+            });
+        });
 }
 
 /// One plot: two curves against t, the crossings, the cursor, the range labels.

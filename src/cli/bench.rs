@@ -1,5 +1,6 @@
 //! `fivebar bench nag`: paths per second of the homotopy engine on standard systems and on the
-//! five-bar's clearance homotopies, one thread and all threads.
+//! five-bar's clearance homotopies, one thread and all threads; the arguments of every
+//! `bench` (`render` is [`super::bench_render`], `plan` [`super::bench_plan`]).
 
 use std::time::Instant;
 
@@ -8,7 +9,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use fivebar::model::Design;
-use fivebar::nag::systems::{cyclic, katsura};
+use fivebar::nag::benchmark_systems::{cyclic, katsura};
 use fivebar::nag::{Parallelism, SolveOptions, SolveResult, TrackerOptions, solve_total_degree};
 use fivebar::roadmap::clearance::ClearanceSolver;
 
@@ -239,6 +240,8 @@ pub enum BenchWhat {
     Nag,
     /// Offscreen frame times with a 100k-point manifold.
     Render,
+    /// Planning on a built roadmap: load, planner, queries and exact checks.
+    Plan,
 }
 
 /// Arguments of `fivebar bench`.
@@ -253,14 +256,28 @@ pub struct BenchArgs {
     /// The systems of scripts/bench-vs-bertini.sh instead.
     #[arg(long)]
     pub compare: bool,
+    /// `bench plan`: the design (file or built-in name).
+    pub design: Option<String>,
+    /// `bench plan`: the roadmap's ε and T, and its cache.
+    #[command(flatten)]
+    pub roadmap: super::args::RoadmapArgs,
+    /// `bench plan`: random start/goal pairs (same input mode, seeded).
+    #[arg(long, default_value_t = 20)]
+    pub pairs: usize,
+    /// `bench plan`: seed of the pairs.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
 }
 
 /// Runs `fivebar bench`.
 pub fn run_cmd(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
     let (quick, compare) = (a.quick, a.compare);
+    if a.what == BenchWhat::Plan {
+        return super::bench_plan::run(a, json);
+    }
     if a.what == BenchWhat::Render {
         #[cfg(feature = "gui")]
-        return super::render::bench_render(json);
+        return super::bench_render::bench_render(json);
         #[cfg(not(feature = "gui"))]
         anyhow::bail!("`bench render` needs the GUI stack (built without the `gui` feature)");
     }

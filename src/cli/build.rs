@@ -96,14 +96,14 @@ fn build(
     };
     let wfs = match eps {
         Some(_) => None,
-        None => Some(fivebar::roadmap::cache::load_or_estimate_wfs(
+        None => Some(fivebar::manifold::wfs_cache::load_or_estimate_wfs(
             design,
-            &opts,
+            &opts.wfs_options(),
             cache_dir,
             &mut |line| eprintln!("build: {line}"),
         )?),
     };
-    let built = super::progress::with_progress("build", |control, say| {
+    let (roadmap, report) = super::progress::with_progress("build", |control, say| {
         fivebar::roadmap::build::build_roadmap_from(
             design,
             &opts,
@@ -112,10 +112,8 @@ fn build(
             control,
         )
     })?;
-    // Saved where `plan`, `render` and `demo` look for it (the build moves into the file's
-    // form; only the report is kept).
-    let report = built.report.clone();
-    match fivebar::roadmap::cache::save_built(design, &opts, cache_dir, built) {
+    // Saved where `plan`, `render` and `demo` look for it.
+    match fivebar::roadmap::cache::save_built(design, &opts, cache_dir, &roadmap) {
         Ok(path) => eprintln!("build: saved the roadmap to {}", path.display()),
         Err(e) => eprintln!("build: could not save the roadmap: {e}"),
     }

@@ -7,8 +7,8 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use clap::Args;
 
+use fivebar::manifold::wfs_cache::load_or_estimate_wfs;
 use fivebar::roadmap::build::BuildOptions;
-use fivebar::roadmap::cache::load_or_estimate_wfs;
 use fivebar::roadmap::convergence::{NamedPair, convergence_study, random_pairs};
 use fivebar::roadmap::graph::radius_for_epsilon;
 
@@ -38,7 +38,7 @@ pub struct ConvergeArgs {
 pub fn run(a: &ConvergeArgs, json: bool) -> Result<()> {
     let design = crate::load_design(&a.design)?;
     let defaults = BuildOptions::default();
-    let w = load_or_estimate_wfs(&design, &defaults, &a.cache, &mut |l| {
+    let w = load_or_estimate_wfs(&design, &defaults.wfs_options(), &a.cache, &mut |l| {
         eprintln!("converge: {l}")
     })?
     .w
@@ -53,7 +53,7 @@ pub fn run(a: &ConvergeArgs, json: bool) -> Result<()> {
     let mut pairs: Vec<NamedPair> = Vec::new();
     match design.name() {
         "case1" => {
-            let r = fivebar::roadmap::ellipse_candidates::ellipse_candidates(&design, 4.0, 120)?;
+            let r = fivebar::cases::ellipse_pair::ellipse_candidates(&design, 4.0, 120)?;
             let c = &r.candidates[r.chosen];
             pairs.push(NamedPair {
                 name: "case 1".into(),
@@ -62,7 +62,7 @@ pub fn run(a: &ConvergeArgs, json: bool) -> Result<()> {
             });
         }
         "case2" => {
-            let c = fivebar::roadmap::bound_arcs::ceiling_over_floor(&design)?;
+            let c = fivebar::cases::ceiling_floor::ceiling_over_floor(&design)?;
             pairs.push(NamedPair {
                 name: "case 2".into(),
                 start: c.start,

@@ -7,12 +7,16 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use serde::Serialize;
 
+use std::sync::Arc;
+
+use fivebar::cases::ceiling_floor::ceiling_over_floor;
+use fivebar::cases::ellipse_pair::ellipse_candidates;
+use fivebar::cases::tangent_points::ceiling_and_floor;
 use fivebar::model::{Config, Design};
-use fivebar::roadmap::bound_arcs::ceiling_over_floor;
-use fivebar::roadmap::build::{BuildOptions, node_modes};
-use fivebar::roadmap::cache::{CachedRoadmap, Provenance};
-use fivebar::roadmap::cases::ceiling_and_floor;
-use fivebar::roadmap::ellipse_candidates::ellipse_candidates;
+use fivebar::roadmap::Roadmap;
+use fivebar::roadmap::build::BuildOptions;
+use fivebar::roadmap::cache::Provenance;
+use fivebar::roadmap::modes::min_mode_size;
 use fivebar::roadmap::plan::{
     PlanResult, Planner, clearance_along, clearance_along_with, kerf_warning,
 };
@@ -184,12 +188,13 @@ pub fn demo(a: &DemoArgs) -> Result<DemoReport> {
         Provenance::Loaded(p) => format!("loaded {}", p.display()),
         Provenance::Built { path, reason } => format!("built ({reason}), saved {}", path.display()),
     };
-    let planner = Planner::new(&design, &r.graph, &r.node_clearance, &r.keep);
+    let r = Arc::new(r);
+    let planner = Planner::new(&design, r.clone());
     let mut plan_errors = Vec::new();
     let shortener = |avoid| {
         Shortener::new(
             &design,
-            ShortenOptions::for_plan(avoid, r.threshold, opts.seed),
+            ShortenOptions::for_plan(avoid, r.threshold(), opts.seed),
         )
     };
     let (avoiding_sh, free_sh) = (shortener(true)?, shortener(false)?);
@@ -201,7 +206,7 @@ pub fn demo(a: &DemoArgs) -> Result<DemoReport> {
             "demo: shortening the other path"
         };
         let planned = super::progress::with_progress(label, |c, _| {
-            planner.plan_shortened(&start, &goal, avoid, r.threshold, shortener, c)
+            planner.plan_shortened(&start, &goal, avoid, shortener, c)
         });
         Ok(match planned {
             Ok(p) => Some(p),
@@ -223,9 +228,9 @@ pub fn demo(a: &DemoArgs) -> Result<DemoReport> {
         (Some(p), None) => clearance_along(&design, &p.path, 24, opts.seed)?,
         (None, _) => (Vec::new(), 0),
     };
-    let n = r.graph.nodes.len();
-    let min_mode_size = fivebar::roadmap::build::min_mode_size(opts.min_mode_fraction, n);
-    let modes = node_modes(&r.graph, &r.keep, &r.crosses_output);
+    let n = r.graph().nodes.len();
+    let min_mode_size = min_mode_size(opts.min_mode_fraction, n);
+    let modes = r.modes();
     let mut report = DemoReport {
         case: a.case.to_string(),
         design: design.name().to_string(),
@@ -251,15 +256,15 @@ pub fn demo(a: &DemoArgs) -> Result<DemoReport> {
         output_crossings_avoiding: avoiding.as_ref().map(|p| p.output_crossings.clone()),
         output_crossings_not_avoiding: not_avoiding.as_ref().map(|p| p.output_crossings.clone()),
         clearance_along_path_min: clearance.iter().copied().reduce(f64::min),
-        kerf_warning: kerf_warning(&clearance, r.threshold),
+        kerf_warning: kerf_warning(&clearance, r.threshold()),
         clearance_along_path: clearance,
         clearance_path_failures: failures,
-        epsilon: r.epsilon,
-        radius: r.graph.radius,
-        threshold: r.threshold,
+        epsilon: r.epsilon(),
+        radius: r.graph().radius,
+        threshold: r.threshold(),
         nodes: n,
-        edges: r.keep.len(),
-        edges_pruned: r.keep.iter().filter(|k| !**k).count(),
+        edges: r.keep().len(),
+        edges_pruned: r.keep().iter().filter(|k| !**k).count(),
         input_modes: modes.input.count_at_least(min_mode_size),
         output_modes: modes.output.count_at_least(min_mode_size),
         io_modes: modes.io.count_at_least(min_mode_size),
@@ -313,7 +318,7 @@ pub fn demo(a: &DemoArgs) -> Result<DemoReport> {
 #[cfg(feature = "gui")]
 fn images(
     design: &Design,
-    r: &CachedRoadmap,
+    r: &Roadmap,
     start: &Config,
     _goal: &Config,
     avoiding: Option<&PlanResult>,
@@ -414,7 +419,7 @@ fn images(
 #[cfg(not(feature = "gui"))]
 fn images(
     _: &Design,
-    _: &CachedRoadmap,
+    _: &Roadmap,
     _: &Config,
     _: &Config,
     _: Option<&PlanResult>,

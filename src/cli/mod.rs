@@ -5,6 +5,9 @@
 pub mod animate;
 pub mod args;
 pub mod bench;
+pub mod bench_plan;
+#[cfg(feature = "gui")]
+pub mod bench_render;
 pub mod bottleneck_count;
 pub mod build;
 pub mod converge;

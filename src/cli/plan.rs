@@ -58,24 +58,20 @@ pub fn run(a: &PlanArgs, json: bool) -> Result<()> {
     if let Provenance::Loaded(path) = &provenance {
         eprintln!("plan: loaded the roadmap from {}", path.display());
     }
-    let planner = Planner::new(
-        &design,
-        &roadmap.graph,
-        &roadmap.node_clearance,
-        &roadmap.keep,
-    );
+    let roadmap = std::sync::Arc::new(roadmap);
+    let planner = Planner::new(&design, roadmap.clone());
     let shortener = if a.no_shorten {
         None
     } else {
         Some(Shortener::new(
             &design,
-            ShortenOptions::for_plan(avoid, roadmap.threshold, opts.seed),
+            ShortenOptions::for_plan(avoid, roadmap.threshold(), opts.seed),
         )?)
     };
     let result = match &shortener {
         None => planner.plan(&s, &g, avoid)?,
         Some(sh) => super::progress::with_progress("plan: shortening", |c, _| {
-            planner.plan_shortened(&s, &g, avoid, roadmap.threshold, sh, c)
+            planner.plan_shortened(&s, &g, avoid, sh, c)
         })?,
     };
     // The shortener's exact solvers (same seed) when it set them up, else a fresh set-up.
@@ -85,7 +81,7 @@ pub fn run(a: &PlanArgs, json: bool) -> Result<()> {
     };
     let min_clearance = clearance.iter().copied().fold(f64::INFINITY, f64::min);
     let warning = if avoid {
-        kerf_warning(&clearance, roadmap.threshold)
+        kerf_warning(&clearance, roadmap.threshold())
     } else {
         None
     };

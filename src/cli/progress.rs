@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use fivebar::roadmap::graph::Control;
+use fivebar::progress::Control;
 
 /// Prints stage lines above the bar (the bar is cleared, the line written, the bar redrawn).
 pub struct Say {
@@ -87,7 +87,7 @@ pub fn load_or_build_with_bar(
     cache_dir: &std::path::Path,
 ) -> Result<
     (
-        fivebar::roadmap::cache::CachedRoadmap,
+        fivebar::roadmap::Roadmap,
         fivebar::roadmap::cache::Provenance,
     ),
     fivebar::roadmap::build::BuildError,

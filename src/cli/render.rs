@@ -1,20 +1,19 @@
-//! `fivebar render` and `fivebar animate`: offscreen pictures of a design, its roadmap and
-//! planned paths.
+//! `fivebar render`: offscreen pictures of a design, its roadmap and planned paths; the scene
+//! options and the renderer that `animate`, `demo`, `tour` and `bench render` share.
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::Args;
 
 use super::args::{ColorChoice, ViewChoice};
 
 use fivebar::model::{Config, Design};
 use fivebar::render::coloring::{Coloring, scene_points};
-use fivebar::render::export::{animate, render_view, save_png};
-use fivebar::render::{AdapterChoice, Gpu, Renderer, Scene, ScenePath, View, palette};
+use fivebar::render::export::{render_view, save_png};
+use fivebar::render::{AdapterChoice, Gpu, Renderer, Scene, View};
+use fivebar::roadmap::Roadmap;
 use fivebar::roadmap::build::BuildOptions;
-use fivebar::roadmap::cache::CachedRoadmap;
-use fivebar::roadmap::plan::Planner;
 
 /// Scene options shared by `render` and `animate`.
 #[derive(clap::Args, Clone)]
@@ -88,7 +87,7 @@ pub fn renderer() -> Result<Renderer> {
     Ok(Renderer::new(gpu))
 }
 
-fn roadmap(design: &Design, a: &SceneArgs) -> Result<CachedRoadmap> {
+pub fn roadmap(design: &Design, a: &SceneArgs) -> Result<Roadmap> {
     let opts = BuildOptions {
         epsilon: a.eps,
         threshold: a.threshold,
@@ -98,7 +97,7 @@ fn roadmap(design: &Design, a: &SceneArgs) -> Result<CachedRoadmap> {
     Ok(r)
 }
 
-fn scene(design: &Design, a: &SceneArgs, roadmap: Option<&CachedRoadmap>) -> Result<Scene> {
+pub fn scene(design: &Design, a: &SceneArgs, roadmap: Option<&Roadmap>) -> Result<Scene> {
     let coloring = a.color;
     anyhow::ensure!(
         a.zoom > 0.0 && a.zoom.is_finite(),
@@ -190,179 +189,6 @@ pub fn default_config(design: &Design) -> Option<Config> {
         }
     }
     None
-}
-
-/// `fivebar animate`.
-#[allow(clippy::too_many_arguments)]
-pub fn animate_cmd(
-    design: &Design,
-    a: &SceneArgs,
-    s0: &Config,
-    g0: &Config,
-    no_avoid: bool,
-    frames: usize,
-    out: Option<&Path>,
-    frames_dir: Option<&Path>,
-) -> Result<AnimateOut> {
-    if out.is_none() && frames_dir.is_none() {
-        bail!("nothing to write: give --out FILE.gif and/or --frames-dir DIR");
-    }
-    let view = a.view;
-    let r = roadmap(design, a)?;
-    let planner = Planner::new(design, &r.graph, &r.node_clearance, &r.keep);
-    let plan = planner.plan(s0, g0, !no_avoid)?;
-    let mut s = scene(design, a, Some(&r))?;
-    s.paths.push(ScenePath {
-        configs: plan.path.iter().map(|z| Config { z: *z }).collect(),
-        color: if no_avoid {
-            palette::PATH_NO_AVOID
-        } else {
-            palette::PATH
-        },
-        label: format!(
-            "path {} avoidance (length {:.3})",
-            if no_avoid { "without" } else { "with" },
-            plan.path_length
-        ),
-        ellipses: true,
-    });
-    let mut renderer = renderer()?;
-    let report = animate(
-        &mut renderer,
-        &s,
-        view,
-        a.width,
-        a.height,
-        frames,
-        out,
-        frames_dir,
-        50,
-        |k, n| {
-            if k % 10 == 0 || k == n {
-                eprintln!("animate: frame {k}/{n}");
-            }
-            true
-        },
-    )?;
-    eprintln!(
-        "animate: {} frames {}×{}, render {:.0} ms, GIF encode {:.0} ms{}",
-        report.frames,
-        report.width,
-        report.height,
-        report.render_ms,
-        report.encode_ms,
-        out.map(|p| format!(", wrote {}", p.display()))
-            .unwrap_or_default()
-    );
-    Ok(AnimateOut {
-        gif: out.map(|p| p.display().to_string()),
-        frames_dir: frames_dir.map(|p| p.display().to_string()),
-        avoid: !no_avoid,
-        path_length: plan.path_length,
-        report,
-    })
-}
-
-/// `animate --json`: what was written and how long it took.
-#[derive(serde::Serialize)]
-pub struct AnimateOut {
-    /// The GIF written, if any.
-    pub gif: Option<String>,
-    /// The folder of PNG frames, if any.
-    pub frames_dir: Option<String>,
-    /// Whether the path avoids the input singularities.
-    pub avoid: bool,
-    /// Length of the animated path in R⁶.
-    pub path_length: f64,
-    /// Frames, size and timings.
-    #[serde(flatten)]
-    pub report: fivebar::render::export::AnimationReport,
-}
-
-/// `fivebar bench render`: frame time with 100k splats at 1280×800 (manifold view, lit),
-/// the composite at the same size, and a 120-frame GIF at 960×600.
-pub fn bench_render(json: bool) -> Result<()> {
-    let design = Design::builtin("case2")?;
-    let mut renderer = renderer()?;
-    let adapter = renderer.gpu().describe();
-    let mut pts = Scene::fk_grid_points(&design, 300);
-    anyhow::ensure!(
-        pts.len() >= 100_000,
-        "grid too coarse: {} points",
-        pts.len()
-    );
-    pts.truncate(100_000);
-    let (colors, legend) = fivebar::render::coloring::by_working_mode(&design, &pts);
-    let mut s = Scene::new(&design);
-    s.splat_px = 1.6;
-    s.set_points(pts, colors, legend);
-    let time = |r: &mut Renderer, s: &Scene, view: View, n: usize| -> Result<f64> {
-        let (canvas, _) = fivebar::render::views::compose(s, view, 1280, 800, r.atlas());
-        r.render_image(&canvas)?; // warm-up (pipelines, targets)
-        let t = std::time::Instant::now();
-        for _ in 0..n {
-            r.render_image(&canvas)?;
-        }
-        Ok(t.elapsed().as_secs_f64() * 1e3 / n as f64)
-    };
-    let manifold_ms = time(&mut renderer, &s, View::Manifold, 5)?;
-    let all_ms = time(&mut renderer, &s, View::All, 3)?;
-    // GIF: the composite with a path (an IK chord) and the 100k points.
-    let path: Vec<Config> = (0..=40)
-        .filter_map(|k| {
-            let t = k as f64 / 40.0;
-            design
-                .inverse_kinematics(-1.0 + 1.8 * t, -0.7)
-                .ok()
-                .map(|v| v[0].config)
-        })
-        .collect();
-    s.paths.push(ScenePath {
-        configs: path,
-        color: palette::PATH,
-        label: "chord".into(),
-        ellipses: true,
-    });
-    let gif = std::env::temp_dir().join(format!("fivebar-bench-{}.gif", std::process::id()));
-    let t = std::time::Instant::now();
-    let rep = animate(
-        &mut renderer,
-        &s,
-        View::All,
-        960,
-        600,
-        120,
-        Some(&gif),
-        None,
-        50,
-        |_, _| true,
-    )?;
-    let gif_s = t.elapsed().as_secs_f64();
-    let _ = std::fs::remove_file(&gif);
-    let out = serde_json::json!({
-        "adapter": adapter,
-        "splats": 100_000,
-        "manifold_1280x800_ms_per_frame": manifold_ms,
-        "composite_1280x800_ms_per_frame": all_ms,
-        "gif_120_frames_960x600_s": gif_s,
-        "gif_render_ms": rep.render_ms,
-        "gif_encode_ms": rep.encode_ms,
-    });
-    if json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
-    } else {
-        println!("adapter: {adapter}");
-        println!(
-            "manifold view, 100k splats, 1280×800: {manifold_ms:.1} ms/frame (incl. readback)"
-        );
-        println!("composite (3 views × 100k splats), 1280×800: {all_ms:.1} ms/frame");
-        println!(
-            "GIF 120 frames 960×600: {gif_s:.1} s (render {:.1} s, encode {:.1} s)",
-            rep.render_ms / 1e3,
-            rep.encode_ms / 1e3
-        );
-    }
-    Ok(())
 }
 
 /// Arguments of `fivebar render`.

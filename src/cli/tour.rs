@@ -13,7 +13,7 @@ use fivebar::model::config::distance;
 use fivebar::render::View;
 use fivebar::render::export::{render_view, save_gif, save_png};
 use fivebar::render::stages::{Stage, stage_scene};
-use fivebar::roadmap::build::{BuildOptions, node_modes};
+use fivebar::roadmap::build::BuildOptions;
 use fivebar::roadmap::plan::Planner;
 use fivebar::roadmap::shorten::{ShortenOptions, Shortener};
 
@@ -64,8 +64,9 @@ pub fn run(a: &TourArgs, json: bool) -> Result<()> {
     let (r, _) = super::progress::load_or_build_with_bar(&design, &opts, &a.roadmap.cache)?;
     // The path: the two nodes farthest apart of the largest input mode (every node of a
     // mode is reachable from every other with avoidance).
-    let modes = node_modes(&r.graph, &r.keep, &r.crosses_output);
-    let members: Vec<usize> = (0..r.graph.nodes.len())
+    let r = std::sync::Arc::new(r);
+    let modes = r.modes();
+    let members: Vec<usize> = (0..r.graph().nodes.len())
         .filter(|&i| modes.input.labels[i] == Some(0))
         .collect();
     let step = (members.len() / 300).max(1);
@@ -73,28 +74,28 @@ pub fn run(a: &TourArgs, json: bool) -> Result<()> {
     let mut best = (0.0, 0, 0);
     for (k, &i) in picks.iter().enumerate() {
         for &j in &picks[k + 1..] {
-            let d = distance(&r.graph.nodes[i], &r.graph.nodes[j]);
+            let d = distance(&r.graph().nodes[i], &r.graph().nodes[j]);
             if d > best.0 {
                 best = (d, i, j);
             }
         }
     }
     let path = if best.0 > 0.0 {
-        let planner = Planner::new(&design, &r.graph, &r.node_clearance, &r.keep);
+        let planner = Planner::new(&design, r.clone());
         let shortener = Shortener::new(
             &design,
-            ShortenOptions::for_plan(true, r.threshold, opts.seed),
+            ShortenOptions::for_plan(true, r.threshold(), opts.seed),
         )?;
         let (s, g) = (
             fivebar::model::Config {
-                z: r.graph.nodes[best.1],
+                z: r.graph().nodes[best.1],
             },
             fivebar::model::Config {
-                z: r.graph.nodes[best.2],
+                z: r.graph().nodes[best.2],
             },
         );
         let plan = super::progress::with_progress("tour: planning the path", |c, _| {
-            planner.plan_shortened(&s, &g, true, r.threshold, &shortener, c)
+            planner.plan_shortened(&s, &g, true, &shortener, c)
         })?;
         Some(plan.path)
     } else {

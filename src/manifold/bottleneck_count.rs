@@ -103,7 +103,7 @@ pub fn bottleneck_system_at_random_parameters(
 ) -> (Vec<Poly>, Vec<Vec<usize>>) {
     let f: Vec<Poly> = f_in.iter().map(Poly::normalized).collect();
     let (n, k) = (f[0].n_vars(), f.len());
-    let (polys, nv, np) = super::wfs::bottleneck_polys(&f);
+    let (polys, nv, np) = super::bottleneck_equations::bottleneck_polys(&f);
     let mut parameters: Vec<f64> = (0..np).map(|_| rng.normal()).collect();
     if symmetric {
         // a (k), b (k), c (n), e (n): b = a, e = −c.

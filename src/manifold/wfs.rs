@@ -45,6 +45,11 @@
 //! monodromy finds brings its swap for free, and only one of each pair is tracked to the
 //! (symmetric) real target, since σ maps the straight segment between two symmetric
 //! parameter points to itself and so one path to the other (same bottleneck, ends swapped).
+//!
+//! The equations live in [`super::bottleneck_equations`]; this file is the search. Why one
+//! file, past the ~600 lines a file may have (a third of it tests): the rounds (monodromy,
+//! tracking the new solutions to the target, the geometric test, the stop rule) update one
+//! estimate and one set of known solutions, and the stop rule reads all of it.
 //! Case 1 and Case 2: 3694 generic solutions = 1823 pairs + 48 fixed points, 1871 target paths
 //! instead of 3694, 12–13 rounds instead of 18 (both with two stale rounds; 18–19 with the
 //! default eight).
@@ -70,7 +75,10 @@ pub const TARGET_ENDGAME_ROUNDS: usize = 6;
 /// 2026-12-18: 17 failed target paths after detours → 0, the target stage 3.9 s → 2.8 s
 /// because fewer paths need detours, the same 84 / 16 bottlenecks and W; Case 1 16 → 4).
 pub const TARGET_OPEN_LOOP_RETRIES: usize = 1;
-use crate::nag::{C64, Coordinates, Parallelism, PolySystem, Rng, SolveOptions};
+use super::bottleneck_equations::{
+    bottleneck_system, projective_bottleneck_system, swap, to_chart,
+};
+use crate::nag::{C64, Coordinates, Parallelism, Rng, SolveOptions};
 use crate::poly::Poly;
 
 /// When the bottleneck search stops.
@@ -192,6 +200,15 @@ impl Default for WfsOptions {
     }
 }
 
+/// Why the bottleneck search failed.
+#[derive(Debug, thiserror::Error)]
+pub enum WfsError {
+    /// The distance solver of C for the geometric tests could not be set up, or a homotopy
+    /// of the search failed as a whole.
+    #[error("the bottleneck search: {0}")]
+    Critical(#[from] crate::nag::critical::CriticalError),
+}
+
 /// A real 2-bottleneck (base frame for designs; the equations' frame for
 /// [`estimate_wfs_of`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -256,108 +273,12 @@ pub struct WfsEstimate {
     pub setup_ms: f64,
 }
 
-/// The swap σ(z1, z2, λ, μ) = (z2, z1, −μ, −λ) (n coordinates, k equations): it maps a
-/// solution at parameters (a, b, c, e) to one at (b, a, −e, −c), so at symmetric parameters
-/// (a = b, c = −e, the start and the real target) it permutes the solutions.
-fn swap(x: &[C64], n: usize, k: usize) -> Vec<C64> {
-    let (z1, rest) = x.split_at(n);
-    let (z2, rest) = rest.split_at(n);
-    let (lambda, mu) = rest.split_at(k);
-    let mut y = z2.to_vec();
-    y.extend_from_slice(z1);
-    y.extend(mu.iter().map(|m| -m));
-    y.extend(lambda.iter().map(|l| -l));
-    y
-}
-
-/// The bottleneck system with its parameters: variables z1 (n), z2 (n), λ (k), μ (k);
-/// parameters a (k), b (k), c (n), e (n).
-fn bottleneck_system(f: &[Poly]) -> PolySystem {
-    let (polys, nv, np) = bottleneck_polys(f);
-    PolySystem::from_polys(&polys, nv, np)
-}
-
-/// The bottleneck system homogenised in its variables with a new last variable h (the
-/// parameters stay coefficients), plus the chart `chart`·(x, h) = 1: nv + 1 equations in
-/// nv + 1 variables, the same parameters. Paths that leave every bounded set as the
-/// parameters reach the real target end with h → 0 and are classified at infinity, instead of
-/// failing the endgame in affine coordinates (which cost a detour each).
-fn projective_bottleneck_system(f: &[Poly], chart: &[C64]) -> PolySystem {
-    let (polys, nv, np) = bottleneck_polys(f);
-    let mut sys = PolySystem::new(nv + 1, np);
-    for p in &polys {
-        let d = p
-            .terms()
-            .map(|(e, _)| e[..nv].iter().sum::<u32>())
-            .max()
-            .unwrap_or(0);
-        let terms: Vec<(C64, Vec<u32>)> = p
-            .terms()
-            .map(|(e, c)| {
-                let mut e2 = e[..nv].to_vec();
-                e2.push(d - e[..nv].iter().sum::<u32>());
-                e2.extend_from_slice(&e[nv..]);
-                (C64::new(c, 0.0), e2)
-            })
-            .collect();
-        sys.push_terms(&terms);
-    }
-    sys.push_linear(chart, C64::new(-1.0, 0.0));
-    sys
-}
-
-/// `x` (affine) in the chart of [`projective_bottleneck_system`].
-fn to_chart(x: &[C64], chart: &[C64]) -> Vec<C64> {
-    let mut y = x.to_vec();
-    y.push(C64::new(1.0, 0.0));
-    let s: C64 = chart.iter().zip(&y).map(|(a, v)| a * v).sum();
-    y.iter().map(|v| v / s).collect()
-}
-
-/// The bottleneck polynomials in nv + np variables (variables first), nv and np.
-// Index loops over the equations read best as index loops.
-#[allow(clippy::needless_range_loop)]
-pub(crate) fn bottleneck_polys(f: &[Poly]) -> (Vec<Poly>, usize, usize) {
-    let n = f[0].n_vars();
-    let k = f.len();
-    let nv = 2 * n + 2 * k;
-    let np = 2 * k + 2 * n;
-    let tot = nv + np;
-    let var = |i: usize| Poly::var(tot, i);
-    let z1: Vec<usize> = (0..n).collect();
-    let z2: Vec<usize> = (n..2 * n).collect();
-    let f1: Vec<Poly> = f.iter().map(|p| p.embed(tot, &z1)).collect();
-    let f2: Vec<Poly> = f.iter().map(|p| p.embed(tot, &z2)).collect();
-    let mut polys = Vec::with_capacity(nv);
-    for j in 0..k {
-        polys.push(&f1[j] - &var(nv + j));
-    }
-    for j in 0..k {
-        polys.push(&f2[j] - &var(nv + k + j));
-    }
-    for i in 0..n {
-        let mut e = &var(i) - &var(n + i);
-        for j in 0..k {
-            e = &e - &(&var(2 * n + j) * &f1[j].derivative(i));
-        }
-        polys.push(&e - &var(nv + 2 * k + i));
-    }
-    for i in 0..n {
-        let mut e = &var(i) - &var(n + i);
-        for j in 0..k {
-            e = &e - &(&var(2 * n + k + j) * &f2[j].derivative(n + i));
-        }
-        polys.push(&e - &var(nv + 2 * k + n + i));
-    }
-    (polys, nv, np)
-}
-
 /// Estimates wfs(C) for a design (see the module docs); bottlenecks in the base frame.
 pub fn estimate_wfs(
     design: &Design,
     options: &WfsOptions,
     progress: &mut (dyn FnMut(&WfsEstimate) + Send),
-) -> Result<WfsEstimate, crate::nag::critical::CriticalError> {
+) -> Result<WfsEstimate, WfsError> {
     let sys = design.system();
     let mut est = estimate_wfs_of(&sys.f, design.length_scale(), options, progress)?;
     let frame = *design.frame();
@@ -382,10 +303,20 @@ pub fn estimate_wfs_of(
     length_scale: f64,
     options: &WfsOptions,
     progress: &mut (dyn FnMut(&WfsEstimate) + Send),
-) -> Result<WfsEstimate, crate::nag::critical::CriticalError> {
-    options
+) -> Result<WfsEstimate, WfsError> {
+    Ok(options
         .parallelism
-        .install(|| wfs_rounds(f_in, length_scale, options, progress))
+        .install(|| wfs_rounds(f_in, length_scale, options, progress))?)
+}
+
+impl WfsEstimate {
+    /// The progress line of one round of the search.
+    pub fn round_line(&self) -> String {
+        format!(
+            "wfs round {}: {} generic solutions, {} geometric bottlenecks",
+            self.rounds, self.generic_solutions, self.geometric_bottlenecks
+        )
+    }
 }
 
 /// The work of [`estimate_wfs_of`], on the pool it installed.
@@ -677,6 +608,7 @@ fn wfs_rounds(
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use crate::manifold::bottleneck_equations::bottleneck_polys;
 
     /// The projective system vanishes at the chart image of every solution of the affine one
     /// (same parameters), and its homogenising coordinate is what makes the point finite.

@@ -22,7 +22,7 @@
 //! degree 3 with one variable (x·p·p).
 
 use super::C64;
-use super::system::{MAX_SERIES_ORDER, Series, series_mul_n};
+use super::series::{MAX_SERIES_ORDER, Series, series_mul_n};
 
 /// Highest total degree of a term the expanded form takes.
 pub const MAX_DEGREE: usize = 4;

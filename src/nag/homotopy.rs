@@ -2,7 +2,8 @@
 //! HomotopyContinuation.jl; t may be complex (the Cauchy endgame circles t = 0).
 
 use super::C64;
-use super::system::{EvalWorkspace, PolySystem, SERIES_ZERO, Series, series_mul};
+use super::series::{SERIES_ZERO, Series, series_mul};
+use super::system::{EvalWorkspace, PolySystem};
 
 /// A square homotopy H: ℂⁿ × ℂ → ℂⁿ.
 pub trait Homotopy: Sync {
@@ -22,7 +23,7 @@ pub trait Homotopy: Sync {
     );
     /// H(x, t) only (the simplified Newton iterations of the corrector).
     fn evaluate_values(&self, x: &[C64], t: C64, ws: &mut HomotopyWorkspace, h: &mut [C64]);
-    /// The s^order coefficient (1 ≤ order ≤ [`super::system::MAX_SERIES_ORDER`]) of
+    /// The s^order coefficient (1 ≤ order ≤ [`super::series::MAX_SERIES_ORDER`]) of
     /// H(x(s), t0 + dt·s), one per equation, for the series `x` (one per variable;
     /// coefficients from `order` up must be zero: the one being solved for and beyond). The
     /// tracker's predictor reads the path's Taylor coefficients from it.

@@ -4,6 +4,9 @@
 //!
 //! - [`system`]: compiled systems with parameters, allocation-free evaluation.
 //! - [`compiled`]: the expanded-monomial evaluator `system` uses for low-degree terms.
+//! - [`series`]: truncated power series, what both evaluate on for the Taylor predictor.
+//! - [`benchmark_systems`]: katsura-n, cyclic-n and dense random systems with known root
+//!   counts (tests, `fivebar bench nag`).
 //! - [`homotopy`]: straight-line (γ-trick) and parameter homotopies, t from 1 to 0.
 //! - [`tracker`]: predictor (Padé (2,1) by default, RK4 as a reference), Newton corrector, step
 //!   control.
@@ -24,6 +27,7 @@
 // Index loops over small dense vectors and matrices read best as index loops.
 #![allow(clippy::needless_range_loop)]
 
+pub mod benchmark_systems;
 pub mod compiled;
 pub mod critical;
 pub mod dd;
@@ -37,9 +41,9 @@ pub mod parallelism;
 pub mod point_set;
 pub mod precise;
 pub mod rng;
+pub mod series;
 pub mod solve;
 pub mod system;
-pub mod systems;
 pub mod tracker;
 
 /// Complex double.

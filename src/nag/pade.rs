@@ -20,7 +20,7 @@
 use super::C64;
 use super::homotopy::{Homotopy, HomotopyWorkspace};
 use super::linalg::{Lu, norm_inf, norm_inf_of};
-use super::system::{SERIES_ZERO, Series};
+use super::series::{SERIES_ZERO, Series};
 
 /// The highest Taylor coefficient computed.
 pub const ORDER: usize = 3;
@@ -115,8 +115,8 @@ impl PadePredictor {
 mod tests {
     use super::*;
     use crate::nag::Rng;
+    use crate::nag::benchmark_systems::katsura;
     use crate::nag::solve::total_degree_homotopy;
-    use crate::nag::systems::katsura;
     use crate::nag::tracker::{Tracker, TrackerOptions};
 
     /// The Taylor coefficients agree with finite differences of the path itself (points on

@@ -257,7 +257,7 @@ fn norm_inf(x: &[Cdd]) -> f64 {
     x.iter().map(|v| v.norm()).fold(0.0, f64::max)
 }
 
-/// Which right-hand side [`Tracker::solve_at`] takes.
+/// Which right-hand side [`PreciseTracker::solve_at`] takes.
 #[derive(Clone, Copy)]
 enum Rhs {
     /// H: the Newton update.
@@ -267,12 +267,12 @@ enum Rhs {
 }
 
 /// The tracker's state: the homotopy and its buffers.
-struct Tracker {
+struct PreciseTracker {
     h: PreciseHomotopy,
     eval: Evaluation,
 }
 
-impl Tracker {
+impl PreciseTracker {
     /// −J⁻¹·v at (x, t) into `out`, v = H (the Newton update) or ∂H/∂t (the velocity ẋ);
     /// None where J is singular or the result is not finite.
     fn solve_at(&mut self, x: &[Cdd], t: Dd, rhs: Rhs, out: &mut [Cdd]) -> Option<()> {
@@ -328,7 +328,7 @@ pub fn track_precisely(
 ) -> Result<PreciseEnd, PreciseFailure> {
     let h = PreciseHomotopy::new(system, p_start, p_target);
     let n = h.n;
-    let mut tracker = Tracker {
+    let mut tracker = PreciseTracker {
         eval: Evaluation {
             values: vec![Cdd::ZERO; n],
             jac: vec![Cdd::ZERO; n * n],

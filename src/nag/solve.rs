@@ -27,7 +27,7 @@
 //! reaches only the tracking tolerance (κ below `singular_condition`) called ill-conditioned,
 //! `Singular { winding: 1 }`, as the endgame would conclude.
 //!
-//! Why one file (971 lines, 90 of them tests): tracking a batch, re-tracking end points that
+//! Why one file, past the ~600 lines a file may have: tracking a batch, re-tracking end points that
 //! coincide, the endgame hand-over, detours of failed parameter paths and the classification
 //! of every end point all read and write the same per-path record ([`PathResult`]) under one
 //! rule — every path ends in exactly one status and nothing is dropped — which stays checkable

@@ -15,35 +15,19 @@
 //!
 //! [`PolySystem::evaluate_series_coeffs`] evaluates the system on truncated power series
 //! (Taylor mode): given x(s) and p(s) as series in s, it returns the top coefficients (up to
-//! order K ≤ [`MAX_SERIES_ORDER`]) of f(x(s); p(s)). The tracker's predictor reads the path's
+//! order K ≤ [`MAX_SERIES_ORDER`], [`super::series`]) of f(x(s); p(s)). The tracker's predictor reads the path's
 //! Taylor coefficients from it (one solve per order with the factorisation it already has).
+//!
+//! Why one file, past the ~600 lines a file may have (a quarter of it tests): one type, its
+//! construction and its three evaluations (values and Jacobian, parameter derivative, series),
+//! which must read the same term tables the same way; the series type is
+//! [`super::series`], the expanded fast path [`super::compiled`].
 
 use crate::poly::Poly;
 
 use super::C64;
 use super::compiled::ExpandedTerms;
-
-/// Highest order of the truncated power series [`Series`].
-pub const MAX_SERIES_ORDER: usize = 4;
-
-/// A power series in s truncated after s^[`MAX_SERIES_ORDER`]: coefficient k at index k.
-pub type Series = [C64; MAX_SERIES_ORDER + 1];
-
-/// The series 0.
-pub const SERIES_ZERO: Series = [C64::new(0.0, 0.0); MAX_SERIES_ORDER + 1];
-
-/// a·b truncated after s^order (coefficients above `order` are left 0).
-#[inline]
-pub fn series_mul(a: &Series, b: &Series, order: usize) -> Series {
-    let mut c = SERIES_ZERO;
-    for i in 0..=order {
-        let ai = a[i];
-        for j in 0..=order - i {
-            c[i + j] += ai * b[j];
-        }
-    }
-    c
-}
+use super::series::{MAX_SERIES_ORDER, SERIES_ZERO, Series, series_mul_n};
 
 /// One factor `input^exp` of a term (input = variable index, or n_vars + parameter index).
 #[derive(Clone, Copy, Debug)]
@@ -94,19 +78,6 @@ pub struct EvalWorkspace {
     /// Variables then parameters (the expanded evaluator's inputs).
     inputs: Vec<C64>,
     series_inputs: Vec<Series>,
-}
-
-/// a·b truncated to N coefficients (unrolled for each N; `b` is read up to its N-th
-/// coefficient, so a whole [`Series`] serves).
-#[inline(always)]
-pub(super) fn series_mul_n<const N: usize>(a: &[C64; N], b: &[C64]) -> [C64; N] {
-    let mut c = [C64::new(0.0, 0.0); N];
-    for i in 0..N {
-        for j in 0..N - i {
-            c[i + j] += a[i] * b[j];
-        }
-    }
-    c
 }
 
 impl PolySystem {

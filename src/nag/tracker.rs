@@ -41,7 +41,7 @@
 //! million instructions per segment path, `docs/benchmarks.md`, session 16), 3 full ones
 //! for RK4.
 //!
-//! Why one file (934 lines, 97 of them tests): the predictor, the corrector and the step
+//! Why one file, past the ~600 lines a file may have: the predictor, the corrector and the step
 //! control share one step's state (the LU factors the corrector made and the next predictor
 //! reuses, the contraction θ that sizes the next step, the Padé trust region); split apart,
 //! that state would have to be passed around or made public, and the
@@ -903,8 +903,8 @@ mod tests {
     #[test]
     fn the_loose_tolerance_stops_at_the_checkpoint() {
         use crate::nag::Rng;
+        use crate::nag::benchmark_systems::katsura;
         use crate::nag::solve::total_degree_homotopy;
-        use crate::nag::systems::katsura;
         let mut rng = Rng::new(3);
         let (h, starts, _) = total_degree_homotopy(&katsura(3), &mut rng);
         let n = starts[0].len();

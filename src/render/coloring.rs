@@ -132,7 +132,7 @@ pub type ColoredPoints = (Vec<[f64; 6]>, Vec<Rgba>, Vec<(String, Rgba)>);
 /// closed-form FK grid of `grid_n × grid_n` inputs (both branches).
 pub fn scene_points(
     design: &Design,
-    roadmap: Option<&crate::roadmap::cache::CachedRoadmap>,
+    roadmap: Option<&crate::roadmap::Roadmap>,
     coloring: Coloring,
     min_mode_fraction: f64,
     grid_n: usize,
@@ -150,14 +150,14 @@ pub fn scene_points(
         };
         return Ok((pts, c, l));
     };
-    let pts = r.graph.nodes.clone();
-    let min_size = crate::roadmap::build::min_mode_size(min_mode_fraction, pts.len());
+    let pts = r.graph().nodes.clone();
+    let min_size = crate::roadmap::modes::min_mode_size(min_mode_fraction, pts.len());
     let (c, l) = match coloring {
-        Coloring::Clearance => by_clearance(&r.node_clearance),
+        Coloring::Clearance => by_clearance(&r.node_clearance().hi),
         Coloring::WorkingMode => by_working_mode(design, &pts),
         Coloring::Branch => by_branch(design, &pts),
         modes => {
-            let m = crate::roadmap::build::node_modes(&r.graph, &r.keep, &r.crosses_output);
+            let m = r.modes();
             match modes {
                 Coloring::InputMode => by_labels(&m.input, min_size, "input"),
                 Coloring::OutputMode => by_labels(&m.output, min_size, "output"),

@@ -6,7 +6,7 @@
 //! one triangle per splat) rather than instanced: software rasterisers pay a fixed cost per
 //! instance, which dominated 100k-point frames on lavapipe.
 //!
-//! Why one file (~650 lines): the three pipelines share the frame's device resources (the
+//! Why one file, past the ~600 lines a file may have: the three pipelines share the frame's device resources (the
 //! MSAA colour and depth targets, the resolve texture, the camera uniforms and the
 //! bind-group layouts) and are recorded into one render pass in a fixed order; splitting
 //! them would spread that order over files.

@@ -8,8 +8,8 @@ use super::coloring::{Coloring, scene_points};
 use super::palette;
 use super::views::{Scene, SceneEdges, ScenePath};
 use crate::model::{Config, Design};
-use crate::roadmap::build::{min_mode_size, node_modes};
-use crate::roadmap::cache::CachedRoadmap;
+use crate::roadmap::Roadmap;
+use crate::roadmap::modes::min_mode_size;
 
 /// A stage of the method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -69,16 +69,16 @@ const EDGE_PRUNED: [u8; 4] = [214, 39, 40, 60];
 /// modes, as in the build.
 pub fn stage_scene(
     design: &Design,
-    r: &CachedRoadmap,
+    r: &Roadmap,
     path: Option<&[[f64; 6]]>,
     stage: Stage,
     min_mode_fraction: f64,
 ) -> Result<Scene, super::RenderError> {
-    let n = r.graph.nodes.len();
-    let edges = r.graph.undirected_edges();
-    let pruned = r.keep.iter().filter(|k| !**k).count();
+    let n = r.graph().nodes.len();
+    let edges = r.graph().undirected_edges();
+    let pruned = r.keep().iter().filter(|k| !**k).count();
     let min_size = min_mode_size(min_mode_fraction, n);
-    let modes = node_modes(&r.graph, &r.keep, &r.crosses_output);
+    let modes = r.modes();
     let coloring = match stage {
         Stage::Sample | Stage::RadiusGraph | Stage::Pruned => None,
         Stage::Clearance => Some(Coloring::Clearance),
@@ -93,7 +93,7 @@ pub fn stage_scene(
             s.set_points(pts, colors, legend);
         }
         None => s.set_points(
-            r.graph.nodes.clone(),
+            r.graph().nodes.clone(),
             vec![palette::INK; n],
             vec![(format!("sample ({n} points)"), palette::INK)],
         ),
@@ -102,9 +102,9 @@ pub fn stage_scene(
     let edge_set = |keep: bool, color, label: String| SceneEdges {
         segments: edges
             .iter()
-            .zip(&r.keep)
+            .zip(r.keep())
             .filter(|(_, k)| **k == keep)
-            .map(|(&(i, j, _), _)| (r.graph.nodes[i as usize], r.graph.nodes[j as usize]))
+            .map(|(&(i, j, _), _)| (r.graph().nodes[i as usize], r.graph().nodes[j as usize]))
             .collect(),
         color,
         label,
@@ -113,31 +113,32 @@ pub fn stage_scene(
     let all_edges = || SceneEdges {
         segments: edges
             .iter()
-            .map(|&(i, j, _)| (r.graph.nodes[i as usize], r.graph.nodes[j as usize]))
+            .map(|&(i, j, _)| (r.graph().nodes[i as usize], r.graph().nodes[j as usize]))
             .collect(),
         color: EDGE_KEPT,
         label: format!("radius-graph edges ({})", edges.len()),
         width_px: 0.7,
     };
     let caption = match stage {
-        Stage::Sample => format!("ε-sample: {n} points, ε = {:.4}", r.epsilon),
+        Stage::Sample => format!("ε-sample: {n} points, ε = {:.4}", r.epsilon()),
         Stage::RadiusGraph => {
             s.edges.push(all_edges());
             format!(
                 "radius graph: {} edges between points closer than r(ε) = {:.4}",
                 edges.len(),
-                r.graph.radius
+                r.graph().radius
             )
         }
         Stage::Clearance => {
             let (lo, hi) = r
-                .node_clearance
+                .node_clearance()
+                .hi
                 .iter()
                 .fold((f64::INFINITY, 0.0f64), |(a, b), &c| (a.min(c), b.max(c)));
             format!(
                 "distance to I of every node (24 homotopy paths each): {lo:.4} to {hi:.4}; \
                  T = {:.4}",
-                r.threshold
+                r.threshold()
             )
         }
         Stage::Pruned => {
@@ -154,7 +155,7 @@ pub fn stage_scene(
             format!(
                 "pruned graph: {pruned} of {} edges closer to I than T = {:.4} dropped",
                 edges.len(),
-                r.threshold
+                r.threshold()
             )
         }
         Stage::InputModes | Stage::OutputModes | Stage::IoModes => {

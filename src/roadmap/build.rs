@@ -1,5 +1,5 @@
 //! The whole pipeline for one design: W → ε → sample → radius graph → the chords that follow C
-//! ([`super::shortcut`], a departure from the paper) → node and edge clearances → pruning at T
+//! ([`super::chord_filter`], a departure from the paper) → node and edge clearances → pruning at T
 //! → input, output and input/output modes → their check against the exact topology
 //! ([`super::mode_check`]).
 
@@ -12,39 +12,17 @@ use crate::manifold::wfs::{WfsEstimate, WfsOptions, WfsStop, estimate_wfs};
 use crate::model::Design;
 use crate::nag::Parallelism;
 
+use crate::progress::Control;
+
 use super::accel::AccelClearance;
-use super::graph::{Components, Control, RadiusGraph, components, radius_for_epsilon};
-use super::mode_check::{TopologyCheck, check_topology};
-use super::prune::{Brackets, EdgeClearance, EdgeStats, Solvers, node_brackets, settle_edges};
-use super::shortcut::{
-    ChordTest, ShortcutStats, output_flags_from_ends, remove_shortcuts, signs_of,
+use super::chord_filter::{
+    ChordStats, ChordTest, EdgeFlags, output_flags_from_ends, remove_off_c_chords, signs_of,
 };
-
-/// The three mode labellings of the nodes.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct NodeModes {
-    /// Components of the pruned graph.
-    pub input: Components,
-    /// Components after removing the edges that cross an output singularity (not pruned).
-    pub output: Components,
-    /// Both removed.
-    pub io: Components,
-}
-
-/// Input, output and input/output modes of a radius graph with `keep` and `crosses_output`
-/// (both aligned with [`RadiusGraph::undirected_edges`]; see [`super::shortcut`]).
-pub fn node_modes(graph: &RadiusGraph, keep: &[bool], crosses_output: &[bool]) -> NodeModes {
-    let input = components(graph, keep, true);
-    let output_keep: Vec<bool> = crosses_output.iter().map(|c| !c).collect();
-    let output = components(graph, &output_keep, true);
-    let io_keep: Vec<bool> = keep
-        .iter()
-        .zip(crosses_output)
-        .map(|(k, c)| *k && !c)
-        .collect();
-    let io = components(graph, &io_keep, true);
-    NodeModes { input, output, io }
-}
+use super::graph::{Components, RadiusGraph, radius_for_epsilon};
+use super::mode_check::{TopologyCheck, check_topology};
+use super::modes::{NodeModes, min_mode_size, node_modes};
+use super::prune::{Brackets, EdgeStats, Solvers, node_brackets, settle_edges};
+use super::roadmap::Roadmap;
 
 /// Kept edges whose ends have opposite signs of g (different assembly branches).
 pub fn edges_joining_branches(design: &Design, graph: &RadiusGraph, keep: &[bool]) -> usize {
@@ -69,12 +47,6 @@ fn mode_branches(design: &Design, graph: &RadiusGraph, input: &Components) -> Ve
         }
     }
     out
-}
-
-/// Components smaller than this are listed but not counted as modes: `fraction` of the
-/// `nodes`, rounded up, at least 1.
-pub fn min_mode_size(fraction: f64, nodes: usize) -> usize {
-    ((fraction * nodes as f64).ceil() as usize).max(1)
 }
 
 /// Default factor on ε = factor · W / 2. The paper's 2ε = W (factor 1) makes r(ε) ≈ 5.24 ε ≈
@@ -111,7 +83,7 @@ pub struct BuildOptions {
     /// Sample C with the general coordinate-slice sampler (parameter homotopies) instead of
     /// the closed-form charts.
     pub general_sampler: bool,
-    /// Keep only the chords that follow C (tube and sign tests, [`super::shortcut`]). `false`
+    /// Keep only the chords that follow C (tube and sign tests, [`super::chord_filter`]). `false`
     /// is the paper's plain radius graph, for comparison: its chords can join sheets of C
     /// through ambient space and merge input modes.
     pub follow_c: bool,
@@ -232,8 +204,8 @@ pub struct BuildReport {
     pub edges_pruned: usize,
     /// Edges of the plain radius graph, before the chords that do not follow C were removed.
     pub radius_graph_edges: usize,
-    /// The tube and sign tests ([`super::shortcut`]); `None` when switched off.
-    pub shortcut_edges_removed: Option<ShortcutStats>,
+    /// The tube and sign tests ([`super::chord_filter`]); `None` when switched off.
+    pub shortcut_edges_removed: Option<ChordStats>,
     /// Bracket width δ of the accelerated clearance (0 when off). δ comes from the chords and
     /// turning of the sampled curve of I with the turning doubled: a heuristic bound, checked
     /// against the exact homotopies in tests, not a proof.
@@ -296,9 +268,12 @@ pub enum BuildError {
     /// No geometric bottleneck, so no ε.
     #[error("no geometric bottleneck was found, so W and ε are undefined; give ε explicitly")]
     NoBottleneck,
-    /// The homotopy set-up failed.
+    /// The homotopy set-up of the clearance solvers failed.
     #[error(transparent)]
     Critical(#[from] crate::nag::critical::CriticalError),
+    /// The bottleneck search for W failed.
+    #[error(transparent)]
+    Wfs(#[from] crate::manifold::wfs::WfsError),
     /// Sampling was refused.
     #[error(transparent)]
     Sample(#[from] crate::manifold::sample::SampleError),
@@ -319,7 +294,7 @@ pub fn build_roadmap(
     design: &Design,
     options: &BuildOptions,
     progress: &mut (dyn FnMut(&str) + Send),
-) -> Result<Built, BuildError> {
+) -> Result<(Roadmap, BuildReport), BuildError> {
     build_roadmap_with(design, options, progress, &Control::default())
 }
 
@@ -330,8 +305,20 @@ pub fn build_roadmap_with(
     options: &BuildOptions,
     progress: &mut (dyn FnMut(&str) + Send),
     control: &Control,
-) -> Result<Built, BuildError> {
+) -> Result<(Roadmap, BuildReport), BuildError> {
     build_roadmap_from(design, options, None, progress, control)
+}
+
+impl BuildOptions {
+    /// The bottleneck search these options ask for (the build's seed, stop rule and threads).
+    pub fn wfs_options(&self) -> WfsOptions {
+        WfsOptions {
+            seed: self.seed,
+            stop: self.wfs_stop,
+            parallelism: self.parallelism,
+            ..WfsOptions::default()
+        }
+    }
 }
 
 /// The wfs search with the build's seed, reporting each round to `progress`.
@@ -340,21 +327,9 @@ pub fn estimate_design_wfs(
     options: &BuildOptions,
     progress: &mut (dyn FnMut(&str) + Send),
 ) -> Result<WfsEstimate, BuildError> {
-    Ok(estimate_wfs(
-        design,
-        &WfsOptions {
-            seed: options.seed,
-            stop: options.wfs_stop,
-            parallelism: options.parallelism,
-            ..WfsOptions::default()
-        },
-        &mut |e| {
-            progress(&format!(
-                "wfs round {}: {} generic solutions, {} geometric bottlenecks",
-                e.rounds, e.generic_solutions, e.geometric_bottlenecks
-            ))
-        },
-    )?)
+    Ok(estimate_wfs(design, &options.wfs_options(), &mut |e| {
+        progress(&e.round_line())
+    })?)
 }
 
 /// [`build_roadmap_with`] with the wfs estimate already known (`Some`: it is used when ε is
@@ -366,7 +341,7 @@ pub fn build_roadmap_from(
     known_wfs: Option<WfsEstimate>,
     progress: &mut (dyn FnMut(&str) + Send),
     control: &Control,
-) -> Result<Built, BuildError> {
+) -> Result<(Roadmap, BuildReport), BuildError> {
     options.validate()?;
     options
         .parallelism
@@ -380,7 +355,7 @@ fn build_stages(
     known_wfs: Option<WfsEstimate>,
     progress: &mut (dyn FnMut(&str) + Send),
     control: &Control,
-) -> Result<Built, BuildError> {
+) -> Result<(Roadmap, BuildReport), BuildError> {
     let check = || {
         if control.cancelled() {
             Err(BuildError::Cancelled)
@@ -448,7 +423,7 @@ fn build_stages(
     let t = Instant::now();
     let (graph, flags, shortcuts) = if options.follow_c {
         let test = ChordTest::for_epsilon(epsilon);
-        let (g, f, s) = remove_shortcuts(design, graph, &test, control);
+        let (g, f, s) = remove_off_c_chords(design, graph, &test, control);
         progress(&format!(
             "chords that follow C: {} removed outside the tube δ = {:.4}, {} failed projections, \
              {} cross I",
@@ -460,7 +435,7 @@ fn build_stages(
         (g, f, Some(s))
     } else {
         let crosses_output = output_flags_from_ends(design, &graph);
-        let flags = super::shortcut::EdgeFlags {
+        let flags = EdgeFlags {
             crosses_i: Vec::new(),
             crosses_output,
         };
@@ -506,7 +481,7 @@ fn build_stages(
     check()?;
     progress("node clearances done");
     let t = Instant::now();
-    let mut edge_clearance = EdgeClearance::default();
+    let mut edge_clearance = Brackets::default();
     let keep = settle_edges(
         &solvers,
         accel.as_ref(),
@@ -544,7 +519,11 @@ fn build_stages(
         threshold,
         accel.as_ref(),
     );
-    let NodeModes { input, output, io } = modes;
+    let NodeModes {
+        input,
+        output: output_modes,
+        io: io_modes,
+    } = modes;
     times.modes_ms = ms(t);
     let dn = nodes.hi.clone();
     let mut sorted = dn.clone();
@@ -574,39 +553,30 @@ fn build_stages(
         generic_critical_points,
         generic_critical_points_expected,
         input_modes: input.count_at_least(min_mode_size),
-        output_modes: output.count_at_least(min_mode_size),
-        io_modes: io.count_at_least(min_mode_size),
+        output_modes: output_modes.count_at_least(min_mode_size),
+        io_modes: io_modes.count_at_least(min_mode_size),
         min_mode_size,
         component_sizes: ComponentSizes {
             input: input.sizes.clone(),
-            output: output.sizes,
-            io: io.sizes,
+            output: output_modes.sizes.clone(),
+            io: io_modes.sizes.clone(),
         },
         topology,
         times,
     };
-    Ok(Built {
-        report,
+    let roadmap = Roadmap::from_parts(
+        epsilon,
+        threshold,
         graph,
-        node_clearance: nodes,
-        keep,
+        nodes,
         edge_clearance,
-        crosses_output: flags.crosses_output,
-    })
-}
-
-/// A build's report and data.
-pub struct Built {
-    /// The report.
-    pub report: BuildReport,
-    /// The radius graph.
-    pub graph: RadiusGraph,
-    /// Bracket of D(c) per node.
-    pub node_clearance: Brackets,
-    /// Undirected edges kept at T.
-    pub keep: Vec<bool>,
-    /// Clearance bracket of every undirected edge (exact where solved).
-    pub edge_clearance: EdgeClearance,
-    /// Per undirected edge: it crosses an output singularity ([`super::shortcut`]).
-    pub crosses_output: Vec<bool>,
+        keep,
+        flags.crosses_output,
+    )
+    .with_modes(NodeModes {
+        input,
+        output: output_modes,
+        io: io_modes,
+    });
+    Ok((roadmap, report))
 }

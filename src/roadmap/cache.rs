@@ -1,7 +1,8 @@
-//! Roadmap cache files: a versioned binary file keyed by a hash of the design and the build
-//! settings. A file whose magic, version, key or length does not match is reported and
-//! rebuilt, never trusted. Beside them, the wfs estimate W of each design
-//! ([`load_or_estimate_wfs`], JSON).
+//! Roadmap cache files: a [`Roadmap`] as a versioned binary file keyed by a hash of the design
+//! and the build settings, and the load-or-build policy ([`load_or_build`]). A file whose
+//! magic, version, key or length does not match is reported and rebuilt, never trusted. The
+//! wfs estimate W that a build derives ε from is cached where W lives
+//! ([`crate::manifold::wfs_cache`]).
 //!
 //! Layout (little endian): magic `FIVEBAR-ROADMAP`, u32 version, u64 key, f64 epsilon, f64
 //! radius, f64 threshold, u64 n_nodes, u64 n_directed, then nodes (n × 6 f64), node clearances
@@ -12,15 +13,21 @@
 //! 4), and a trailing u64 FNV-1a checksum of everything before
 //! it.
 //!
-//! Why one file (631 lines, 300 of them tests): the writer and the reader of the layout above
-//! must agree field by field; kept side by side, a field added to one and not the other shows
-//! in the same diff, and the corruption tests exercise both.
+//! Why the writer and the reader share one file: they must agree field by field; kept side by
+//! side, a field added to one and not the other shows in the same diff, and the corruption
+//! tests exercise both.
 
-use std::io::{Read, Write};
+use std::io::Read;
 use std::path::{Path, PathBuf};
 
+use super::build::{BuildError, BuildOptions, build_roadmap_from};
 use super::graph::RadiusGraph;
+use super::prune::Brackets;
+use super::roadmap::Roadmap;
+use crate::manifold::wfs_cache::load_or_estimate_wfs;
 use crate::model::Design;
+use crate::progress::Control;
+use crate::store::{file_stem, fnv1a, key_of, write_atomically};
 
 const MAGIC: &[u8; 15] = b"FIVEBAR-ROADMAP";
 /// Format version; bump on any change of layout or meaning.
@@ -36,28 +43,6 @@ const MAGIC: &[u8; 15] = b"FIVEBAR-ROADMAP";
 /// of a distance solve that end on the same solution are separated and the missing critical
 /// points completed (`nag::critical::duplicates`): a completed point can lower a clearance.
 pub const VERSION: u32 = 8;
-
-/// A built roadmap as stored.
-#[derive(Clone, Debug)]
-pub struct CachedRoadmap {
-    /// ε.
-    pub epsilon: f64,
-    /// The threshold T the keep mask is for.
-    pub threshold: f64,
-    /// The radius graph.
-    pub graph: RadiusGraph,
-    /// D(c) per node: the upper end of its bracket (within the accelerated bracket width of
-    /// the exact value, or exact).
-    pub node_clearance: Vec<f64>,
-    /// Lower ends of the node brackets.
-    pub node_clearance_lo: Vec<f64>,
-    /// Undirected edges kept at T.
-    pub keep: Vec<bool>,
-    /// Clearance bracket per undirected edge (re-thresholding needs no solve outside them).
-    pub edge_clearance: super::graph::EdgeClearance,
-    /// Per undirected edge: it crosses an output singularity (for the output and io modes).
-    pub crosses_output: Vec<bool>,
-}
 
 /// Why a cache file was not used.
 #[derive(Debug, thiserror::Error)]
@@ -83,26 +68,16 @@ pub enum CacheError {
     },
 }
 
-fn fnv1a(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    h
-}
-
 /// The key of a design and build settings (every number that changes the result).
 pub fn cache_key(design: &Design, settings: &[f64]) -> u64 {
-    let p = design.params();
-    let mut bytes = Vec::new();
-    for v in p.to_array().iter().chain(settings) {
-        bytes.extend_from_slice(&v.to_le_bytes());
-    }
-    bytes.extend_from_slice(&VERSION.to_le_bytes());
-    // A new release may build differently with the same settings: never reuse its files.
-    bytes.extend_from_slice(env!("CARGO_PKG_VERSION").as_bytes());
-    fnv1a(&bytes)
+    let numbers: Vec<f64> = design
+        .params()
+        .to_array()
+        .iter()
+        .chain(settings)
+        .copied()
+        .collect();
+    key_of(&numbers, VERSION)
 }
 
 /// Bytes of a file with `n` nodes and `m` directed edges (`None` on overflow).
@@ -120,8 +95,11 @@ fn expected_len(n: usize, m: usize) -> Option<usize> {
 }
 
 /// Whether the CSR arrays describe a symmetric graph without loops: offsets start at 0, never
-/// decrease and end at m; each row's neighbours are in range and strictly increasing; every
-/// edge i → j has its j → i; lengths are finite and ≥ 0.
+/// decrease and end at m; each row's neighbours are in range, not the row itself, and
+/// strictly increasing; every edge i → j has its j → i; lengths are finite and ≥ 0. Linear in
+/// the edges: the rows' lower parts (neighbours j < i), taken in increasing i, must meet the
+/// upper part of each row j in order, one cursor per row (the same walk as
+/// [`RadiusGraph::undirected_index`]).
 fn csr_is_consistent(offsets: &[u32], neighbors: &[u32], lengths: &[f32]) -> bool {
     let n = offsets.len() - 1;
     if offsets[0] != 0 || offsets[n] as usize != neighbors.len() {
@@ -133,25 +111,40 @@ fn csr_is_consistent(offsets: &[u32], neighbors: &[u32], lengths: &[f32]) -> boo
     if lengths.iter().any(|l| !(l.is_finite() && *l >= 0.0)) {
         return false;
     }
-    let row = |i: usize| &neighbors[offsets[i] as usize..offsets[i + 1] as usize];
-    (0..n).all(|i| {
-        let r = row(i);
-        r.windows(2).all(|w| w[0] < w[1])
-            && r.iter().all(|&j| {
-                let j = j as usize;
-                j < n && j != i && row(j).binary_search(&(i as u32)).is_ok()
-            })
-    })
+    let range = |i: usize| offsets[i] as usize..offsets[i + 1] as usize;
+    let rows_ordered = (0..n).all(|i| {
+        let r = &neighbors[range(i)];
+        r.windows(2).all(|w| w[0] < w[1]) && r.iter().all(|&j| (j as usize) < n && j as usize != i)
+    });
+    if !rows_ordered {
+        return false;
+    }
+    let mut cursor: Vec<usize> = (0..n)
+        .map(|j| range(j).start + neighbors[range(j)].partition_point(|&k| (k as usize) < j))
+        .collect();
+    for i in 0..n {
+        for &j in &neighbors[range(i)] {
+            let j = j as usize;
+            if j < i {
+                let c = cursor[j];
+                if c >= range(j).end || neighbors[c] as usize != i {
+                    return false;
+                }
+                cursor[j] += 1;
+            }
+        }
+    }
+    (0..n).all(|j| cursor[j] == range(j).end)
 }
 
 /// Writes a roadmap.
-pub fn save(path: &Path, key: u64, r: &CachedRoadmap) -> std::io::Result<()> {
-    let g = &r.graph;
+pub fn save(path: &Path, key: u64, r: &Roadmap) -> std::io::Result<()> {
+    let g = r.graph();
     let mut b = Vec::new();
     b.extend_from_slice(MAGIC);
     b.extend_from_slice(&VERSION.to_le_bytes());
     b.extend_from_slice(&key.to_le_bytes());
-    for v in [r.epsilon, g.radius, r.threshold] {
+    for v in [r.epsilon(), g.radius, r.threshold()] {
         b.extend_from_slice(&v.to_le_bytes());
     }
     b.extend_from_slice(&(g.nodes.len() as u64).to_le_bytes());
@@ -161,7 +154,8 @@ pub fn save(path: &Path, key: u64, r: &CachedRoadmap) -> std::io::Result<()> {
             b.extend_from_slice(&v.to_le_bytes());
         }
     }
-    for v in r.node_clearance.iter().chain(&r.node_clearance_lo) {
+    let nodes = r.node_clearance();
+    for v in nodes.hi.iter().chain(&nodes.lo) {
         b.extend_from_slice(&v.to_le_bytes());
     }
     for v in &g.offsets {
@@ -173,38 +167,18 @@ pub fn save(path: &Path, key: u64, r: &CachedRoadmap) -> std::io::Result<()> {
     for v in &g.lengths {
         b.extend_from_slice(&v.to_le_bytes());
     }
-    b.extend(r.keep.iter().map(|&k| u8::from(k)));
-    for v in r.edge_clearance.lo.iter().chain(&r.edge_clearance.hi) {
+    b.extend(r.keep().iter().map(|&k| u8::from(k)));
+    let edges = r.edge_clearance();
+    for v in edges.lo.iter().chain(&edges.hi) {
         b.extend_from_slice(&v.to_le_bytes());
     }
-    b.extend(r.crosses_output.iter().map(|&k| u8::from(k)));
+    b.extend(r.crosses_output().iter().map(|&k| u8::from(k)));
     let sum = fnv1a(&b);
     b.extend_from_slice(&sum.to_le_bytes());
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)?;
     }
     write_atomically(path, &b)
-}
-
-/// Writes `bytes` to a temporary file beside `path` named for this process and call, then
-/// renames it over `path`: a crash never leaves a half file in place, and two writers (the
-/// app and the CLI, two builds) never share a temporary file.
-pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    static CALLS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let name = path
-        .file_name()
-        .map(|f| f.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.{}.{call}.tmp", std::process::id()));
-    let written = std::fs::File::create(&tmp).and_then(|mut f| f.write_all(bytes));
-    if let Err(e) = written {
-        std::fs::remove_file(&tmp).ok();
-        return Err(e);
-    }
-    std::fs::rename(&tmp, path).inspect_err(|_| {
-        std::fs::remove_file(&tmp).ok();
-    })
 }
 
 struct Reader<'a> {
@@ -239,7 +213,7 @@ impl Reader<'_> {
 }
 
 /// Reads a roadmap written for `key`.
-pub fn load(path: &Path, key: u64) -> Result<CachedRoadmap, CacheError> {
+pub fn load(path: &Path, key: u64) -> Result<Roadmap, CacheError> {
     let name = path.display().to_string();
     if !path.exists() {
         return Err(CacheError::Missing(name));
@@ -313,7 +287,7 @@ pub fn load(path: &Path, key: u64) -> Result<CachedRoadmap, CacheError> {
     let keep = r.bools(m / 2).ok_or_else(short)?;
     let lo = r.f64s(m / 2).ok_or_else(short)?;
     let hi = r.f64s(m / 2).ok_or_else(short)?;
-    let edge_clearance = super::graph::EdgeClearance { lo, hi };
+    let edge_clearance = Brackets { lo, hi };
     let crosses_output = r.bools(m / 2).ok_or_else(short)?;
     if r.at != body.len() {
         return Err(stale("trailing bytes"));
@@ -324,47 +298,51 @@ pub fn load(path: &Path, key: u64) -> Result<CachedRoadmap, CacheError> {
     if nodes.iter().flatten().any(|v| !v.is_finite()) || !(epsilon > 0.0 && radius > 0.0) {
         return Err(stale("non-finite nodes or a non-positive ε or radius"));
     }
-    Ok(CachedRoadmap {
+    Ok(Roadmap::from_parts(
         epsilon,
         threshold,
-        graph: RadiusGraph {
+        RadiusGraph {
             nodes,
             offsets,
             neighbors,
             lengths,
             radius,
         },
-        node_clearance,
-        node_clearance_lo,
-        keep,
+        Brackets {
+            lo: node_clearance_lo,
+            hi: node_clearance,
+        },
         edge_clearance,
+        keep,
         crosses_output,
-    })
+    ))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn sample_roadmap() -> CachedRoadmap {
+    fn sample_roadmap() -> Roadmap {
         let nodes: Vec<[f64; 6]> = (0..5)
             .map(|i| [f64::from(i) * 0.5, 0.0, 1.0, 0.0, 1.0, 0.0])
             .collect();
         let graph = RadiusGraph::build(nodes, 0.75);
         let m = graph.n_edges();
-        CachedRoadmap {
-            epsilon: 0.1,
-            threshold: 0.3,
-            node_clearance: vec![0.5; 5],
-            node_clearance_lo: vec![0.4; 5],
-            keep: (0..m).map(|k| k % 2 == 0).collect(),
-            edge_clearance: super::super::graph::EdgeClearance {
+        Roadmap::from_parts(
+            0.1,
+            0.3,
+            graph,
+            Brackets {
+                lo: vec![0.4; 5],
+                hi: vec![0.5; 5],
+            },
+            Brackets {
                 lo: (0..m).map(|k| 0.1 * k as f64).collect(),
                 hi: (0..m).map(|k| 0.2 * k as f64).collect(),
             },
-            crosses_output: (0..m).map(|k| k % 3 == 0).collect(),
-            graph,
-        }
+            (0..m).map(|k| k % 2 == 0).collect(),
+            (0..m).map(|k| k % 3 == 0).collect(),
+        )
     }
 
     #[test]
@@ -374,11 +352,12 @@ mod tests {
         let r = sample_roadmap();
         save(&path, 42, &r).unwrap();
         let back = load(&path, 42).unwrap();
-        assert_eq!(back.graph.nodes, r.graph.nodes);
-        assert_eq!(back.graph.neighbors, r.graph.neighbors);
-        assert_eq!(back.keep, r.keep);
-        assert_eq!(back.crosses_output, r.crosses_output);
-        assert_eq!(back.edge_clearance, r.edge_clearance);
+        assert_eq!(back.graph().nodes, r.graph().nodes);
+        assert_eq!(back.graph().neighbors, r.graph().neighbors);
+        assert_eq!(back.keep(), r.keep());
+        assert_eq!(back.crosses_output(), r.crosses_output());
+        assert_eq!(back.edge_clearance(), r.edge_clearance());
+        assert_eq!(back.node_clearance(), r.node_clearance());
         assert!(matches!(load(&path, 43), Err(CacheError::Stale { .. })));
         // Flip one byte in the middle: the checksum catches it.
         let mut bytes = std::fs::read(&path).unwrap();
@@ -398,11 +377,20 @@ mod tests {
             b
         };
         let header = MAGIC.len() + 4 + 8 + 24;
-        let n = r.graph.nodes.len();
+        let n = r.graph().nodes.len();
         let offsets_at = header + 16 + n * 64;
         let mut bad = valid.clone();
         bad[offsets_at + 4..offsets_at + 8].copy_from_slice(&1000u32.to_le_bytes());
         std::fs::write(&path, resum(bad)).unwrap();
+        let e = load(&path, 42).unwrap_err();
+        assert!(e.to_string().contains("inconsistent graph"), "{e}");
+        // An edge without its reverse (node 0's first neighbour moved to another node).
+        let mut asym = valid.clone();
+        let neighbors_at = offsets_at + 4 * (n + 1);
+        let first = u32::from_le_bytes(valid[neighbors_at..neighbors_at + 4].try_into().unwrap());
+        assert_eq!(first, 1, "node 0's first neighbour is node 1");
+        asym[neighbors_at..neighbors_at + 4].copy_from_slice(&3u32.to_le_bytes());
+        std::fs::write(&path, resum(asym)).unwrap();
         let e = load(&path, 42).unwrap_err();
         assert!(e.to_string().contains("inconsistent graph"), "{e}");
         let mut huge = valid.clone();
@@ -441,61 +429,8 @@ pub enum Provenance {
     },
 }
 
-/// Version of the wfs files; bump when the bottleneck search changes what it finds.
-pub const WFS_VERSION: u32 = 5;
-
-/// The wfs estimate of `design` (with the build's seed) from `cache_dir`, or searched and
-/// saved there (`DESIGN-KEY.wfs.json`, keyed by the design's dimensions, the seed, the search
-/// settings and [`WFS_VERSION`]). W depends on nothing else, so every roadmap of the design
-/// with ε derived from W shares it. An unreadable or mismatched file is searched again.
-pub fn load_or_estimate_wfs(
-    design: &Design,
-    options: &super::build::BuildOptions,
-    cache_dir: &Path,
-    progress: &mut (dyn FnMut(&str) + Send),
-) -> Result<crate::manifold::wfs::WfsEstimate, super::build::BuildError> {
-    let w = crate::manifold::wfs::WfsOptions {
-        stop: options.wfs_stop,
-        ..crate::manifold::wfs::WfsOptions::default()
-    };
-    let key = cache_key(
-        design,
-        &[
-            f64::from(WFS_VERSION),
-            options.seed as f64,
-            w.stop.key(),
-            w.max_rounds as f64,
-        ],
-    );
-    let path = cache_dir.join(format!(
-        "{}-{key:016x}.wfs.json",
-        design.name().replace(['/', ' ', '\\'], "_")
-    ));
-    if let Ok(text) = std::fs::read_to_string(&path)
-        && let Ok(est) = serde_json::from_str::<crate::manifold::wfs::WfsEstimate>(&text)
-    {
-        progress(&format!("loaded W = {:?} from {}", est.w, path.display()));
-        return Ok(est);
-    }
-    let est = super::build::estimate_design_wfs(design, options, progress)?;
-    let saved = std::fs::create_dir_all(cache_dir).and_then(|()| {
-        let tmp = path.with_extension(format!("tmp{}", std::process::id()));
-        std::fs::write(&tmp, serde_json::to_string(&est).unwrap_or_default())?;
-        std::fs::rename(tmp, &path)
-    });
-    match saved {
-        Ok(()) => progress(&format!("saved W to {}", path.display())),
-        Err(e) => progress(&format!("could not save W to {}: {e}", path.display())),
-    }
-    Ok(est)
-}
-
 /// The file of the roadmap of `design` built with `options` in `cache_dir`, and its key.
-pub fn roadmap_file(
-    design: &Design,
-    options: &super::build::BuildOptions,
-    cache_dir: &Path,
-) -> (PathBuf, u64) {
+pub fn roadmap_file(design: &Design, options: &BuildOptions, cache_dir: &Path) -> (PathBuf, u64) {
     let key = cache_key(
         design,
         &[
@@ -511,10 +446,7 @@ pub fn roadmap_file(
             options.wfs_stop.key(),
         ],
     );
-    let path = cache_dir.join(format!(
-        "{}-{key:016x}.roadmap",
-        design.name().replace(['/', ' ', '\\'], "_")
-    ));
+    let path = cache_dir.join(format!("{}-{key:016x}.roadmap", file_stem(design.name())));
     (path, key)
 }
 
@@ -522,12 +454,12 @@ pub fn roadmap_file(
 /// `fivebar build` does, so that `plan`, `render` and `demo` reuse it).
 pub fn save_built(
     design: &Design,
-    options: &super::build::BuildOptions,
+    options: &BuildOptions,
     cache_dir: &Path,
-    built: super::build::Built,
+    roadmap: &Roadmap,
 ) -> std::io::Result<PathBuf> {
     let (path, key) = roadmap_file(design, options, cache_dir);
-    save(&path, key, &CachedRoadmap::from_built(built))?;
+    save(&path, key, roadmap)?;
     Ok(path)
 }
 
@@ -536,11 +468,11 @@ pub fn save_built(
 /// `control` reports progress and can cancel the build.
 pub fn load_or_build(
     design: &Design,
-    options: &super::build::BuildOptions,
+    options: &BuildOptions,
     cache_dir: &Path,
     progress: &mut (dyn FnMut(&str) + Send),
-    control: &super::graph::Control,
-) -> Result<(CachedRoadmap, Provenance), super::build::BuildError> {
+    control: &Control,
+) -> Result<(Roadmap, Provenance), BuildError> {
     options.validate()?;
     let (path, key) = roadmap_file(design, options, cache_dir);
     let reason = match load(&path, key) {
@@ -550,10 +482,14 @@ pub fn load_or_build(
     progress(&format!("{reason}; building the roadmap"));
     let wfs = match options.epsilon {
         Some(_) => None,
-        None => Some(load_or_estimate_wfs(design, options, cache_dir, progress)?),
+        None => Some(load_or_estimate_wfs(
+            design,
+            &options.wfs_options(),
+            cache_dir,
+            progress,
+        )?),
     };
-    let built = super::build::build_roadmap_from(design, options, wfs, progress, control)?;
-    let r = CachedRoadmap::from_built(built);
+    let (r, _) = build_roadmap_from(design, options, wfs, progress, control)?;
     match save(&path, key, &r) {
         Ok(()) => progress(&format!("saved the roadmap to {}", path.display())),
         Err(e) => progress(&format!(
@@ -562,88 +498,4 @@ pub fn load_or_build(
         )),
     }
     Ok((r, Provenance::Built { path, reason }))
-}
-
-impl CachedRoadmap {
-    /// The stored form of a build.
-    pub fn from_built(built: super::build::Built) -> Self {
-        Self {
-            epsilon: built.report.epsilon,
-            threshold: built.report.threshold,
-            graph: built.graph,
-            node_clearance: built.node_clearance.hi,
-            node_clearance_lo: built.node_clearance.lo,
-            keep: built.keep,
-            edge_clearance: built.edge_clearance,
-            crosses_output: built.crosses_output,
-        }
-    }
-
-    /// The roadmap pruned at another threshold from the stored brackets: every decided edge
-    /// is reused; only edges whose bracket contains `threshold` are settled again (the
-    /// accelerated bracket, then exact end points and interiors, [`super::prune`]). Returns
-    /// the number of exact solves (end points and interiors) that took.
-    pub fn with_threshold(
-        &self,
-        design: &Design,
-        threshold: f64,
-        options: &super::build::BuildOptions,
-        control: &super::graph::Control,
-    ) -> Result<(CachedRoadmap, usize), crate::nag::critical::CriticalError> {
-        options
-            .parallelism
-            .install(|| self.rethreshold_stages(design, threshold, options, control))
-    }
-
-    /// The work of [`CachedRoadmap::with_threshold`], on the pool it installed.
-    fn rethreshold_stages(
-        &self,
-        design: &Design,
-        threshold: f64,
-        options: &super::build::BuildOptions,
-        control: &super::graph::Control,
-    ) -> Result<(CachedRoadmap, usize), crate::nag::critical::CriticalError> {
-        let (_, undecided) = super::graph::rethreshold(&self.edge_clearance, threshold);
-        let mut edge_clearance = self.edge_clearance.clone();
-        let mut nodes = super::prune::Brackets {
-            lo: self.node_clearance_lo.clone(),
-            hi: self.node_clearance.clone(),
-        };
-        let mut exact_solves = 0;
-        let keep = if undecided.is_empty() {
-            super::graph::rethreshold(&edge_clearance, threshold).0
-        } else {
-            let solvers = super::prune::Solvers::new(design, options.seed)?;
-            let accel = (options.accel_spacing > 0.0).then(|| {
-                super::accel::AccelClearance::new(design, options.accel_spacing * self.epsilon)
-            });
-            let mut stats = super::prune::EdgeStats::default();
-            let keep = super::prune::settle_edges(
-                &solvers,
-                accel.as_ref(),
-                &self.graph,
-                &mut nodes,
-                &[],
-                &mut edge_clearance,
-                threshold,
-                control,
-                &mut stats,
-            );
-            exact_solves = stats.node_solves + stats.solved;
-            keep
-        };
-        Ok((
-            CachedRoadmap {
-                epsilon: self.epsilon,
-                threshold,
-                graph: self.graph.clone(),
-                node_clearance: nodes.hi,
-                node_clearance_lo: nodes.lo,
-                keep,
-                edge_clearance,
-                crosses_output: self.crosses_output.clone(),
-            },
-            exact_solves,
-        ))
-    }
 }

@@ -15,9 +15,9 @@ use crate::nag::Parallelism;
 
 use super::build::{BuildError, BuildOptions};
 use super::clearance::ClearanceSolver;
-use super::graph::Control;
 use super::plan::Planner;
 use super::shorten::{ShortenOptions, Shortener};
+use crate::progress::Control;
 
 /// A start/goal pair with a name.
 #[derive(Clone, Debug, Serialize)]
@@ -163,7 +163,7 @@ pub fn convergence_study(
         seed,
         ..BuildOptions::default()
     };
-    let shorten = |avoid: bool| -> Result<Shortener<'_>, BuildError> {
+    let shorten = |avoid: bool| -> Result<Shortener, BuildError> {
         Shortener::new(design, ShortenOptions::for_plan(avoid, threshold, seed))
             .map_err(|e| BuildError::InvalidOption(e.to_string()))
     };
@@ -188,21 +188,16 @@ pub fn convergence_study(
             progress,
             &Control::default(),
         )?;
-        let planner = Planner::new(design, &r.graph, &r.node_clearance, &r.keep);
+        let nodes = r.graph().nodes.len();
+        let planner = Planner::new(design, std::sync::Arc::new(r));
         for (k, p) in pairs.iter().enumerate() {
             for (j, avoid) in [true, false].into_iter().enumerate() {
                 let sh = if avoid { &avoiding } else { &free };
-                let planned = planner.plan_shortened(
-                    &p.start,
-                    &p.goal,
-                    avoid,
-                    threshold,
-                    sh,
-                    &Control::default(),
-                );
+                let planned =
+                    planner.plan_shortened(&p.start, &p.goal, avoid, sh, &Control::default());
                 let mut cell = ConvergenceCell {
                     epsilon: e,
-                    nodes: r.graph.nodes.len(),
+                    nodes,
                     ..ConvergenceCell::default()
                 };
                 match planned {

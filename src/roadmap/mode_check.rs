@@ -8,8 +8,8 @@ use serde::Serialize;
 use crate::model::Design;
 
 use super::accel::AccelClearance;
-use super::build::NodeModes;
 use super::graph::Components;
+use super::modes::NodeModes;
 
 /// One kind of mode, roadmap against the exact topology (`fivebar topology`'s grid, sizes as
 /// areas on C, [`super::topology`]).

@@ -3,7 +3,13 @@
 //! whole radius graph otherwise), densify the node path and project it back onto C, count the
 //! output singularities it crosses ([`super::crossings`]). Shortening the result on C is
 //! [`super::shorten`]'s.
+//!
+//! A [`Planner`] is built once per roadmap (and so per threshold: a new T is a new
+//! [`Roadmap`]) and kept for every query: its directed edge masks come from the CSR's own
+//! structure ([`RadiusGraph::undirected_index`], linear in the edges), its components from the
+//! roadmap's modes.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use serde::Serialize;
@@ -11,9 +17,10 @@ use serde::Serialize;
 use crate::model::{Config, Design, FiveBarSystem};
 
 use super::crossings::{OutputCrossings, output_crossings};
-use super::graph::Control;
-use super::graph::{Components, RadiusGraph, astar, components, directed_mask};
+use super::graph::{Components, RadiusGraph, astar, components};
+use super::roadmap::Roadmap;
 use super::shorten::{ShortenReport, Shortener};
+use crate::progress::Control;
 
 /// Spacing at which output-singularity crossings are counted along a path
 /// ([`super::crossings`]): the shortened path's spacing.
@@ -108,42 +115,55 @@ pub struct PlanResult {
     pub query_ms: f64,
 }
 
-/// A roadmap ready for queries.
-pub struct Planner<'a> {
-    design: &'a Design,
+/// A roadmap ready for queries, built once and kept (module doc).
+pub struct Planner {
+    design: Design,
     system: FiveBarSystem,
-    graph: &'a RadiusGraph,
-    node_clearance: &'a [f64],
+    roadmap: Arc<Roadmap>,
+    /// Per directed CSR edge: kept at T.
     pruned: Vec<bool>,
+    /// Per directed CSR edge: every edge (planning without avoidance).
     all: Vec<bool>,
-    input_modes: Components,
     all_components: Components,
 }
 
-impl<'a> Planner<'a> {
-    /// Prepares masks and components.
-    pub fn new(
-        design: &'a Design,
-        graph: &'a RadiusGraph,
-        node_clearance: &'a [f64],
-        keep: &[bool],
-    ) -> Self {
+impl Planner {
+    /// Prepares the directed masks and the components of the whole radius graph.
+    pub fn new(design: &Design, roadmap: Arc<Roadmap>) -> Self {
+        let graph = roadmap.graph();
+        let undirected = graph.undirected_index();
+        let keep = roadmap.keep();
+        let pruned = undirected.iter().map(|&u| keep[u as usize]).collect();
         let everything = vec![true; keep.len()];
+        let all_components = components(graph, &everything, true);
+        roadmap.modes();
         Self {
-            design,
+            design: design.clone(),
             system: design.system(),
-            graph,
-            node_clearance,
-            pruned: directed_mask(graph, keep),
-            all: directed_mask(graph, &everything),
-            input_modes: components(graph, keep, true),
-            all_components: components(graph, &everything, true),
+            pruned,
+            all: vec![true; graph.neighbors.len()],
+            all_components,
+            roadmap,
         }
+    }
+
+    /// The roadmap it plans on.
+    pub fn roadmap(&self) -> &Arc<Roadmap> {
+        &self.roadmap
+    }
+
+    /// The design it plans for.
+    pub fn design(&self) -> &Design {
+        &self.design
+    }
+
+    fn graph(&self) -> &RadiusGraph {
+        self.roadmap.graph()
     }
 
     /// The input-mode label of every node (`None`: removed as isolated).
     pub fn input_modes(&self) -> &Components {
-        &self.input_modes
+        &self.roadmap.modes().input
     }
 
     fn snap(
@@ -157,7 +177,7 @@ impl<'a> Planner<'a> {
             return Err(PlanError::NotOnManifold { which, residual });
         }
         let (best, d) = self
-            .graph
+            .graph()
             .nodes
             .iter()
             .enumerate()
@@ -167,13 +187,13 @@ impl<'a> Planner<'a> {
             .ok_or(PlanError::NoNodeNear {
                 which,
                 distance: f64::INFINITY,
-                radius: self.graph.radius,
+                radius: self.graph().radius,
             })?;
-        if d > self.graph.radius {
+        if d > self.graph().radius {
             return Err(PlanError::NoNodeNear {
                 which,
                 distance: d,
-                radius: self.graph.radius,
+                radius: self.graph().radius,
             });
         }
         Ok(best)
@@ -190,17 +210,16 @@ impl<'a> Planner<'a> {
     }
 
     /// Plans from `start` to `goal` and shortens the graph path on C with `shortener`, which
-    /// must keep the plan's threshold: `threshold` when avoiding, 0 when not.
+    /// must keep the plan's threshold: the roadmap's T when avoiding, 0 when not.
     pub fn plan_shortened(
         &self,
         start: &Config,
         goal: &Config,
         avoid: bool,
-        threshold: f64,
         shortener: &Shortener,
         control: &Control,
     ) -> Result<PlanResult, PlanError> {
-        let needed = if avoid { threshold } else { 0.0 };
+        let needed = if avoid { self.roadmap.threshold() } else { 0.0 };
         let has = shortener.options().threshold;
         if has != needed {
             return Err(PlanError::ShortenerThreshold {
@@ -220,7 +239,7 @@ impl<'a> Planner<'a> {
         control: &Control,
     ) -> Result<PlanResult, PlanError> {
         let comps = if avoid {
-            &self.input_modes
+            self.input_modes()
         } else {
             &self.all_components
         };
@@ -238,20 +257,18 @@ impl<'a> Planner<'a> {
         }
         let mask = if avoid { &self.pruned } else { &self.all };
         let t = Instant::now();
-        let (nodes, len) = astar(self.graph, mask, s, g).ok_or(PlanError::NoPath)?;
+        let graph = self.graph();
+        let (nodes, len) = astar(graph, mask, s, g).ok_or(PlanError::NoPath)?;
         let query_ms = t.elapsed().as_secs_f64() * 1e3;
         let mut coarse = vec![start.z];
-        coarse.extend(nodes.iter().map(|&i| self.graph.nodes[i]));
+        coarse.extend(nodes.iter().map(|&i| graph.nodes[i]));
         coarse.push(goal.z);
-        let node_path_length =
-            len + start.distance(&Config {
-                z: self.graph.nodes[s],
-            }) + goal.distance(&Config {
-                z: self.graph.nodes[g],
-            });
-        let (path_graph, projection_failures) = self.densify(&coarse, self.graph.radius / 16.0);
+        let node_path_length = len
+            + start.distance(&Config { z: graph.nodes[s] })
+            + goal.distance(&Config { z: graph.nodes[g] });
+        let (path_graph, projection_failures) = self.densify(&coarse, graph.radius / 16.0);
         let path_length_graph = super::shorten::polyline_length(&path_graph);
-        let output_crossings_graph = output_crossings(self.design, &path_graph, CROSSING_SPACING);
+        let output_crossings_graph = output_crossings(&self.design, &path_graph, CROSSING_SPACING);
         let (path, shortening) = match shortener {
             Some(sh) => {
                 let r = sh
@@ -262,7 +279,7 @@ impl<'a> Planner<'a> {
             None => (path_graph.clone(), None),
         };
         let output_crossings = if shortening.is_some() {
-            output_crossings(self.design, &path, CROSSING_SPACING)
+            output_crossings(&self.design, &path, CROSSING_SPACING)
         } else {
             output_crossings_graph.clone()
         };
@@ -274,7 +291,7 @@ impl<'a> Planner<'a> {
             node_path_length,
             min_node_clearance: nodes
                 .iter()
-                .map(|&i| self.node_clearance[i])
+                .map(|&i| self.roadmap.node_clearance().hi[i])
                 .fold(f64::INFINITY, f64::min),
             nodes,
             path,
@@ -409,6 +426,27 @@ mod tests {
         assert!(w.contains("between edges"), "{w}");
     }
     use crate::roadmap::graph::RadiusGraph;
+    use crate::roadmap::prune::Brackets;
+
+    /// A roadmap on `g` with every node at clearance 1 and the edges `keep`.
+    fn roadmap_of(g: &RadiusGraph, keep: Vec<bool>) -> Arc<Roadmap> {
+        let (n, m) = (g.nodes.len(), g.n_edges());
+        Arc::new(Roadmap::from_parts(
+            0.05,
+            0.1,
+            g.clone(),
+            Brackets {
+                lo: vec![1.0; n],
+                hi: vec![1.0; n],
+            },
+            Brackets {
+                lo: vec![1.0; m],
+                hi: vec![1.0; m],
+            },
+            keep,
+            vec![false; m],
+        ))
+    }
 
     /// FK configurations of one branch of Case 1 on a coarse input grid (a chart of C).
     fn grid_roadmap(d: &Design) -> RadiusGraph {
@@ -428,9 +466,7 @@ mod tests {
     fn plans_follow_the_graph_and_stay_on_c() {
         let d = Design::builtin("case1").unwrap();
         let g = grid_roadmap(&d);
-        let clearance = vec![1.0; g.nodes.len()];
-        let keep = vec![true; g.n_edges()];
-        let p = Planner::new(&d, &g, &clearance, &keep);
+        let p = Planner::new(&d, roadmap_of(&g, vec![true; g.n_edges()]));
         let big = p
             .input_modes()
             .labels
@@ -459,8 +495,7 @@ mod tests {
             assert!(d.relative_residual(&sys, &Config { z: *z }) < 1e-10);
         }
         // Cutting every edge leaves only isolated nodes: nothing to snap to.
-        let none = vec![false; g.n_edges()];
-        let p2 = Planner::new(&d, &g, &clearance, &none);
+        let p2 = Planner::new(&d, roadmap_of(&g, vec![false; g.n_edges()]));
         assert!(matches!(
             p2.plan(&s, &t, true),
             Err(PlanError::NoNodeNear { .. })
@@ -478,14 +513,13 @@ mod tests {
     fn different_input_modes_are_refused() {
         let d = Design::builtin("case1").unwrap();
         let g = grid_roadmap(&d);
-        let clearance = vec![1.0; g.nodes.len()];
         // Keep only edges between nodes with x of the same sign: at least two modes.
         let keep: Vec<bool> = g
             .undirected_edges()
             .iter()
             .map(|&(i, j, _)| (g.nodes[i as usize][0] > 0.2) == (g.nodes[j as usize][0] > 0.2))
             .collect();
-        let p = Planner::new(&d, &g, &clearance, &keep);
+        let p = Planner::new(&d, roadmap_of(&g, keep));
         let labels = &p.input_modes().labels;
         let a = (0..g.nodes.len())
             .find(|&i| labels[i].is_some() && g.nodes[i][0] > 0.5)

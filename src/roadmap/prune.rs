@@ -18,7 +18,7 @@
 //!    so the bracket becomes [min(lo0, lo1, D_int), min(hi0, hi1, D_int)], which no longer
 //!    contains T (step 4 settled the ends).
 //!
-//! Edges that cross I ([`super::shortcut`]) have the bracket [0, 0].
+//! Edges that cross I ([`super::chord_filter`]) have the bracket [0, 0].
 //!
 //! Failures are conservative: a solve with a failed path is retried once along a different
 //! complex detour (a second generic start system, seed + 1); if it still fails, the value
@@ -33,7 +33,8 @@ use crate::nag::Parallelism;
 
 use super::accel::AccelClearance;
 use super::clearance::ClearanceSolver;
-use super::graph::{Control, RadiusGraph};
+use super::graph::RadiusGraph;
+use crate::progress::Control;
 
 /// The clearance solver and, made on first need, a second one from another seed (other
 /// generic parameters, so other complex paths) for retrying a solve whose path failed.
@@ -89,9 +90,6 @@ pub struct Brackets {
     /// Upper bounds.
     pub hi: Vec<f64>,
 }
-
-/// Edge brackets, aligned with [`RadiusGraph::undirected_edges`].
-pub type EdgeClearance = Brackets;
 
 impl Brackets {
     /// Number of items.
@@ -151,7 +149,7 @@ pub struct EdgeStats {
 
 /// Progress-free keep mask at `threshold` from the brackets, and the edges it cannot decide
 /// (their bracket contains T). T ≤ 0 keeps every edge; undecided edges are not kept.
-pub fn rethreshold(c: &EdgeClearance, threshold: f64) -> (Vec<bool>, Vec<usize>) {
+pub fn rethreshold(c: &Brackets, threshold: f64) -> (Vec<bool>, Vec<usize>) {
     let mut undecided = Vec::new();
     let keep = (0..c.len())
         .map(|k| {
@@ -262,7 +260,7 @@ pub fn settle_edges(
     graph: &RadiusGraph,
     nodes: &mut Brackets,
     crosses_i: &[bool],
-    edges: &mut EdgeClearance,
+    edges: &mut Brackets,
     threshold: f64,
     control: &Control,
     stats: &mut EdgeStats,

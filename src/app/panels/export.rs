@@ -1,28 +1,33 @@
-//! The export panel: the file stem and the PNG, GIF and path CSV/JSON buttons.
+//! The export panel: the file stem and the PNG, GIF and path CSV/JSON buttons. The stem is
+//! shared (the design panel saves the design TOML under it too).
 
-use super::super::FivebarApp;
+use super::super::shared::Shared;
 
-impl FivebarApp {
+/// The export panel (no state of its own).
+#[derive(Default)]
+pub struct ExportPanel;
+
+impl ExportPanel {
     /// File stem and export buttons.
-    pub(in crate::app) fn export_panel(&mut self, ui: &mut egui::Ui) {
+    pub(in crate::app) fn ui(&mut self, ui: &mut egui::Ui, shared: &mut Shared) {
         let export_label = ui.label("Export (file stem)");
-        ui.text_edit_singleline(&mut self.export_path)
+        ui.text_edit_singleline(&mut shared.export_stem)
             .labelled_by(export_label.id);
         ui.horizontal_wrapped(|ui| {
             if ui.button("PNG").clicked() {
-                self.export_png();
+                shared.export_png();
             }
             if ui
-                .add_enabled(self.plans.is_some(), egui::Button::new("GIF"))
+                .add_enabled(shared.plans.is_some(), egui::Button::new("GIF"))
                 .clicked()
             {
-                self.export_gif();
+                shared.export_gif();
             }
             if ui
-                .add_enabled(self.plans.is_some(), egui::Button::new("path CSV/JSON"))
+                .add_enabled(shared.plans.is_some(), egui::Button::new("path CSV/JSON"))
                 .clicked()
             {
-                self.export_path_files();
+                shared.export_path_files();
             }
         });
     }

@@ -1,31 +1,54 @@
-//! The left-hand control panels, one file each, stacked by [`FivebarApp::controls`]:
-//! [`design`], [`roadmap`], [`plan`], [`animation`], [`export`], then the probe readout.
+//! The left-hand control panels, one file each, each a struct that owns its state and draws
+//! from it with the [`Shared`] state handed down (egui's demo-app shape): [`design`],
+//! [`roadmap`], [`plan`], [`animation`], [`export`]; [`Panels`] stacks them, then the
+//! picture's readout of what lies under the pointer.
 
-mod animation;
-mod design;
-mod export;
-mod plan;
-mod roadmap;
+pub mod animation;
+pub mod design;
+pub mod export;
+pub mod plan;
+pub mod roadmap;
 
-use super::FivebarApp;
-use crate::roadmap::graph::Control;
+use super::shared::Shared;
+use crate::progress::Control;
 
-impl FivebarApp {
-    /// The whole left panel.
-    pub(super) fn controls(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Fivebar");
-        ui.label(format!("adapter: {}", self.adapter));
+/// The control panels.
+pub struct Panels {
+    /// Design source, dimensions.
+    pub design: design::DesignPanel,
+    /// ε, T, build, stage, colouring.
+    pub roadmap: roadmap::RoadmapPanel,
+    /// Picks, start, goal, plan.
+    pub plan: plan::PlanPanel,
+    /// Playing the path, the trajectory window.
+    pub animation: animation::AnimationPanel,
+    /// Exports.
+    pub export: export::ExportPanel,
+}
+
+impl Panels {
+    /// The panels for the design `source` names.
+    pub(super) fn new(source: &str, shared: &Shared) -> Self {
+        Self {
+            design: design::DesignPanel::new(source, shared.design()),
+            roadmap: roadmap::RoadmapPanel::default(),
+            plan: plan::PlanPanel,
+            animation: animation::AnimationPanel::default(),
+            export: export::ExportPanel,
+        }
+    }
+
+    /// The panels, top to bottom (the pointer readout is the picture's and follows them).
+    pub(super) fn ui(&mut self, ui: &mut egui::Ui, shared: &mut Shared) {
+        self.design.ui(ui, shared);
         ui.separator();
-        self.design_panel(ui);
+        self.roadmap.ui(ui, shared);
         ui.separator();
-        self.roadmap_panel(ui);
+        self.plan.ui(ui, shared);
+        self.animation.ui(ui, shared);
         ui.separator();
-        self.plan_panel(ui);
-        self.animation_panel(ui);
+        self.export.ui(ui, shared);
         ui.separator();
-        self.export_panel(ui);
-        ui.separator();
-        self.probe_info(ui);
     }
 }
 

@@ -1,12 +1,18 @@
-//! The plan panel: the picked configurations, start and goal, and the Plan button (with progress and cancel while it runs).
+//! The plan panel: the picked configurations, start and goal, and the Plan button (with
+//! progress and cancel while it runs). It keeps no state of its own: all it shows and sets
+//! is shared.
 
 use super::progress_with_cancel;
 
-use super::super::FivebarApp;
+use super::super::shared::Shared;
 
-impl FivebarApp {
+/// The plan panel (no state of its own).
+#[derive(Default)]
+pub struct PlanPanel;
+
+impl PlanPanel {
     /// Picks, start and goal, plan.
-    pub(in crate::app) fn plan_panel(&mut self, ui: &mut egui::Ui) {
+    pub(in crate::app) fn ui(&mut self, ui: &mut egui::Ui, shared: &mut Shared) {
         ui.add(
             egui::Label::new(
                 "Pick: click a view. Drag the start or goal marker: in the workspace P moves \
@@ -14,9 +20,9 @@ impl FivebarApp {
             )
             .wrap(),
         );
-        let picks = self.picks.clone();
+        let picks = shared.picks.clone();
         for (k, c) in picks.iter().enumerate() {
-            let s = self.design.singularities(c);
+            let s = shared.design().singularities(c);
             ui.horizontal(|ui| {
                 ui.label(format!(
                     "#{} ACP {:+.2} BDF {:+.2}",
@@ -25,14 +31,14 @@ impl FivebarApp {
                     s.output_bdf
                 ));
                 if ui.button(format!("start {}", k + 1)).clicked() {
-                    self.start = Some(*c);
+                    shared.start = Some(*c);
                 }
                 if ui.button(format!("goal {}", k + 1)).clicked() {
-                    self.goal = Some(*c);
+                    shared.goal = Some(*c);
                 }
             });
         }
-        for (name, c) in [("start", self.start), ("goal", self.goal)] {
+        for (name, c) in [("start", shared.start), ("goal", shared.goal)] {
             ui.label(match c {
                 Some(c) => format!(
                     "{name}: P ({:.3}, {:.3}), φ {:.3}, ψ {:.3}",
@@ -44,11 +50,11 @@ impl FivebarApp {
                 None => format!("{name}: —"),
             });
         }
-        let ready = self.start.is_some() && self.goal.is_some() && self.roadmap.is_some();
-        if let Some((job, control)) = &self.plan_job {
+        let ready = shared.start.is_some() && shared.goal.is_some() && shared.roadmap.is_some();
+        if let Some((job, control)) = &shared.jobs.plan {
             progress_with_cancel(ui, job.label.clone(), control, "Cancel plan");
         } else if ui.add_enabled(ready, egui::Button::new("Plan")).clicked() {
-            self.start_plan();
+            shared.start_plan();
         }
     }
 }

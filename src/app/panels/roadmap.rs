@@ -1,14 +1,28 @@
-//! The roadmap panel: ε and T for builds, build with progress and cancel, the T slider (re-pruning from stored brackets), and the colouring of the points.
+//! The roadmap panel: ε and T for builds, build with progress and cancel, the T slider
+//! (re-pruning from stored brackets), the method stage shown, and the colouring of the points.
 
 use super::progress_with_cancel;
 use crate::render::coloring::Coloring;
 use crate::render::stages::Stage;
 
-use super::super::FivebarApp;
+use super::super::shared::Shared;
 
-impl FivebarApp {
-    /// ε, T, build, the T slider, colour by.
-    pub(in crate::app) fn roadmap_panel(&mut self, ui: &mut egui::Ui) {
+/// The roadmap panel's own state: the fields for the next build and the T slider.
+#[derive(Default)]
+pub struct RoadmapPanel {
+    /// ε for builds ("" = from W).
+    pub eps_text: String,
+    /// T for builds ("" = r(ε)).
+    pub threshold_text: String,
+    /// The T slider's value.
+    pub threshold_value: f64,
+    /// The roadmap threshold the slider was last set from (a new roadmap resets it).
+    slider_of: Option<f64>,
+}
+
+impl RoadmapPanel {
+    /// ε, T, build, the T slider, stage, colour by.
+    pub(in crate::app) fn ui(&mut self, ui: &mut egui::Ui, shared: &mut Shared) {
         ui.label("Roadmap");
         ui.horizontal(|ui| {
             let l = ui.label("ε");
@@ -26,24 +40,28 @@ impl FivebarApp {
             )
             .labelled_by(l.id);
         });
-        if let Some(r) = self.roadmap.clone() {
-            let max = 1.5 * r.graph.radius;
+        if let Some(r) = shared.roadmap.clone() {
+            if self.slider_of != Some(r.threshold()) {
+                self.threshold_value = r.threshold();
+                self.slider_of = Some(r.threshold());
+            }
+            let max = 1.5 * r.graph().radius;
             let resp = ui.add(
                 egui::Slider::new(&mut self.threshold_value, 0.0..=max)
                     .text("T")
                     .max_decimals(4),
             );
             if (resp.drag_stopped() || (resp.changed() && !resp.dragged()))
-                && self.threshold_job.is_none()
-                && (self.threshold_value - r.threshold).abs() > 1e-12
+                && shared.jobs.threshold.is_none()
+                && (self.threshold_value - r.threshold()).abs() > 1e-12
             {
-                self.apply_threshold();
+                shared.apply_threshold(self.threshold_value);
             }
-            if let Some((job, control)) = &self.threshold_job {
+            if let Some((job, control)) = &shared.jobs.threshold {
                 progress_with_cancel(ui, job.label.clone(), control, "Cancel");
             }
         }
-        if let Some((job, control)) = &self.build {
+        if let Some((job, control)) = &shared.jobs.build {
             let (done, total) = (
                 control.done.load(std::sync::atomic::Ordering::Relaxed),
                 control.total.load(std::sync::atomic::Ordering::Relaxed),
@@ -51,22 +69,19 @@ impl FivebarApp {
             let label = format!("{}: {done}/{}", job.label, total.max(1));
             progress_with_cancel(ui, label, control, "Cancel build");
         } else if ui.button("Build roadmap").clicked() {
-            self.start_build();
+            shared.start_build(&self.eps_text, &self.threshold_text);
         }
-        if self.roadmap.is_some() {
+        let mut view = shared.view;
+        if shared.roadmap.is_some() {
             let label = |s: Option<Stage>| s.map_or("the picture (no stage)", Stage::name);
-            let mut chosen = self.stage;
             egui::ComboBox::from_label("method stage")
-                .selected_text(label(chosen))
+                .selected_text(label(view.stage))
                 .show_ui(ui, |ui| {
-                    ui.selectable_value(&mut chosen, None, label(None));
+                    ui.selectable_value(&mut view.stage, None, label(None));
                     for s in Stage::ALL {
-                        ui.selectable_value(&mut chosen, Some(s), s.name());
+                        ui.selectable_value(&mut view.stage, Some(s), s.name());
                     }
                 });
-            if chosen != self.stage {
-                self.set_stage(chosen);
-            }
         }
         ui.horizontal_wrapped(|ui| {
             ui.label("Colour by");
@@ -78,15 +93,15 @@ impl FivebarApp {
                 (Coloring::IoMode, "io mode"),
                 (Coloring::Clearance, "clearance"),
             ] {
-                let enabled = !c.needs_roadmap() || self.roadmap.is_some();
+                let enabled = !c.needs_roadmap() || shared.roadmap.is_some();
                 if ui
-                    .add_enabled(enabled, egui::RadioButton::new(self.coloring == c, name))
+                    .add_enabled(enabled, egui::RadioButton::new(view.coloring == c, name))
                     .clicked()
                 {
-                    self.coloring = c;
-                    self.rebuild_scene();
+                    view.coloring = c;
                 }
             }
         });
+        shared.set_view(view);
     }
 }

@@ -81,22 +81,11 @@ pub fn astar(
 }
 
 /// Expands an undirected keep mask (aligned with [`RadiusGraph::undirected_edges`]) to the
-/// CSR's directed edges.
+/// CSR's directed edges, through [`RadiusGraph::undirected_index`] (linear, no hashing).
 pub fn directed_mask(graph: &RadiusGraph, keep: &[bool]) -> Vec<bool> {
-    let mut map = std::collections::HashMap::with_capacity(keep.len());
-    for (&(i, j, _), &k) in graph.undirected_edges().iter().zip(keep) {
-        map.insert((i, j), k);
-    }
-    let mut out = Vec::with_capacity(graph.neighbors.len());
-    for i in 0..graph.nodes.len() {
-        for (j, _) in graph.edges_of(i) {
-            let key = if i < j {
-                (i as u32, j as u32)
-            } else {
-                (j as u32, i as u32)
-            };
-            out.push(map[&key]);
-        }
-    }
-    out
+    graph
+        .undirected_index()
+        .iter()
+        .map(|&u| keep[u as usize])
+        .collect()
 }

@@ -1,29 +1,26 @@
-//! The radius graph on a sample as a symmetric CSR (this file), with [`control`] (progress
-//! and cancel of long stages), [`components`] (union–find components and the crate's one
-//! labelling rule) and [`astar`] (A* on the CSR).
+//! The radius graph on a sample as a symmetric CSR (this file), with [`components`]
+//! (union–find components and the crate's one labelling rule) and [`astar`] (A* on the CSR).
 //!
 //! Conventions: nodes are base-frame configurations; edge weights are Euclidean lengths in
 //! ℝ⁶; the graph is stored as a symmetric CSR (each undirected edge twice).
 //!
 //! Clearances and pruning live in [`super::prune`]; which edges follow C in
-//! [`super::shortcut`].
+//! [`super::chord_filter`].
 
 // Index loops over nodes and CSR ranges read best as index loops.
 #![allow(clippy::needless_range_loop)]
 
 pub mod astar;
 pub mod components;
-pub mod control;
 
 use rayon::prelude::*;
 
 use crate::manifold::kdtree::KdTree;
 use crate::model::config::distance as dist;
 
-pub use super::prune::{EdgeClearance, EdgeStats, edge_bounds, rethreshold};
+pub use super::prune::{Brackets, EdgeStats, edge_bounds, rethreshold};
 pub use astar::{astar, directed_mask};
 pub use components::{Components, LabelledSets, components, label_sets};
-pub use control::Control;
 
 /// r(ε) = 4ε√(2n/(n+1)) for n = 6.
 pub fn radius_for_epsilon(epsilon: f64) -> f64 {
@@ -99,6 +96,40 @@ impl RadiusGraph {
             .map(|(&j, &w)| (j as usize, f64::from(w)))
     }
 
+    /// For every directed CSR edge k (i → j, aligned with `neighbors`), the index of its
+    /// undirected edge in [`RadiusGraph::undirected_edges`]' order (the same for i → j and
+    /// j → i). Linear in the edges: the undirected list is the CSR's upper triangle in order,
+    /// and the lower triangle of row i meets rows j < i in increasing i, so one cursor per row
+    /// finds each reverse edge without a search.
+    pub fn undirected_index(&self) -> Vec<u32> {
+        let n = self.nodes.len();
+        let mut out = vec![u32::MAX; self.neighbors.len()];
+        // cursor[j]: the next upper-triangle entry of row j still to be matched.
+        let mut cursor: Vec<usize> = (0..n)
+            .map(|j| {
+                let (a, b) = (self.offsets[j] as usize, self.offsets[j + 1] as usize);
+                a + self.neighbors[a..b].partition_point(|&k| (k as usize) < j)
+            })
+            .collect();
+        let mut next = 0u32;
+        for i in 0..n {
+            let (a, b) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
+            for k in a..b {
+                let j = self.neighbors[k] as usize;
+                if j > i {
+                    out[k] = next;
+                    next += 1;
+                } else {
+                    let r = cursor[j];
+                    debug_assert_eq!(self.neighbors[r] as usize, i, "asymmetric CSR");
+                    out[k] = out[r];
+                    cursor[j] += 1;
+                }
+            }
+        }
+        out
+    }
+
     /// The undirected edges (i < j) as (i, j, length).
     pub fn undirected_edges(&self) -> Vec<(u32, u32, f32)> {
         (0..self.nodes.len())
@@ -146,6 +177,17 @@ mod tests {
         assert_eq!(c.labels[0], c.labels[2]);
         assert_ne!(c.labels[2], c.labels[3]);
         let dm = directed_mask(&g, &keep);
+        let u = g.undirected_index();
+        assert_eq!(u.len(), 2 * g.n_edges());
+        for (i, j, _) in g.undirected_edges() {
+            let k_ij = (g.offsets[i as usize]..g.offsets[i as usize + 1])
+                .find(|&k| g.neighbors[k as usize] == j)
+                .unwrap();
+            let k_ji = (g.offsets[j as usize]..g.offsets[j as usize + 1])
+                .find(|&k| g.neighbors[k as usize] == i)
+                .unwrap();
+            assert_eq!(u[k_ij as usize], u[k_ji as usize]);
+        }
         assert!(astar(&g, &dm, 0, 5).is_none());
         let all = directed_mask(&g, &vec![true; g.n_edges()]);
         let (path, len) = astar(&g, &all, 0, 5).unwrap();

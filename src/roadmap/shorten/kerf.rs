@@ -4,7 +4,7 @@
 
 use super::*;
 
-impl Shortener<'_> {
+impl Shortener {
     /// The way out of the kerf from `z` (a point of C whose certified clearance is below the
     /// kerf goal): steps of h along the tangent part of the distance gradient, each projected
     /// onto C, until the certified clearance reaches the goal (steepest ascent of the

@@ -56,7 +56,7 @@ use crate::nag::{Parallelism, SolveOptions};
 
 use super::accel::AccelClearance;
 use super::clearance::ClearanceSolver;
-use super::graph::Control;
+use crate::progress::Control;
 
 /// Default spacing h of the shortened path in ℝ⁶ (the angle coordinates are unit circles, so
 /// 0.02 is about 1.15° of a joint angle): fine against the curvature of C (a chord of length
@@ -221,9 +221,10 @@ pub struct ShortenReport {
     pub relax_ms: f64,
 }
 
-/// A shortener for one design and threshold (holds the sample of I and the exact solvers).
-pub struct Shortener<'a> {
-    design: &'a Design,
+/// A shortener for one design and threshold (holds the sample of I and the exact solvers);
+/// built once and kept for every path it shortens.
+pub struct Shortener {
+    design: Design,
     options: ShortenOptions,
     accel: AccelClearance,
     exact: Option<ClearanceSolver>,
@@ -270,11 +271,11 @@ pub fn polyline_length(path: &[[f64; 6]]) -> f64 {
     path.windows(2).map(|w| distance(&w[0], &w[1])).sum()
 }
 
-impl<'a> Shortener<'a> {
+impl Shortener {
     /// Samples I (spacing h/16, so the certified bracket δ ≈ h/32 is narrow against h and
     /// costs the path little length around the kerf) and, for T > 0
     /// with the exact check on, sets up the exact clearance solvers (monodromy).
-    pub fn new(design: &'a Design, options: ShortenOptions) -> Result<Self, ShortenError> {
+    pub fn new(design: &Design, options: ShortenOptions) -> Result<Self, ShortenError> {
         options.validate()?;
         let accel = AccelClearance::new(design, options.spacing / 16.0);
         let exact = if options.threshold > 0.0 && options.exact_check {
@@ -287,7 +288,7 @@ impl<'a> Shortener<'a> {
             None
         };
         Ok(Self {
-            design,
+            design: design.clone(),
             options,
             accel,
             exact,

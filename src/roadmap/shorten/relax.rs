@@ -5,7 +5,7 @@
 
 use super::*;
 
-impl Shortener<'_> {
+impl Shortener {
     /// Projected Gauss–Newton relaxation towards the discrete geodesic (module docs, stage 3).
     pub(super) fn relax(
         &self,

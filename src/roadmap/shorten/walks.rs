@@ -3,7 +3,7 @@
 
 use super::*;
 
-impl Shortener<'_> {
+impl Shortener {
     /// The input at spacing ≤ h, new points projected onto C (a point whose projection fails
     /// stays a chord point and is pinned). Start and goal pinned.
     pub(super) fn resample_graph_path(&self, path: &[[f64; 6]]) -> Vec<Node> {

@@ -32,7 +32,8 @@ use serde::Serialize;
 
 use crate::model::{Config, Design};
 
-use super::graph::{Control, RadiusGraph};
+use super::graph::RadiusGraph;
+use crate::progress::Control;
 
 /// Parameters of the tube test.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -68,7 +69,7 @@ pub enum ChordVerdict {
 
 /// What the two tests found over a graph.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
-pub struct ShortcutStats {
+pub struct ChordStats {
     /// Tube radius δ used.
     pub tube: f64,
     /// Chord sampling spacing h used.
@@ -187,12 +188,12 @@ pub fn output_flags_from_ends(design: &Design, graph: &RadiusGraph) -> Vec<bool>
 
 /// The graph with the edges that do not follow C removed, the flags of the remaining edges,
 /// and the counts.
-pub fn remove_shortcuts(
+pub fn remove_off_c_chords(
     design: &Design,
     graph: RadiusGraph,
     test: &ChordTest,
     control: &Control,
-) -> (RadiusGraph, EdgeFlags, ShortcutStats) {
+) -> (RadiusGraph, EdgeFlags, ChordStats) {
     let n = graph.nodes.len();
     let signs: Vec<(bool, bool, bool)> = graph
         .nodes
@@ -229,10 +230,10 @@ pub fn remove_shortcuts(
             (out, projections, worst)
         })
         .collect();
-    let mut stats = ShortcutStats {
+    let mut stats = ChordStats {
         tube: test.tube,
         spacing: test.spacing,
-        ..ShortcutStats::default()
+        ..ChordStats::default()
     };
     for (v, p, w) in &per_node {
         stats.projections += p;

@@ -7,8 +7,8 @@
 //!   path between two configurations whose ACP signs differ crosses ACP = 0 (intermediate
 //!   value theorem), and likewise for BDF: a pair whose *both* signs differ, (+,+)/(−,−) or
 //!   (+,−)/(−,+), crosses at least two output singularities on any path. Only such pairs are
-//!   searched. (`search` in [`super::cases`] scores every pair and found one differing in
-//!   one sign only.)
+//!   searched. (An earlier search scored every pair and found one differing in one sign
+//!   only: a pair that one output singularity can separate, not the paper's case.)
 //! - **Search.** For each of the two pair classes: the score (|ln(aspect/4)| twice plus the
 //!   relative deviation from 90°) on a workspace grid, every grid cell that is a local
 //!   minimum among its eight neighbours refined by a shrinking pattern search; distinct
@@ -28,7 +28,10 @@ use serde::Serialize;
 use crate::model::design::DesignParams;
 use crate::model::{Config, Design};
 
-use super::cases::{CaseError, pair_measure, pair_score, pattern_search};
+use crate::model::VelocityEllipse;
+
+use super::CaseError;
+use super::search::pattern_search;
 
 /// Half the last digit of Table 1's dimensions.
 pub const TABLE1_ROUNDING: f64 = 0.0005;
@@ -67,6 +70,26 @@ pub struct EllipseCandidates {
     pub aspect: f64,
     /// Workspace points evaluated.
     pub evaluated: usize,
+}
+
+/// The two aspect ratios and the angle between the major axes (degrees, in [0, 90]) of a
+/// pair of velocity ellipses; `None` if either is unbounded.
+pub fn pair_measure(a: &VelocityEllipse, b: &VelocityEllipse) -> Option<[f64; 3]> {
+    let (ra, rb) = (a.aspect_ratio?, b.aspect_ratio?);
+    if !(ra.is_finite() && rb.is_finite()) {
+        return None;
+    }
+    let mut d = (a.major_axis_angle_rad - b.major_axis_angle_rad).abs() % std::f64::consts::PI;
+    if d > std::f64::consts::FRAC_PI_2 {
+        d = std::f64::consts::PI - d;
+    }
+    Some([ra, rb, d.to_degrees()])
+}
+
+/// How far a measured pair ([`pair_measure`]) is from two perpendicular `aspect`:1 ellipses:
+/// |ln(a₁/aspect)| + |ln(a₂/aspect)| + (90° − angle)/90° (0 when exact).
+pub fn pair_score(m: &[f64; 3], aspect: f64) -> f64 {
+    (m[0] / aspect).ln().abs() + (m[1] / aspect).ln().abs() + (90.0 - m[2]) / 90.0
 }
 
 /// (aspect₁, aspect₂, angle°) of the IK solutions with working modes `modes` at `p`.

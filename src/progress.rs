@@ -1,5 +1,7 @@
-//! Progress counters and a cancel flag shared between a long stage and whoever watches it
-//! (the CLI's progress bar, the app's panels), read and written from any thread.
+//! Progress counters and a cancel flag shared between a long job and whoever watches it (the
+//! CLI's progress bar, the app's panels), read and written from any thread. Every layer's long
+//! work (roadmap builds, re-pruning, path shortening, design studies) takes a [`Control`]; it
+//! sits below them all so that none has to import another's.
 
 /// Progress counters and a cancel flag shared with long stages (read from other threads).
 #[derive(Debug, Default)]

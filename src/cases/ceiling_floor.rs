@@ -1,6 +1,6 @@
 //! Case 2 as the paper describes it: a *ceiling arc* of one output mode and a *floor arc* of
 //! another "nearly on top" of it, searched along whole arcs of the output bounds rather than
-//! at their horizontal-tangent points only ([`super::cases::ceiling_and_floor`], kept for
+//! at their horizontal-tangent points only ([`super::tangent_points`], kept for
 //! comparison).
 //!
 //! - **Arcs.** Each output-singularity curve (A, C, P or B, D, F collinear), mapped to the
@@ -26,7 +26,8 @@ use serde::Serialize;
 
 use crate::model::{Config, Design};
 
-use super::cases::CaseError;
+use super::CaseError;
+use super::search::motion_side;
 
 /// Least overlap in x of a ceiling/floor pair, as a fraction of the design's length scale
 /// (all bounds meet at the rim of the workspace, where tiny overlaps with tiny gaps are no
@@ -204,7 +205,7 @@ fn fold_side(design: &Design, line: &[Config], k: usize, h: f64) -> Option<i8> {
     if normal[1] > 0.0 {
         normal = [-normal[0], -normal[1]];
     }
-    super::cases::motion_side(design, &line[k], h, normal)
+    motion_side(design, &line[k], h, normal)
 }
 
 /// A run of points split where x turns back (the turning point in both pieces).

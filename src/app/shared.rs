@@ -1,0 +1,251 @@
+//! The state every panel reads and changes: the design, the roadmap and the planner held for
+//! it, start, goal and the picked configurations, the plans, the animation along them, the
+//! scene the picture shows, the worker jobs, the status line. Each panel keeps its own state
+//! (text fields, sliders, what the pointer grabbed) in its own struct and is handed this one;
+//! no panel reads another panel's fields.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use super::animation::Animation;
+use super::jobs::{JobError, Jobs, PlanOutcome, PlanningKit};
+use super::worker::RenderWorker;
+use crate::model::{Config, Design};
+use crate::render::coloring::{Coloring, scene_points};
+use crate::render::stages::{Stage, stage_scene};
+use crate::render::{Gpu, Scene, ScenePath, palette};
+use crate::roadmap::Roadmap;
+use crate::roadmap::build::BuildOptions;
+use crate::roadmap::trajectory::Trajectory;
+
+/// Input-grid points per axis by default (about 20k configurations for the built-in designs).
+pub const DEFAULT_GRID_PER_AXIS: usize = 120;
+/// Largest input grid the app accepts (about 1.5M configurations at most).
+pub const MAX_GRID_PER_AXIS: usize = 1000;
+
+/// What the picture shows besides the data: the colouring of the points, the method's stage
+/// (instead of the normal picture; needs a roadmap) and the input grid of the picture's
+/// sample of C before a roadmap is built.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ViewSettings {
+    /// Colouring of the points.
+    pub coloring: Coloring,
+    /// The method's stage shown instead of the normal picture.
+    pub stage: Option<Stage>,
+    /// Input-grid points per axis (each assemblable (φ, ψ) gives its two configurations).
+    pub grid_per_axis: usize,
+}
+
+/// The shared state (module doc).
+pub struct Shared {
+    /// The design shown.
+    pub(super) design: Design,
+    /// Cache folder for roadmaps and W.
+    pub cache_dir: PathBuf,
+    /// The roadmap, once built or loaded.
+    pub(super) roadmap: Option<Arc<Roadmap>>,
+    /// The planner and shorteners held for `roadmap` (made by the first plan on it).
+    pub(super) planning: Option<Arc<PlanningKit>>,
+    /// Start configuration.
+    pub start: Option<Config>,
+    /// Goal configuration.
+    pub goal: Option<Config>,
+    /// The configurations of the last pick (IK or FK solutions, or a manifold point).
+    pub(super) picks: Vec<Config>,
+    /// Last plans (avoiding, not avoiding).
+    pub plans: Option<PlanOutcome>,
+    pub(super) anim: Option<Animation>,
+    pub(super) trajectory: Option<Trajectory>,
+    /// Status line (errors and results), newest last.
+    pub status: Vec<String>,
+    pub(super) last_error: Option<Arc<JobError>>,
+    pub(super) view: ViewSettings,
+    pub(super) scene: Arc<Scene>,
+    pub(super) scene_version: u64,
+    pub(super) jobs: Jobs,
+    /// File stem of exports (PNG, GIF, path CSV/JSON, design TOML).
+    pub export_stem: String,
+    /// The device the picture is drawn on (set by the picture on its first frame): exports
+    /// render on it.
+    pub(super) gpu: Option<Gpu>,
+    /// The export thread (made on the first PNG or GIF export).
+    pub(super) exporter: Option<RenderWorker>,
+    /// The size the picture was last drawn at, pixels (0 before the first frame).
+    pub(super) picture_size: [u32; 2],
+}
+
+impl Shared {
+    /// The state for `design`, with nothing built or picked.
+    pub(super) fn new(design: Design) -> Self {
+        let mut shared = Self {
+            scene: Arc::new(Scene::new(&design)),
+            status: vec![format!("design `{}` loaded", design.name())],
+            design,
+            cache_dir: PathBuf::from(".fivebar-cache"),
+            roadmap: None,
+            planning: None,
+            start: None,
+            goal: None,
+            picks: Vec::new(),
+            plans: None,
+            anim: None,
+            trajectory: None,
+            last_error: None,
+            view: ViewSettings {
+                coloring: Coloring::WorkingMode,
+                stage: None,
+                grid_per_axis: DEFAULT_GRID_PER_AXIS,
+            },
+            scene_version: 0,
+            jobs: Jobs::default(),
+            export_stem: "fivebar-export".into(),
+            gpu: None,
+            exporter: None,
+            picture_size: [0, 0],
+        };
+        shared.rebuild_scene();
+        shared
+    }
+
+    /// Add a line to the status (the last 200 are kept).
+    pub(super) fn say(&mut self, line: impl Into<String>) {
+        self.status.push(line.into());
+        if self.status.len() > 200 {
+            self.status.remove(0);
+        }
+    }
+
+    /// Record a failure: its message on the status line, the value in `last_error`.
+    pub(super) fn fail(&mut self, e: Arc<JobError>) {
+        self.say(e.to_string());
+        self.last_error = Some(e);
+    }
+
+    /// The design shown.
+    pub fn design(&self) -> &Design {
+        &self.design
+    }
+
+    /// Replace the design: everything built, picked or planned for the old one goes.
+    pub(super) fn set_design(&mut self, design: Design) {
+        self.view.stage = None;
+        self.design = design;
+        self.roadmap = None;
+        self.planning = None;
+        self.start = None;
+        self.goal = None;
+        self.drop_plans();
+        self.picks.clear();
+        if self.view.coloring.needs_roadmap() {
+            self.view.coloring = Coloring::WorkingMode;
+        }
+        self.rebuild_scene();
+        let name = self.design.name().to_string();
+        self.say(format!("design `{name}` loaded"));
+    }
+
+    /// Forget the plans and everything drawn from them (the caller rebuilds the scene).
+    pub(super) fn drop_plans(&mut self) {
+        self.plans = None;
+        self.anim = None;
+        self.trajectory = None;
+    }
+
+    /// Change what the picture shows; the scene is rebuilt when anything changed.
+    pub(super) fn set_view(&mut self, view: ViewSettings) {
+        if view != self.view {
+            self.view = view;
+            self.rebuild_scene();
+        }
+    }
+
+    /// Set the input grid of the picture's sample (points per axis, 2 to
+    /// [`MAX_GRID_PER_AXIS`]); the scene is rebuilt when no roadmap replaces the grid.
+    pub(super) fn set_grid_per_axis(&mut self, n: usize) -> Result<(), String> {
+        if !(2..=MAX_GRID_PER_AXIS).contains(&n) {
+            return Err(format!(
+                "grid points per axis must be 2 to {MAX_GRID_PER_AXIS}, got {n}"
+            ));
+        }
+        if n != self.view.grid_per_axis {
+            self.view.grid_per_axis = n;
+            if self.roadmap.is_none() {
+                self.rebuild_scene();
+            }
+        }
+        Ok(())
+    }
+
+    /// Set start or goal; a plan for other end points is dropped.
+    pub(super) fn set_endpoint(&mut self, target: super::drag::DragTarget, c: Config) {
+        match target {
+            super::drag::DragTarget::Start => self.start = Some(c),
+            super::drag::DragTarget::Goal => self.goal = Some(c),
+        }
+        if self.plans.is_some() {
+            self.drop_plans();
+            self.rebuild_scene();
+            self.say("plan dropped: its end points moved (Plan again)");
+        }
+    }
+
+    /// The configuration the animation shows now.
+    pub(super) fn current(&self) -> Option<Config> {
+        self.anim.as_ref()?.current()
+    }
+
+    /// The scene from the design, the roadmap, the plans and the view settings.
+    pub(super) fn rebuild_scene(&mut self) {
+        // The camera the user turned the 3D view to survives new scenes.
+        let orbit = self.scene.orbit;
+        let min_mode_fraction = BuildOptions::default().min_mode_fraction;
+        if let (Some(stage), Some(r)) = (self.view.stage, self.roadmap.clone()) {
+            let path = self
+                .plans
+                .as_ref()
+                .and_then(|(a, b)| a.as_ref().or(b.as_ref()).ok())
+                .map(|p| p.path.clone());
+            match stage_scene(&self.design, &r, path.as_deref(), stage, min_mode_fraction) {
+                Ok(mut s) => {
+                    s.draw_linkage = false;
+                    s.orbit = orbit;
+                    self.scene = Arc::new(s);
+                    self.scene_version += 1;
+                    return;
+                }
+                Err(e) => self.say(format!("stage: {e}")),
+            }
+        }
+        let mut s = Scene::new(&self.design);
+        s.draw_linkage = false;
+        s.orbit = orbit;
+        match scene_points(
+            &self.design,
+            self.roadmap.as_deref(),
+            self.view.coloring,
+            min_mode_fraction,
+            self.view.grid_per_axis,
+        ) {
+            Ok((p, c, l)) => s.set_points(p, c, l),
+            Err(e) => self.say(format!("colouring: {e}")),
+        }
+        s.splat_px = if s.points.len() > 20_000 { 1.5 } else { 2.4 };
+        if let Some((a, b)) = &self.plans {
+            for (r, color, label) in [
+                (b, palette::PATH_NO_AVOID, "without"),
+                (a, palette::PATH, "with"),
+            ] {
+                if let Ok(p) = r {
+                    s.paths.push(ScenePath {
+                        configs: p.path.iter().map(|z| Config { z: *z }).collect(),
+                        color,
+                        label: format!("path {label} avoidance ({:.3})", p.path_length),
+                        ellipses: label == "with",
+                    });
+                }
+            }
+        }
+        self.scene = Arc::new(s);
+        self.scene_version += 1;
+    }
+}

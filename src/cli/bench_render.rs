@@ -1,0 +1,96 @@
+//! `fivebar bench render`: frame time with 100k splats at 1280×800 (manifold view, lit), the
+//! composite at the same size, and a 120-frame GIF at 960×600.
+
+use anyhow::Result;
+
+use fivebar::model::{Config, Design};
+use fivebar::render::export::animate;
+use fivebar::render::{Renderer, Scene, ScenePath, View, palette};
+
+use super::render::renderer;
+
+/// `fivebar bench render`: frame time with 100k splats at 1280×800 (manifold view, lit),
+/// the composite at the same size, and a 120-frame GIF at 960×600.
+pub fn bench_render(json: bool) -> Result<()> {
+    let design = Design::builtin("case2")?;
+    let mut renderer = renderer()?;
+    let adapter = renderer.gpu().describe();
+    let mut pts = Scene::fk_grid_points(&design, 300);
+    anyhow::ensure!(
+        pts.len() >= 100_000,
+        "grid too coarse: {} points",
+        pts.len()
+    );
+    pts.truncate(100_000);
+    let (colors, legend) = fivebar::render::coloring::by_working_mode(&design, &pts);
+    let mut s = Scene::new(&design);
+    s.splat_px = 1.6;
+    s.set_points(pts, colors, legend);
+    let time = |r: &mut Renderer, s: &Scene, view: View, n: usize| -> Result<f64> {
+        let (canvas, _) = fivebar::render::views::compose(s, view, 1280, 800, r.atlas());
+        r.render_image(&canvas)?; // warm-up (pipelines, targets)
+        let t = std::time::Instant::now();
+        for _ in 0..n {
+            r.render_image(&canvas)?;
+        }
+        Ok(t.elapsed().as_secs_f64() * 1e3 / n as f64)
+    };
+    let manifold_ms = time(&mut renderer, &s, View::Manifold, 5)?;
+    let all_ms = time(&mut renderer, &s, View::All, 3)?;
+    // GIF: the composite with a path (an IK chord) and the 100k points.
+    let path: Vec<Config> = (0..=40)
+        .filter_map(|k| {
+            let t = k as f64 / 40.0;
+            design
+                .inverse_kinematics(-1.0 + 1.8 * t, -0.7)
+                .ok()
+                .map(|v| v[0].config)
+        })
+        .collect();
+    s.paths.push(ScenePath {
+        configs: path,
+        color: palette::PATH,
+        label: "chord".into(),
+        ellipses: true,
+    });
+    let gif = std::env::temp_dir().join(format!("fivebar-bench-{}.gif", std::process::id()));
+    let t = std::time::Instant::now();
+    let rep = animate(
+        &mut renderer,
+        &s,
+        View::All,
+        960,
+        600,
+        120,
+        Some(&gif),
+        None,
+        50,
+        |_, _| true,
+    )?;
+    let gif_s = t.elapsed().as_secs_f64();
+    let _ = std::fs::remove_file(&gif);
+    let out = serde_json::json!({
+        "adapter": adapter,
+        "splats": 100_000,
+        "manifold_1280x800_ms_per_frame": manifold_ms,
+        "composite_1280x800_ms_per_frame": all_ms,
+        "gif_120_frames_960x600_s": gif_s,
+        "gif_render_ms": rep.render_ms,
+        "gif_encode_ms": rep.encode_ms,
+    });
+    if json {
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!("adapter: {adapter}");
+        println!(
+            "manifold view, 100k splats, 1280×800: {manifold_ms:.1} ms/frame (incl. readback)"
+        );
+        println!("composite (3 views × 100k splats), 1280×800: {all_ms:.1} ms/frame");
+        println!(
+            "GIF 120 frames 960×600: {gif_s:.1} s (render {:.1} s, encode {:.1} s)",
+            rep.render_ms / 1e3,
+            rep.encode_ms / 1e3
+        );
+    }
+    Ok(())
+}
