@@ -6,6 +6,9 @@
 //!   written, one render pass of every splat and line);
 //! - `recolour`: the colouring switched (colours of every point recomputed, all data written,
 //!   one render pass);
+//! - `drag_goal_live`: the goal's marker dragged one pixel (the live planner re-plans both
+//!   paths on its worker for the new goal; the frame shows the newest live plan it has, drawn
+//!   uncertified; Case 2 roadmap at ε = 0.2);
 //! - `turn_while_building`: `turn` while a roadmap builds on the worker threads;
 //! - `window_readback`: egui's paint of the whole window read back to the CPU (what the
 //!   snapshot tests do; an upper bound on egui's own part of a frame).
@@ -97,6 +100,83 @@ fn bench_app_frame(c: &mut Criterion) {
     g.bench_function("window_readback", |b| {
         b.iter(|| h.render().expect("render the window"))
     });
+    // A small roadmap, start and goal on it, a certified plan: then drag the goal.
+    h.state_mut().panels.roadmap.eps_text = "0.2".into();
+    h.get_by_label("Build roadmap").click();
+    h.run_steps(2);
+    h.state_mut()
+        .wait_for_jobs(std::time::Duration::from_secs(600));
+    let (start, goal) = {
+        let app = h.state();
+        let opts = fivebar::roadmap::build::BuildOptions {
+            epsilon: Some(0.2),
+            ..Default::default()
+        };
+        let (r, _) = fivebar::roadmap::cache::load_or_build(
+            app.design(),
+            &opts,
+            &app.shared.cache_dir,
+            &mut |_| {},
+            &Default::default(),
+        )
+        .unwrap();
+        let labels = &r.modes().input.labels;
+        let nodes = &r.graph().nodes;
+        let mode: Vec<usize> = (0..nodes.len()).filter(|&i| labels[i] == Some(0)).collect();
+        let far = *mode
+            .iter()
+            .max_by(|&&a, &&b| {
+                let d = |k: usize| fivebar::model::config::distance(&nodes[mode[0]], &nodes[k]);
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap();
+        (
+            fivebar::model::Config { z: nodes[mode[0]] },
+            fivebar::model::Config { z: nodes[far] },
+        )
+    };
+    h.state_mut().shared.start = Some(start);
+    h.state_mut().shared.goal = Some(goal);
+    h.get_by_label("Plan").click();
+    h.run_steps(2);
+    h.state_mut()
+        .wait_for_jobs(std::time::Duration::from_secs(600));
+    h.run_steps(2);
+    let rect = h.state().picture_rect().unwrap();
+    let ws = h.state().layout().workspace.unwrap();
+    let px = ws.to_px([goal.z[0], goal.z[1]]);
+    let mut pos = egui::pos2(rect.min.x + px[0], rect.min.y + px[1]);
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: Default::default(),
+    };
+    h.hover_at(pos);
+    h.run_steps(1);
+    h.event(button(pos, true));
+    h.run_steps(1);
+    let mut step = 0;
+    g.bench_function("drag_goal_live", |b| {
+        b.iter(|| {
+            // Back and forth along a short line, one pixel a frame.
+            step += 1;
+            let dx = if (step / 20) % 2 == 0 { 1.0 } else { -1.0 };
+            pos.x += dx;
+            h.event(egui::Event::PointerMoved(pos));
+            h.step();
+            wait_for_gpu(&rs);
+        })
+    });
+    h.event(button(pos, false));
+    h.run_steps(2);
+    eprintln!(
+        "app_frame: after the drag: {:?}",
+        h.state().shared.status.last()
+    );
+    h.state_mut()
+        .wait_for_jobs(std::time::Duration::from_secs(600));
+    h.state_mut().panels.roadmap.eps_text = "0.04".into();
     h.get_by_label("Build roadmap").click();
     h.run_steps(2);
     assert!(h.state().is_busy(), "the build runs");

@@ -36,6 +36,28 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     })
 }
 
+/// The checksum of a cache file's body: FNV-1a's xor-and-multiply step on its 8-byte
+/// little-endian words (the last, short one zero-padded) and then on the length, so that
+/// truncation and a flipped bit anywhere change it. Not cryptographic: it catches damage, not
+/// forgery. Eight times fewer steps than byte-wise FNV-1a.
+pub fn checksum(bytes: &[u8]) -> u64 {
+    const PRIME: u64 = 0x0100_0000_01b3;
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut words = bytes.chunks_exact(8);
+    for w in &mut words {
+        h = (h ^ u64::from_le_bytes(w.try_into().expect("8 bytes"))).wrapping_mul(PRIME);
+        h ^= h >> 31;
+    }
+    let rest = words.remainder();
+    if !rest.is_empty() {
+        let mut last = [0u8; 8];
+        last[..rest.len()].copy_from_slice(rest);
+        h = (h ^ u64::from_le_bytes(last)).wrapping_mul(PRIME);
+        h ^= h >> 31;
+    }
+    (h ^ bytes.len() as u64).wrapping_mul(PRIME)
+}
+
 /// The key of a cached result: a hash of every number it depends on, the format `version` of
 /// its file, and the package version (a new release may compute differently with the same
 /// settings: its files are never reused).
@@ -63,6 +85,23 @@ mod tests {
         // The published FNV-1a 64-bit test vectors.
         assert_eq!(fnv1a(b""), 0xcbf2_9ce4_8422_2325);
         assert_eq!(fnv1a(b"a"), 0xaf63_dc4c_8601_ec8c);
+    }
+
+    #[test]
+    fn the_checksum_sees_every_bit_and_the_length() {
+        let base: Vec<u8> = (0..37u8).collect();
+        let h = checksum(&base);
+        for i in 0..base.len() {
+            for bit in 0..8 {
+                let mut b = base.clone();
+                b[i] ^= 1 << bit;
+                assert_ne!(checksum(&b), h, "byte {i} bit {bit}");
+            }
+        }
+        let mut longer = base.clone();
+        longer.push(0);
+        assert_ne!(checksum(&longer), h, "a zero byte appended");
+        assert_ne!(checksum(&base[..36]), h, "truncated");
     }
 
     #[test]

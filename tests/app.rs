@@ -408,3 +408,164 @@ fn turning_the_view_writes_cameras_only_and_the_png_export_matches_the_screen() 
     );
     assert!(h.state().picture_is_current());
 }
+
+/// Live re-planning: with a roadmap at T > 0 and a certified plan, dragging the goal's
+/// marker re-plans at every step from the held planner (the path ends where the marker is),
+/// drawn uncertified; letting go runs the exact check, after which the plans are certified
+/// for the end points they end at; a check cancelled by moving the goal again never
+/// certifies the path of the old goal.
+#[test]
+fn dragging_the_goal_replans_live_and_certifies_after_the_check() {
+    let threshold = 0.1;
+    let mut app = FivebarApp::new("case2").unwrap();
+    app.panels.roadmap.eps_text = "0.45".into();
+    app.panels.roadmap.threshold_text = threshold.to_string();
+    let cache = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-cache/app-live");
+    let _ = std::fs::remove_dir_all(&cache);
+    app.shared.cache_dir = cache.clone();
+    let design = app.design().clone();
+    let mut h = harness(app);
+    show_picture(&mut h);
+    h.get_by_label("Build roadmap").click();
+    h.run_steps(2);
+    h.state_mut().wait_for_jobs(Duration::from_secs(600));
+    assert!(h.state().has_roadmap(), "{:?}", h.state().shared.status);
+    assert!(
+        h.state().has_planner(),
+        "the planner is made with the roadmap"
+    );
+
+    // Start and goal: two nodes of the largest input mode, well clear of the kerf and far
+    // apart (from the same cached roadmap the app loaded).
+    let options = fivebar::roadmap::build::BuildOptions {
+        epsilon: Some(0.45),
+        threshold: Some(threshold),
+        ..Default::default()
+    };
+    let (roadmap, _) = fivebar::roadmap::cache::load_or_build(
+        &design,
+        &options,
+        &cache,
+        &mut |_| {},
+        &Default::default(),
+    )
+    .unwrap();
+    let labels = &roadmap.modes().input.labels;
+    let nodes = &roadmap.graph().nodes;
+    let clear: Vec<usize> = (0..nodes.len())
+        .filter(|&i| labels[i] == Some(0) && roadmap.node_clearance().lo[i] > 3.0 * threshold)
+        .collect();
+    let (i, j) = clear
+        .iter()
+        .flat_map(|&a| clear.iter().map(move |&b| (a, b)))
+        .max_by(|x, y| {
+            let d = |p: (usize, usize)| fivebar::model::config::distance(&nodes[p.0], &nodes[p.1]);
+            d(*x).total_cmp(&d(*y))
+        })
+        .expect("clear nodes");
+    let (start, goal) = (
+        fivebar::model::Config { z: nodes[i] },
+        fivebar::model::Config { z: nodes[j] },
+    );
+    h.state_mut().shared.start = Some(start);
+    h.state_mut().shared.goal = Some(goal);
+    h.run_steps(1);
+    h.get_by_label("Plan").click();
+    h.run_steps(2);
+    h.state_mut().wait_for_jobs(Duration::from_secs(300));
+    assert!(h.state().plans_certified(), "{:?}", h.state().shared.status);
+
+    let ends_at = |app: &FivebarApp, c: &fivebar::model::Config| {
+        let (avoid, free) = app.shared.plans.clone().expect("plans");
+        let free = free.expect("the radius graph connects them");
+        let last = |p: &fivebar::roadmap::plan::PlanResult| *p.path.last().unwrap();
+        let mut ok = fivebar::model::config::distance(&last(&free), &c.z) < 1e-9;
+        if let Ok(a) = &avoid {
+            ok &= fivebar::model::config::distance(&last(a), &c.z) < 1e-9;
+        }
+        ok
+    };
+    let marker = |h: &Harness<'_, FivebarApp>| {
+        let rect = h.state().picture_rect().unwrap();
+        let ws = h.state().layout().workspace.unwrap();
+        let g = h.state().shared.goal.unwrap();
+        let px = ws.to_px([g.z[0], g.z[1]]);
+        egui::pos2(rect.min.x + px[0], rect.min.y + px[1])
+    };
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: Default::default(),
+    };
+    // Drag the goal's marker a few pixels at a time: every step re-plans live.
+    let from = marker(&h);
+    h.hover_at(from);
+    h.run_steps(1);
+    h.event(button(from, true));
+    h.run_steps(1);
+    let mut pos = from;
+    for _ in 0..4 {
+        // Steps beyond egui's click distance, so the first one starts the drag.
+        pos += egui::vec2(6.0, 4.0);
+        h.event(egui::Event::PointerMoved(pos));
+        h.run_steps(1);
+        assert!(
+            h.state_mut().wait_for_live_plan(Duration::from_secs(60)),
+            "a live plan for the moved goal"
+        );
+        let g = h.state().shared.goal.unwrap();
+        assert!(
+            fivebar::model::config::distance(&g.z, &goal.z) > 1e-6,
+            "the goal moved"
+        );
+        assert!(ends_at(h.state(), &g), "the path ends at the dragged goal");
+        assert!(
+            !h.state().plans_certified(),
+            "a live plan is not certified before its check"
+        );
+        assert!(h.state().check_pending());
+    }
+    h.event(button(pos, false));
+    h.run_steps(2);
+    // Let go: the check runs. Grab the marker again and move it back (the first drag may have
+    // stopped at the workspace's boundary) before the check is waited for: the running check
+    // is cancelled and its plan (for the old goal) never shown.
+    let checked_goal = h.state().shared.goal.unwrap();
+    let from = marker(&h);
+    h.hover_at(from);
+    h.run_steps(1);
+    h.event(button(from, true));
+    h.run_steps(1);
+    h.event(egui::Event::PointerMoved(from + egui::vec2(-7.0, -5.0)));
+    h.run_steps(1);
+    let moved_goal = h.state().shared.goal.unwrap();
+    assert!(
+        fivebar::model::config::distance(&moved_goal.z, &checked_goal.z) > 1e-6,
+        "{:?}",
+        &h.state().shared.status[h.state().shared.status.len().saturating_sub(4)..]
+    );
+    assert!(h.state_mut().wait_for_live_plan(Duration::from_secs(60)));
+    assert!(!h.state().plans_certified());
+    assert!(ends_at(h.state(), &moved_goal));
+    h.event(button(from + egui::vec2(-7.0, -5.0), false));
+    h.run_steps(2);
+    h.state_mut().wait_for_jobs(Duration::from_secs(300));
+    h.run_steps(1);
+    assert!(h.state().plans_certified(), "{:?}", h.state().shared.status);
+    assert!(
+        ends_at(h.state(), &moved_goal),
+        "the certified plans are those of the goal where it rests"
+    );
+    // The certified avoiding path was checked exactly, segment by segment (at this coarse ε
+    // a path that falls back to the graph path can dip below T between edges, and says so).
+    let (avoid, _) = h.state().shared.plans.clone().unwrap();
+    if let Ok(a) = avoid {
+        let sh = a.shortening.as_ref().expect("shortened");
+        let c = sh.min_clearance.expect("the exact check ran");
+        assert!(
+            c >= threshold || sh.fell_back_to_graph || sh.graph_segments_below_threshold > 0,
+            "{sh:?}"
+        );
+    }
+}

@@ -5,9 +5,9 @@ use fivebar::model::Design;
 use fivebar::progress::Control;
 use fivebar::roadmap::Roadmap;
 use fivebar::roadmap::build::{BuildOptions, build_roadmap};
-use fivebar::roadmap::graph::rethreshold;
+use fivebar::roadmap::prune::rethreshold;
 
-fn cached(design: &Design, eps: f64, t: f64) -> (Roadmap, fivebar::roadmap::graph::EdgeStats) {
+fn cached(design: &Design, eps: f64, t: f64) -> (Roadmap, fivebar::roadmap::prune::EdgeStats) {
     let opts = BuildOptions {
         epsilon: Some(eps),
         threshold: Some(t),

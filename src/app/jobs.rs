@@ -4,10 +4,13 @@
 //! for progress and cancel; the UI thread only polls. Failures arrive typed ([`JobError`]);
 //! the status line shows their message and `last_error` keeps the value.
 //!
-//! The planner and both shorteners are built once per roadmap ([`PlanningKit`]): the first
-//! plan on a roadmap builds them on its worker and hands them back with its result, every
-//! later plan on the same roadmap reuses them; a new roadmap (a build, a new T, a new
-//! design) drops them.
+//! The planner and the shorteners are built once per roadmap ([`PlanningKit`]), on a worker
+//! as soon as the roadmap is installed (or by the first plan if that comes first); every plan
+//! on the same roadmap reuses them, and so does the live planner that follows a dragged end
+//! point ([`super::live`]); a new roadmap (a build, a new T, a new design) drops them.
+//!
+//! Plans carry the generation of the end points they were made for: a result for end points
+//! that have moved since is dropped, so a stale path is never shown as certified.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -58,14 +61,17 @@ pub type PlanOutcome = (
     Result<PlanResult, Arc<JobError>>,
     Result<PlanResult, Arc<JobError>>,
 );
-/// A plan job's result: the plans and the planning kit they used (kept for the next plan).
-pub(super) type PlanJobOutcome = (PlanOutcome, Option<Arc<PlanningKit>>);
+/// A plan job's result: the plans, the planning kit they used (kept for the next plan), and
+/// the generation of the end points they were planned for.
+pub(super) type PlanJobOutcome = (PlanOutcome, Option<Arc<PlanningKit>>, u64);
+pub(super) type PrepareOutcome = Result<Arc<PlanningKit>, Arc<JobError>>;
 
-/// The planner and the two shorteners (keeping T when avoiding, 0 when not) of one roadmap,
-/// built once and kept while that roadmap is the app's.
+/// The planner and the shorteners of one roadmap (keeping T when avoiding, with and without
+/// the exact check, and 0 when not), built once and kept while that roadmap is the app's.
 pub struct PlanningKit {
     planner: Planner,
     avoiding: Shortener,
+    avoiding_unchecked: Shortener,
     free: Shortener,
 }
 
@@ -75,8 +81,16 @@ impl PlanningKit {
     pub fn new(design: &Design, roadmap: Arc<Roadmap>) -> Result<Self, ShortenError> {
         let seed = BuildOptions::default().seed;
         let threshold = roadmap.threshold();
+        let avoiding = ShortenOptions::for_plan(true, threshold, seed);
         Ok(Self {
-            avoiding: Shortener::new(design, ShortenOptions::for_plan(true, threshold, seed))?,
+            avoiding: Shortener::new(design, avoiding)?,
+            avoiding_unchecked: Shortener::new(
+                design,
+                ShortenOptions {
+                    exact_check: false,
+                    ..avoiding
+                },
+            )?,
             free: Shortener::new(design, ShortenOptions::for_plan(false, threshold, seed))?,
             planner: Planner::new(design, roadmap),
         })
@@ -97,6 +111,23 @@ impl PlanningKit {
         };
         (run(true), run(false))
     }
+
+    /// Both plans shortened on C without the exact check (live re-planning: the avoiding
+    /// path keeps T by the accelerated brackets only until it is checked).
+    pub fn plan_unchecked(&self, start: &Config, goal: &Config) -> PlanOutcome {
+        let control = Control::default();
+        let run = |avoid: bool| {
+            let shortener = if avoid {
+                &self.avoiding_unchecked
+            } else {
+                &self.free
+            };
+            self.planner
+                .plan_shortened(start, goal, avoid, shortener, &control)
+                .map_err(|e| Arc::new(JobError::from(e)))
+        };
+        (run(true), run(false))
+    }
 }
 
 /// The jobs running on workers, each with its progress and cancel.
@@ -105,12 +136,16 @@ pub(super) struct Jobs {
     pub(super) build: Option<(Job<BuildOutcome>, Arc<Control>)>,
     pub(super) plan: Option<(Job<PlanJobOutcome>, Arc<Control>)>,
     pub(super) threshold: Option<(Job<ThresholdOutcome>, Arc<Control>)>,
+    pub(super) prepare: Option<Job<PrepareOutcome>>,
 }
 
 impl Jobs {
     /// Whether a build, plan or re-pruning runs.
     pub(super) fn busy(&self) -> bool {
-        self.build.is_some() || self.plan.is_some() || self.threshold.is_some()
+        self.build.is_some()
+            || self.plan.is_some()
+            || self.threshold.is_some()
+            || self.prepare.is_some()
     }
 }
 
@@ -139,11 +174,19 @@ impl Shared {
     }
 
     /// Plan with and without avoidance on a worker, with the held planning kit (or one made
-    /// there, for a new roadmap).
+    /// there, for a new roadmap), each path shortened and checked exactly: the certified
+    /// plans of the current end points.
     pub(super) fn start_plan(&mut self) {
         let (Some(s), Some(g), Some(r)) = (self.start, self.goal, self.roadmap.clone()) else {
             return self.say("plan: pick a start, a goal and build the roadmap first");
         };
+        if let Some((_, control)) = self.jobs.plan.take() {
+            control
+                .cancel
+                .store(true, std::sync::atomic::Ordering::Relaxed);
+        }
+        self.check_due = None;
+        let generation = self.endpoints_generation;
         let held = self.planning.clone().filter(|k| k.serves(&r));
         let design = self.design.clone();
         let control = Arc::new(Control::default());
@@ -160,11 +203,11 @@ impl Shared {
                     Ok(k) => Arc::new(k),
                     Err(e) => {
                         let e = Arc::new(JobError::from(e));
-                        return ((Err(e.clone()), Err(e)), None);
+                        return ((Err(e.clone()), Err(e)), None, generation);
                     }
                 },
             };
-            (kit.plan_both(&s, &g, &c), Some(kit))
+            (kit.plan_both(&s, &g, &c), Some(kit), generation)
         });
         self.jobs.plan = Some((job, control));
     }
@@ -186,6 +229,75 @@ impl Shared {
         {
             self.finish_threshold(r);
         }
+        if let Some(job) = &self.jobs.prepare
+            && let Some(r) = job.wait(timeout)
+        {
+            self.finish_prepare(r);
+        }
+    }
+
+    /// Block until the live planner has planned the current end points, and show its plans
+    /// (tests; `false` when there is no live planner or it timed out).
+    pub fn wait_for_live_plan(&mut self, timeout: Duration) -> bool {
+        let Some(r) = self
+            .live
+            .as_ref()
+            .and_then(|l| l.wait_for(self.endpoints_generation, timeout))
+        else {
+            return false;
+        };
+        self.show_live(r);
+        true
+    }
+
+    /// Build the planning kit of the current roadmap on a worker (and the live planner with
+    /// it when done).
+    fn start_prepare(&mut self) {
+        let Some(r) = self.roadmap.clone() else {
+            return;
+        };
+        let design = self.design.clone();
+        self.jobs.prepare = Some(Job::spawn("prepare", "preparing the planner", move || {
+            PlanningKit::new(&design, r)
+                .map(Arc::new)
+                .map_err(|e| Arc::new(JobError::from(e)))
+        }));
+    }
+
+    fn finish_prepare(&mut self, r: PrepareOutcome) {
+        self.jobs.prepare = None;
+        match r {
+            Ok(kit) => self.hold_kit(kit),
+            Err(e) => self.fail(e),
+        }
+    }
+
+    /// Keep `kit` if it serves the current roadmap, and the live planner on it.
+    fn hold_kit(&mut self, kit: Arc<PlanningKit>) {
+        let Some(roadmap) = &self.roadmap else {
+            return;
+        };
+        if !kit.serves(roadmap) {
+            return;
+        }
+        if !self.live.as_ref().is_some_and(|l| l.uses(&kit)) {
+            self.live = Some(super::live::LivePlanner::spawn(
+                kit.clone(),
+                self.repaint.clone(),
+            ));
+        }
+        self.planning = Some(kit);
+    }
+
+    /// Show a live (unchecked) plan if it is for the current end points.
+    pub(super) fn show_live(&mut self, r: super::live::LiveResult) {
+        // Stale, or the certified plans of these end points are shown already (the check can
+        // finish before the last live plan).
+        if r.generation != self.endpoints_generation || self.plans_certified {
+            return;
+        }
+        self.live_ms = Some(r.elapsed_ms);
+        self.install_plans(r.plans, false);
     }
 
     fn finish_build(&mut self, r: BuildOutcome) {
@@ -212,12 +324,14 @@ impl Shared {
         }
     }
 
-    fn finish_plan(&mut self, (r, kit): PlanJobOutcome) {
+    fn finish_plan(&mut self, (r, kit, generation): PlanJobOutcome) {
         self.jobs.plan = None;
-        if let (Some(kit), Some(roadmap)) = (kit, &self.roadmap)
-            && kit.serves(roadmap)
-        {
-            self.planning = Some(kit);
+        if let Some(kit) = kit {
+            self.hold_kit(kit);
+        }
+        if generation != self.endpoints_generation {
+            // The end points moved while it ran: a plan for where they were is not shown.
+            return;
         }
         for (res, name) in [(&r.0, "with avoidance"), (&r.1, "without avoidance")] {
             let line = match res {
@@ -241,6 +355,12 @@ impl Shared {
             };
             self.say(line);
         }
+        self.install_plans(r, true);
+    }
+
+    /// Make `r` the shown plans (`certified`: from the checked plan job), with the animation
+    /// and the trajectory along the first that succeeded.
+    fn install_plans(&mut self, r: PlanOutcome, certified: bool) {
         let path = r.0.as_ref().or(r.1.as_ref()).ok().map(|p| p.path.clone());
         self.anim = path.map(|p| Animation {
             frames: resample_by_arc_length(
@@ -259,6 +379,7 @@ impl Shared {
             )
         });
         self.plans = Some(r);
+        self.plans_certified = certified;
         self.rebuild_scene();
     }
 
@@ -268,7 +389,7 @@ impl Shared {
         let Some(r) = self.roadmap.clone() else {
             return;
         };
-        let (_, undecided) = crate::roadmap::graph::rethreshold(r.edge_clearance(), threshold);
+        let (_, undecided) = crate::roadmap::prune::rethreshold(r.edge_clearance(), threshold);
         let control = Arc::new(Control::default());
         let c = control.clone();
         let design = self.design.clone();
@@ -316,6 +437,8 @@ impl Shared {
         );
         self.roadmap = Some(Arc::new(roadmap));
         self.planning = None;
+        self.live = None;
+        self.start_prepare();
         self.rebuild_scene();
         line
     }
@@ -330,6 +453,20 @@ impl Shared {
         }
         if let Some(r) = self.jobs.threshold.as_ref().and_then(|(j, _)| j.try_take()) {
             self.finish_threshold(r);
+        }
+        if let Some(r) = self.jobs.prepare.as_ref().and_then(|j| j.try_take()) {
+            self.finish_prepare(r);
+        }
+        if let Some(r) = self.live.as_ref().and_then(|l| l.take()) {
+            self.show_live(r);
+        }
+        // The exact check of live plans, once the end points have rested long enough.
+        if self
+            .check_due
+            .is_some_and(|t| std::time::Instant::now() >= t)
+            && self.jobs.plan.is_none()
+        {
+            self.start_plan();
         }
     }
 

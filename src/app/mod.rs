@@ -25,6 +25,7 @@ mod device_views;
 pub mod drag;
 mod export;
 pub mod jobs;
+mod live;
 mod overlay;
 pub mod panels;
 pub mod picture;
@@ -163,6 +164,22 @@ impl FivebarApp {
         self.shared.wait_for_jobs(timeout);
     }
 
+    /// Block until the live planner has planned the current end points and show its plans
+    /// (tests and scripted use); `false` without a live planner or after `timeout`.
+    pub fn wait_for_live_plan(&mut self, timeout: Duration) -> bool {
+        self.shared.wait_for_live_plan(timeout)
+    }
+
+    /// Whether the shown plans passed the exact clearance check for the current end points.
+    pub fn plans_certified(&self) -> bool {
+        self.shared.plans_certified()
+    }
+
+    /// Whether the exact check of live plans is due or running.
+    pub fn check_pending(&self) -> bool {
+        self.shared.check_due.is_some() || self.shared.jobs.plan.is_some()
+    }
+
     /// Block until an export finishes (tests).
     pub fn wait_for_export(&mut self, timeout: Duration) -> Option<Result<String, String>> {
         self.shared.wait_for_export(timeout)
@@ -177,6 +194,9 @@ impl FivebarApp {
             panels,
             picture,
         } = self;
+        if shared.repaint.is_none() {
+            shared.repaint = Some(ctx.clone());
+        }
         picture.attach_device(render_state, shared);
         shared.poll_exports();
         shared.poll_jobs();
@@ -214,6 +234,8 @@ impl FivebarApp {
             ctx.request_repaint();
         } else if busy {
             ctx.request_repaint_after(Duration::from_millis(100));
+        } else if let Some(due) = shared.check_due {
+            ctx.request_repaint_after(due.saturating_duration_since(std::time::Instant::now()));
         }
     }
 }

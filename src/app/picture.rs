@@ -120,10 +120,13 @@ impl Picture {
         self.rect = Some(response.rect);
         let to_screen = |px: [f32; 2]| Pos2::new(origin.x + px[0], origin.y + px[1]);
         let painter = ui.painter_at(response.rect);
-        // Drag start or goal by its marker.
+        // Drag start or goal by its marker: the marker under the point where the button went
+        // down (a drag starts only once the pointer has moved a few points from there).
         let px_of = |pos: Pos2| [pos.x - origin.x, pos.y - origin.y];
         if response.drag_started()
-            && let Some(pos) = response.interact_pointer_pos()
+            && let Some(pos) = ui
+                .input(|i| i.pointer.press_origin())
+                .or(response.interact_pointer_pos())
         {
             self.drag = self.grab_at(px_of(pos), shared).map(|(target, view)| Drag {
                 target,
@@ -145,8 +148,8 @@ impl Picture {
             let d = response.drag_delta();
             shared.turn_view(-d.x * ORBIT_RAD_PER_POINT, d.y * ORBIT_RAD_PER_POINT);
         }
-        if response.drag_stopped() {
-            self.drag = None;
+        if response.drag_stopped() && self.drag.take().is_some() {
+            shared.check_now();
         }
         // Hover and click.
         self.probe = response

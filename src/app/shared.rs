@@ -9,6 +9,7 @@ use std::sync::Arc;
 
 use super::animation::Animation;
 use super::jobs::{JobError, Jobs, PlanOutcome, PlanningKit};
+use super::live::LivePlanner;
 use super::worker::RenderWorker;
 use crate::model::{Config, Design};
 use crate::render::coloring::{Coloring, scene_points};
@@ -22,6 +23,8 @@ use crate::roadmap::trajectory::Trajectory;
 pub const DEFAULT_GRID_PER_AXIS: usize = 120;
 /// Largest input grid the app accepts (about 1.5M configurations at most).
 pub const MAX_GRID_PER_AXIS: usize = 1000;
+/// How long a dragged end point must rest before the exact check of its live plans starts.
+pub const CHECK_AFTER_REST: std::time::Duration = std::time::Duration::from_millis(300);
 
 /// What the picture shows besides the data: the colouring of the points, the method's stage
 /// (instead of the normal picture; needs a roadmap) and the input grid of the picture's
@@ -44,8 +47,21 @@ pub struct Shared {
     pub cache_dir: PathBuf,
     /// The roadmap, once built or loaded.
     pub(super) roadmap: Option<Arc<Roadmap>>,
-    /// The planner and shorteners held for `roadmap` (made by the first plan on it).
+    /// The planner and shorteners held for `roadmap` (made when it is installed).
     pub(super) planning: Option<Arc<PlanningKit>>,
+    /// The worker that re-plans while an end point is dragged (on `planning`).
+    pub(super) live: Option<LivePlanner>,
+    /// Bumped whenever start or goal moves: plans carry the generation they were made for.
+    pub(super) endpoints_generation: u64,
+    /// Whether the shown plans passed the exact clearance check for the current end points
+    /// (live plans, drawn while dragging, have not).
+    pub(super) plans_certified: bool,
+    /// When the exact check of the live plans is due (the end point rested, or was let go).
+    pub(super) check_due: Option<std::time::Instant>,
+    /// Wall time of the last live plan, milliseconds.
+    pub(super) live_ms: Option<f64>,
+    /// The context to wake when a worker has a result (set every frame).
+    pub(super) repaint: Option<egui::Context>,
     /// Start configuration.
     pub start: Option<Config>,
     /// Goal configuration.
@@ -84,6 +100,12 @@ impl Shared {
             cache_dir: PathBuf::from(".fivebar-cache"),
             roadmap: None,
             planning: None,
+            live: None,
+            endpoints_generation: 0,
+            plans_certified: false,
+            check_due: None,
+            live_ms: None,
+            repaint: None,
             start: None,
             goal: None,
             picks: Vec::new(),
@@ -132,6 +154,7 @@ impl Shared {
         self.design = design;
         self.roadmap = None;
         self.planning = None;
+        self.live = None;
         self.start = None;
         self.goal = None;
         self.drop_plans();
@@ -144,11 +167,36 @@ impl Shared {
         self.say(format!("design `{name}` loaded"));
     }
 
-    /// Forget the plans and everything drawn from them (the caller rebuilds the scene).
+    /// Forget the plans and everything drawn from them (the caller rebuilds the scene); a
+    /// check running for them is cancelled.
     pub(super) fn drop_plans(&mut self) {
         self.plans = None;
+        self.plans_certified = false;
         self.anim = None;
         self.trajectory = None;
+        self.check_due = None;
+        self.cancel_check();
+    }
+
+    /// Cancel a plan job (the exact check) that is running: its result will not be shown.
+    fn cancel_check(&mut self) {
+        if let Some((_, control)) = self.jobs.plan.take() {
+            control
+                .cancel
+                .store(true, std::sync::atomic::Ordering::Relaxed);
+        }
+    }
+
+    /// Whether the shown plans passed the exact check for the current end points.
+    pub fn plans_certified(&self) -> bool {
+        self.plans.is_some() && self.plans_certified
+    }
+
+    /// Start the exact check of the live plans now (the drag ended).
+    pub(super) fn check_now(&mut self) {
+        if self.check_due.is_some() {
+            self.check_due = Some(std::time::Instant::now());
+        }
     }
 
     /// Change what the picture shows; the scene is rebuilt when anything changed.
@@ -176,13 +224,25 @@ impl Shared {
         Ok(())
     }
 
-    /// Set start or goal; a plan for other end points is dropped.
+    /// Move start or goal (a drag). With a planner held and both end points set, the live
+    /// planner re-plans for the new end points (drawn uncertified; a check running for the
+    /// old ones is cancelled, and the exact check is due once the end point rests for
+    /// [`CHECK_AFTER_REST`]); without one, a plan for other end points is dropped.
     pub(super) fn set_endpoint(&mut self, target: super::drag::DragTarget, c: Config) {
         match target {
             super::drag::DragTarget::Start => self.start = Some(c),
             super::drag::DragTarget::Goal => self.goal = Some(c),
         }
-        if self.plans.is_some() {
+        self.endpoints_generation += 1;
+        self.cancel_check();
+        if let (Some(live), Some(s), Some(g)) = (&self.live, self.start, self.goal) {
+            live.request(s, g, self.endpoints_generation);
+            self.check_due = Some(std::time::Instant::now() + CHECK_AFTER_REST);
+            if self.plans_certified {
+                self.plans_certified = false;
+                self.rebuild_scene();
+            }
+        } else if self.plans.is_some() {
             self.drop_plans();
             self.rebuild_scene();
             self.say("plan dropped: its end points moved (Plan again)");
@@ -231,6 +291,13 @@ impl Shared {
         }
         s.splat_px = if s.points.len() > 20_000 { 1.5 } else { 2.4 };
         if let Some((a, b)) = &self.plans {
+            // Uncertified (live) paths are drawn grey until the exact check has run.
+            let grey = |c: crate::render::Rgba| {
+                let y = (u16::from(c[0]) + u16::from(c[1]) + u16::from(c[2])) / 3;
+                let y = ((y + 2 * 170) / 3) as u8;
+                [y, y, y, c[3]]
+            };
+            let certified = self.plans_certified;
             for (r, color, label) in [
                 (b, palette::PATH_NO_AVOID, "without"),
                 (a, palette::PATH, "with"),
@@ -238,8 +305,12 @@ impl Shared {
                 if let Ok(p) = r {
                     s.paths.push(ScenePath {
                         configs: p.path.iter().map(|z| Config { z: *z }).collect(),
-                        color,
-                        label: format!("path {label} avoidance ({:.3})", p.path_length),
+                        color: if certified { color } else { grey(color) },
+                        label: format!(
+                            "path {label} avoidance ({:.3}){}",
+                            p.path_length,
+                            if certified { "" } else { ", uncertified" }
+                        ),
                         ellipses: label == "with",
                     });
                 }

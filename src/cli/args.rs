@@ -14,12 +14,24 @@ pub struct RoadmapArgs {
     /// ε (default: factor · W / 2).
     #[arg(long, allow_hyphen_values = true)]
     pub eps: Option<f64>,
-    /// Pruning threshold T (default: r(ε)).
+    /// Pruning threshold T (default: 2ε, docs/roadmap.md "The default T").
     #[arg(long, allow_hyphen_values = true)]
     pub threshold: Option<f64>,
+    /// Without --threshold, the paper's T = r(ε) instead of 2ε, for comparison.
+    #[arg(long, conflicts_with = "threshold")]
+    pub paper_threshold: bool,
     /// Cache directory for built roadmaps.
     #[arg(long, default_value = ".fivebar-cache")]
     pub cache: std::path::PathBuf,
+}
+
+/// The rule for T without `--threshold`: 2ε, or the paper's r(ε) with `--paper-threshold`.
+pub fn threshold_rule(paper_threshold: bool) -> fivebar::roadmap::build::ThresholdRule {
+    if paper_threshold {
+        fivebar::roadmap::build::ThresholdRule::Radius
+    } else {
+        fivebar::roadmap::build::ThresholdRule::TwiceEpsilon
+    }
 }
 
 impl RoadmapArgs {
@@ -28,6 +40,7 @@ impl RoadmapArgs {
         BuildOptions {
             epsilon: self.eps,
             threshold: self.threshold,
+            threshold_rule: threshold_rule(self.paper_threshold),
             ..BuildOptions::default()
         }
     }

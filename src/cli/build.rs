@@ -20,9 +20,12 @@ pub struct BuildArgs {
     /// the shortest bottleneck 2W, see docs/roadmap.md).
     #[arg(long, default_value_t = fivebar::roadmap::build::DEFAULT_EPSILON_FACTOR)]
     pub factor: f64,
-    /// Pruning threshold T (default: r(ε)).
+    /// Pruning threshold T (default: 2ε, docs/roadmap.md "The default T").
     #[arg(long, allow_hyphen_values = true)]
     pub threshold: Option<f64>,
+    /// Without --threshold, the paper's T = r(ε) instead of 2ε, for comparison.
+    #[arg(long, conflicts_with = "threshold")]
+    pub paper_threshold: bool,
     /// Sample with the general coordinate-slice sampler instead of the closed-form charts.
     #[arg(long)]
     pub general_sampler: bool,
@@ -52,6 +55,7 @@ pub fn run(args: &BuildArgs, json: bool) -> Result<()> {
         eps,
         factor,
         threshold,
+        paper_threshold,
         general_sampler,
         paper_edges,
         paper_wfs_stop,
@@ -59,42 +63,26 @@ pub fn run(args: &BuildArgs, json: bool) -> Result<()> {
         cache,
     } = args.clone();
     let wfs_stop = fivebar::manifold::wfs::WfsStop::from_flags(paper_wfs_stop, saturated_wfs_stop);
-    build(
-        &load_design(&design)?,
-        eps,
-        factor,
-        threshold,
-        general_sampler,
-        paper_edges,
-        wfs_stop,
-        &cache,
-        json,
-    )
-}
-
-#[allow(clippy::too_many_arguments)]
-fn build(
-    design: &Design,
-    eps: Option<f64>,
-    factor: f64,
-    threshold: Option<f64>,
-    general_sampler: bool,
-    paper_edges: bool,
-    wfs_stop: fivebar::manifold::wfs::WfsStop,
-    cache_dir: &Path,
-    json: bool,
-) -> Result<()> {
-    use fivebar::roadmap::build::BuildOptions;
-    let opts = BuildOptions {
+    let opts = fivebar::roadmap::build::BuildOptions {
         epsilon: eps,
         factor,
         threshold,
+        threshold_rule: super::args::threshold_rule(paper_threshold),
         general_sampler,
         follow_c: !paper_edges,
         wfs_stop,
-        ..BuildOptions::default()
+        ..fivebar::roadmap::build::BuildOptions::default()
     };
-    let wfs = match eps {
+    build(&load_design(&design)?, opts, &cache, json)
+}
+
+fn build(
+    design: &Design,
+    opts: fivebar::roadmap::build::BuildOptions,
+    cache_dir: &Path,
+    json: bool,
+) -> Result<()> {
+    let wfs = match opts.epsilon {
         Some(_) => None,
         None => Some(fivebar::manifold::wfs_cache::load_or_estimate_wfs(
             design,

@@ -10,7 +10,6 @@ use clap::Args;
 use fivebar::manifold::wfs_cache::load_or_estimate_wfs;
 use fivebar::roadmap::build::BuildOptions;
 use fivebar::roadmap::convergence::{NamedPair, convergence_study, random_pairs};
-use fivebar::roadmap::graph::radius_for_epsilon;
 
 /// Arguments of `fivebar converge`.
 #[derive(Args)]
@@ -49,7 +48,7 @@ pub fn run(a: &ConvergeArgs, json: bool) -> Result<()> {
         .unwrap_or_else(|| vec![w / 2.0, w / 3.0, w / 4.0, w / 6.0]);
     let threshold = a
         .threshold
-        .unwrap_or_else(|| radius_for_epsilon(defaults.factor * w / 2.0));
+        .unwrap_or_else(|| defaults.threshold_for(defaults.factor * w / 2.0));
     let mut pairs: Vec<NamedPair> = Vec::new();
     match design.name() {
         "case1" => {

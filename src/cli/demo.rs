@@ -98,8 +98,7 @@ pub fn run(a: &DemoCmdArgs, json: bool) -> Result<()> {
     let report = demo(&DemoArgs {
         case: a.case.name(),
         out: &a.out,
-        eps: a.roadmap.eps,
-        threshold: a.roadmap.threshold,
+        options: a.roadmap.build_options(),
         cache: &a.roadmap.cache,
         images: !a.no_images,
         frames: a.frames,
@@ -114,8 +113,7 @@ pub fn run(a: &DemoCmdArgs, json: bool) -> Result<()> {
 pub struct DemoArgs<'a> {
     pub case: &'a str,
     pub out: &'a Path,
-    pub eps: Option<f64>,
-    pub threshold: Option<f64>,
+    pub options: BuildOptions,
     pub cache: &'a Path,
     pub images: bool,
     #[cfg_attr(not(feature = "gui"), allow(dead_code))]
@@ -178,11 +176,7 @@ pub fn demo(a: &DemoArgs) -> Result<DemoReport> {
         }
         other => bail!("unknown case `{other}` (cases: case1, case2)"),
     };
-    let opts = BuildOptions {
-        epsilon: a.eps,
-        threshold: a.threshold,
-        ..BuildOptions::default()
-    };
+    let opts = a.options;
     let (r, provenance) = super::progress::load_or_build_with_bar(&design, &opts, a.cache)?;
     let roadmap = match &provenance {
         Provenance::Loaded(p) => format!("loaded {}", p.display()),

@@ -10,14 +10,17 @@
 //! offsets (n + 1 u32), neighbours (u32), lengths (f32), keep mask (u8 per
 //! undirected edge, in `undirected_edges` order), the edge clearance brackets (lo then hi, f64
 //! per undirected edge; version 2), the output-crossing flags (u8 per undirected edge; version
-//! 4), and a trailing u64 FNV-1a checksum of everything before
-//! it.
+//! 4), and a trailing u64 checksum of everything before it ([`crate::store::checksum`]:
+//! FNV-1a's step on 8-byte words; version 9).
+//!
+//! Loading is one read of the file, arrays decoded a slice at a time, and checks linear in
+//! the file (the checksum, the counts against the length, the CSR's symmetry by one cursor
+//! per row).
 //!
 //! Why the writer and the reader share one file: they must agree field by field; kept side by
 //! side, a field added to one and not the other shows in the same diff, and the corruption
 //! tests exercise both.
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use super::build::{BuildError, BuildOptions, build_roadmap_from};
@@ -27,7 +30,7 @@ use super::roadmap::Roadmap;
 use crate::manifold::wfs_cache::load_or_estimate_wfs;
 use crate::model::Design;
 use crate::progress::Control;
-use crate::store::{file_stem, fnv1a, key_of, write_atomically};
+use crate::store::{checksum, file_stem, key_of, write_atomically};
 
 const MAGIC: &[u8; 15] = b"FIVEBAR-ROADMAP";
 /// Format version; bump on any change of layout or meaning.
@@ -42,7 +45,9 @@ const MAGIC: &[u8; 15] = b"FIVEBAR-ROADMAP";
 /// (`roadmap::clearance`): the same clearances to rounding. Version 8: the same layout; paths
 /// of a distance solve that end on the same solution are separated and the missing critical
 /// points completed (`nag::critical::duplicates`): a completed point can lower a clearance.
-pub const VERSION: u32 = 8;
+/// Version 9: the same layout; the checksum is FNV-1a's step on 8-byte words (byte-wise
+/// FNV-1a took a quarter of a paper-scale load).
+pub const VERSION: u32 = 9;
 
 /// Why a cache file was not used.
 #[derive(Debug, thiserror::Error)]
@@ -173,7 +178,7 @@ pub fn save(path: &Path, key: u64, r: &Roadmap) -> std::io::Result<()> {
         b.extend_from_slice(&v.to_le_bytes());
     }
     b.extend(r.crosses_output().iter().map(|&k| u8::from(k)));
-    let sum = fnv1a(&b);
+    let sum = checksum(&b);
     b.extend_from_slice(&sum.to_le_bytes());
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)?;
@@ -202,13 +207,31 @@ impl Reader<'_> {
         Some(f64::from_le_bytes(self.take(8)?.try_into().ok()?))
     }
     fn f64s(&mut self, n: usize) -> Option<Vec<f64>> {
-        (0..n).map(|_| self.f64()).collect()
+        let b = self.take(n.checked_mul(8)?)?;
+        Some(
+            b.chunks_exact(8)
+                .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
+                .collect(),
+        )
+    }
+    fn u32s(&mut self, n: usize) -> Option<Vec<u32>> {
+        let b = self.take(n.checked_mul(4)?)?;
+        Some(
+            b.chunks_exact(4)
+                .map(|c| u32::from_le_bytes(c.try_into().expect("4 bytes")))
+                .collect(),
+        )
+    }
+    fn f32s(&mut self, n: usize) -> Option<Vec<f32>> {
+        let b = self.take(n.checked_mul(4)?)?;
+        Some(
+            b.chunks_exact(4)
+                .map(|c| f32::from_le_bytes(c.try_into().expect("4 bytes")))
+                .collect(),
+        )
     }
     fn bools(&mut self, n: usize) -> Option<Vec<bool>> {
         Some(self.take(n)?.iter().map(|&v| v != 0).collect())
-    }
-    fn f32(&mut self) -> Option<f32> {
-        Some(f32::from_le_bytes(self.take(4)?.try_into().ok()?))
     }
 }
 
@@ -218,13 +241,10 @@ pub fn load(path: &Path, key: u64) -> Result<Roadmap, CacheError> {
     if !path.exists() {
         return Err(CacheError::Missing(name));
     }
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|mut f| f.read_to_end(&mut bytes))
-        .map_err(|reason| CacheError::Io {
-            path: name.clone(),
-            reason,
-        })?;
+    let bytes = std::fs::read(path).map_err(|reason| CacheError::Io {
+        path: name.clone(),
+        reason,
+    })?;
     let stale = |why: &str| CacheError::Stale {
         path: name.clone(),
         why: why.to_owned(),
@@ -233,7 +253,7 @@ pub fn load(path: &Path, key: u64) -> Result<Roadmap, CacheError> {
         return Err(stale("not a roadmap file"));
     }
     let (body, tail) = bytes.split_at(bytes.len() - 8);
-    if fnv1a(body) != u64::from_le_bytes(tail.try_into().expect("8 bytes")) {
+    if checksum(body) != u64::from_le_bytes(tail.try_into().expect("8 bytes")) {
         return Err(stale("checksum mismatch"));
     }
     let mut r = Reader {
@@ -262,28 +282,16 @@ pub fn load(path: &Path, key: u64) -> Result<Roadmap, CacheError> {
             "the node and edge counts do not match the file's length",
         ));
     }
-    let mut nodes = Vec::with_capacity(n);
-    for _ in 0..n {
-        let mut z = [0.0; 6];
-        for v in &mut z {
-            *v = r.f64().ok_or_else(short)?;
-        }
-        nodes.push(z);
-    }
+    let coordinates = r.f64s(6 * n).ok_or_else(short)?;
+    let nodes: Vec<[f64; 6]> = coordinates
+        .chunks_exact(6)
+        .map(|c| c.try_into().expect("6 coordinates"))
+        .collect();
     let node_clearance = r.f64s(n).ok_or_else(short)?;
     let node_clearance_lo = r.f64s(n).ok_or_else(short)?;
-    let offsets = (0..=n)
-        .map(|_| r.u32())
-        .collect::<Option<Vec<_>>>()
-        .ok_or_else(short)?;
-    let neighbors = (0..m)
-        .map(|_| r.u32())
-        .collect::<Option<Vec<_>>>()
-        .ok_or_else(short)?;
-    let lengths = (0..m)
-        .map(|_| r.f32())
-        .collect::<Option<Vec<_>>>()
-        .ok_or_else(short)?;
+    let offsets = r.u32s(n + 1).ok_or_else(short)?;
+    let neighbors = r.u32s(m).ok_or_else(short)?;
+    let lengths = r.f32s(m).ok_or_else(short)?;
     let keep = r.bools(m / 2).ok_or_else(short)?;
     let lo = r.f64s(m / 2).ok_or_else(short)?;
     let hi = r.f64s(m / 2).ok_or_else(short)?;
@@ -372,7 +380,7 @@ mod tests {
         };
         let resum = |mut b: Vec<u8>| {
             let end = b.len() - 8;
-            let sum = fnv1a(&b[..end]);
+            let sum = checksum(&b[..end]);
             b[end..].copy_from_slice(&sum.to_le_bytes());
             b
         };
@@ -444,6 +452,7 @@ pub fn roadmap_file(design: &Design, options: &BuildOptions, cache_dir: &Path) -
             f64::from(u8::from(options.follow_c)),
             // ε is derived from W, which depends on the bottleneck search's stop rule.
             options.wfs_stop.key(),
+            options.threshold_rule.key(),
         ],
     );
     let path = cache_dir.join(format!("{}-{key:016x}.roadmap", file_stem(design.name())));

@@ -20,6 +20,7 @@ pub mod crossings;
 pub mod graph;
 pub mod mode_check;
 pub mod modes;
+pub mod options;
 pub mod plan;
 pub mod plan_bench;
 pub mod prune;

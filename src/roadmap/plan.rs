@@ -124,27 +124,34 @@ pub struct Planner {
     pruned: Vec<bool>,
     /// Per directed CSR edge: every edge (planning without avoidance).
     all: Vec<bool>,
-    all_components: Components,
+    /// Components of the whole radius graph (made on the first plan without avoidance).
+    all_components: std::sync::OnceLock<Components>,
 }
 
 impl Planner {
-    /// Prepares the directed masks and the components of the whole radius graph.
+    /// Prepares the directed masks and the input modes (the components of the whole radius
+    /// graph wait for the first plan without avoidance).
     pub fn new(design: &Design, roadmap: Arc<Roadmap>) -> Self {
         let graph = roadmap.graph();
         let undirected = graph.undirected_index();
         let keep = roadmap.keep();
         let pruned = undirected.iter().map(|&u| keep[u as usize]).collect();
-        let everything = vec![true; keep.len()];
-        let all_components = components(graph, &everything, true);
-        roadmap.modes();
+        roadmap.input_modes();
         Self {
             design: design.clone(),
             system: design.system(),
             pruned,
             all: vec![true; graph.neighbors.len()],
-            all_components,
+            all_components: std::sync::OnceLock::new(),
             roadmap,
         }
+    }
+
+    fn all_components(&self) -> &Components {
+        self.all_components.get_or_init(|| {
+            let everything = vec![true; self.roadmap.keep().len()];
+            components(self.graph(), &everything, true)
+        })
     }
 
     /// The roadmap it plans on.
@@ -163,7 +170,7 @@ impl Planner {
 
     /// The input-mode label of every node (`None`: removed as isolated).
     pub fn input_modes(&self) -> &Components {
-        &self.roadmap.modes().input
+        self.roadmap.input_modes()
     }
 
     fn snap(
@@ -241,7 +248,7 @@ impl Planner {
         let comps = if avoid {
             self.input_modes()
         } else {
-            &self.all_components
+            self.all_components()
         };
         let s = self.snap("start", start, comps)?;
         let g = self.snap("goal", goal, comps)?;

@@ -14,10 +14,11 @@ use std::sync::OnceLock;
 use crate::model::Design;
 use crate::progress::Control;
 
-use super::build::{BuildError, BuildOptions};
-use super::graph::{RadiusGraph, rethreshold};
-use super::modes::{NodeModes, node_modes};
+use super::graph::{Components, RadiusGraph, components};
+use super::modes::{NodeModes, node_modes_except_input};
+use super::options::{BuildError, BuildOptions};
 use super::prune::Brackets;
+use super::prune::rethreshold;
 
 /// A built roadmap (see the module doc). Immutable: a new threshold gives a new roadmap.
 #[derive(Clone, Debug)]
@@ -29,6 +30,7 @@ pub struct Roadmap {
     edge_clearance: Brackets,
     keep: Vec<bool>,
     crosses_output: Vec<bool>,
+    input_modes: OnceLock<Components>,
     modes: OnceLock<NodeModes>,
 }
 
@@ -60,12 +62,14 @@ impl Roadmap {
             edge_clearance,
             keep,
             crosses_output,
+            input_modes: OnceLock::new(),
             modes: OnceLock::new(),
         }
     }
 
     /// [`Roadmap::from_parts`] with the modes already computed (the build has them).
     pub(crate) fn with_modes(mut self, modes: NodeModes) -> Self {
+        self.input_modes = OnceLock::from(modes.input.clone());
         self.modes = OnceLock::from(modes);
         self
     }
@@ -107,10 +111,19 @@ impl Roadmap {
         &self.crosses_output
     }
 
+    /// The input modes alone (computed on first use; what planning needs).
+    pub fn input_modes(&self) -> &Components {
+        self.input_modes
+            .get_or_init(|| components(&self.graph, &self.keep, true))
+    }
+
     /// The input, output and input/output modes (computed on first use).
     pub fn modes(&self) -> &NodeModes {
-        self.modes
-            .get_or_init(|| node_modes(&self.graph, &self.keep, &self.crosses_output))
+        self.modes.get_or_init(|| {
+            let mut modes = node_modes_except_input(&self.graph, &self.keep, &self.crosses_output);
+            modes.input = self.input_modes().clone();
+            modes
+        })
     }
 
     /// The roadmap pruned at another threshold from the stored brackets: every decided edge

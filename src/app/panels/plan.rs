@@ -50,6 +50,20 @@ impl PlanPanel {
                 None => format!("{name}: —"),
             });
         }
+        if shared.plans.is_some() && !shared.plans_certified() {
+            let checking = shared.jobs.plan.is_some();
+            ui.label(format!(
+                "paths: uncertified (live{}){}",
+                shared
+                    .live_ms
+                    .map_or(String::new(), |ms| format!(", planned in {ms:.0} ms")),
+                if checking {
+                    "; exact check running"
+                } else {
+                    "; exact check when the marker rests"
+                }
+            ));
+        }
         let ready = shared.start.is_some() && shared.goal.is_some() && shared.roadmap.is_some();
         if let Some((job, control)) = &shared.jobs.plan {
             progress_with_cancel(ui, job.label.clone(), control, "Cancel plan");

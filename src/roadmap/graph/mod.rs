@@ -18,7 +18,6 @@ use rayon::prelude::*;
 use crate::manifold::kdtree::KdTree;
 use crate::model::config::distance as dist;
 
-pub use super::prune::{Brackets, EdgeStats, edge_bounds, rethreshold};
 pub use astar::{astar, directed_mask};
 pub use components::{Components, LabelledSets, components, label_sets};
 

@@ -1,0 +1,128 @@
+//! Live re-planning while start or goal is dragged: one named worker thread that holds the
+//! planning kit of the current roadmap and plans, for the latest end points it was given,
+//! both paths (with and without avoidance) shortened on C *without* the exact clearance
+//! check — what the user sees follow the marker, drawn as uncertified. Requests and results
+//! are single slots (the newest replaces an older one not yet taken), so the worker never
+//! queues stale work and the UI thread never waits on it. The exact check is the ordinary plan
+//! job ([`super::jobs`]), started when the drag pauses or ends.
+
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::{Duration, Instant};
+
+use super::jobs::{PlanOutcome, PlanningKit};
+use crate::model::Config;
+
+/// One live plan: for which end points (their generation) and how long it took.
+pub(super) struct LiveResult {
+    /// The end points' generation it was planned for.
+    pub(super) generation: u64,
+    /// The plans (avoiding, not avoiding), unchecked.
+    pub(super) plans: PlanOutcome,
+    /// Wall time of both plans, milliseconds.
+    pub(super) elapsed_ms: f64,
+}
+
+#[derive(Default)]
+struct Slots {
+    request: Option<(Config, Config, u64)>,
+    result: Option<LiveResult>,
+    stop: bool,
+}
+
+/// The live planner (module doc). Dropping it stops and joins its thread.
+pub(super) struct LivePlanner {
+    kit: Arc<PlanningKit>,
+    slots: Arc<(Mutex<Slots>, Condvar)>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl LivePlanner {
+    /// Starts the worker on `kit`; `repaint` is asked for a frame when a result is ready.
+    pub(super) fn spawn(kit: Arc<PlanningKit>, repaint: Option<egui::Context>) -> Self {
+        let slots = Arc::new((Mutex::new(Slots::default()), Condvar::new()));
+        let (worker_slots, worker_kit) = (slots.clone(), kit.clone());
+        let thread = std::thread::Builder::new()
+            .name("fivebar-live-plan".into())
+            .spawn(move || {
+                let (lock, wake) = &*worker_slots;
+                loop {
+                    let (start, goal, generation) = {
+                        let mut s = lock.lock().expect("live slots");
+                        while s.request.is_none() && !s.stop {
+                            s = wake.wait(s).expect("live slots");
+                        }
+                        if s.stop {
+                            return;
+                        }
+                        s.request.take().expect("a request")
+                    };
+                    let t = Instant::now();
+                    let plans = worker_kit.plan_unchecked(&start, &goal);
+                    let elapsed_ms = t.elapsed().as_secs_f64() * 1e3;
+                    let mut s = lock.lock().expect("live slots");
+                    s.result = Some(LiveResult {
+                        generation,
+                        plans,
+                        elapsed_ms,
+                    });
+                    wake.notify_all();
+                    drop(s);
+                    if let Some(ctx) = &repaint {
+                        ctx.request_repaint();
+                    }
+                }
+            })
+            .expect("spawn the live planner");
+        Self {
+            kit,
+            slots,
+            thread: Some(thread),
+        }
+    }
+
+    /// Whether it plans with `kit`.
+    pub(super) fn uses(&self, kit: &Arc<PlanningKit>) -> bool {
+        Arc::ptr_eq(&self.kit, kit)
+    }
+
+    /// Plan from `start` to `goal` for end-point generation `generation` (replacing a request
+    /// not yet started).
+    pub(super) fn request(&self, start: Config, goal: Config, generation: u64) {
+        let (lock, wake) = &*self.slots;
+        lock.lock().expect("live slots").request = Some((start, goal, generation));
+        wake.notify_all();
+    }
+
+    /// The newest result, if one is ready (non-blocking).
+    pub(super) fn take(&self) -> Option<LiveResult> {
+        self.slots.0.lock().expect("live slots").result.take()
+    }
+
+    /// Waits up to `timeout` for a result of generation `generation` or newer (tests).
+    pub(super) fn wait_for(&self, generation: u64, timeout: Duration) -> Option<LiveResult> {
+        let (lock, wake) = &*self.slots;
+        let deadline = Instant::now() + timeout;
+        let mut s = lock.lock().expect("live slots");
+        loop {
+            if s.result
+                .as_ref()
+                .is_some_and(|r| r.generation >= generation)
+            {
+                return s.result.take();
+            }
+            let left = deadline.checked_duration_since(Instant::now())?;
+            s = wake.wait_timeout(s, left).expect("live slots").0;
+        }
+    }
+}
+
+impl Drop for LivePlanner {
+    fn drop(&mut self) {
+        let (lock, wake) = &*self.slots;
+        lock.lock().expect("live slots").stop = true;
+        wake.notify_all();
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
