@@ -110,14 +110,23 @@ fn shortened_paths_keep_t_stay_on_c_and_are_shorter_on_both_designs() {
                 (reported - min).abs() <= 1e-6 * t,
                 "{name}: reported {reported}, rechecked {min}"
             );
+            // The least clearance is exact though not every interior was solved: the rest
+            // were certified by the end points' bound (docs: shorten's exact check).
+            assert_eq!(sh.segments_checked, p.path.len() - 1);
+            assert!(
+                (1..=sh.segments_checked).contains(&sh.segments_solved),
+                "{name}: {sh:?}"
+            );
             println!(
                 "{name}: graph {:.4} → shortened {:.4} ({:.2} %), clearance {min:.4} ≥ T = {t:.4}, \
-                 {} shortcuts, {} iterations, {:.0} ms",
+                 {} shortcuts, {} iterations, {} of {} interiors solved, {:.0} ms",
                 p.path_length_graph,
                 p.path_length,
                 100.0 * (1.0 - p.path_length / p.path_length_graph),
                 sh.shortcuts,
                 sh.relax_iterations,
+                sh.segments_solved,
+                sh.segments_checked,
                 sh.elapsed_ms
             );
             // Without avoidance: no longer than its graph path, on C, continuous.

@@ -132,7 +132,8 @@ pub fn run(a: &PlanArgs, json: bool) -> Result<()> {
     if let Some(sh) = &result.shortening {
         println!(
             "shortened in {:.0} ms: {} shortcuts, {} relaxation iterations, {} pinned points, \
-             {} repair rounds{}; exact clearance of all {} segments ≥ {} ({} failed paths)",
+             {} repair rounds{}; clearance of all {} segments ≥ {} (exact least value; {} \
+             interiors solved, the rest bounded by their end points; {} failed paths)",
             sh.elapsed_ms,
             sh.shortcuts,
             sh.relax_iterations,
@@ -148,6 +149,7 @@ pub fn run(a: &PlanArgs, json: bool) -> Result<()> {
                 .map_or("— (not checked: no threshold)".to_string(), |m| format!(
                     "{m:.4}"
                 )),
+            sh.segments_solved,
             sh.failed_paths
         );
     }

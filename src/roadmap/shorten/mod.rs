@@ -26,7 +26,12 @@
 //!    Gauss–Newton method whose fixed points are discrete geodesics wrapped around the kerf.
 //! 4. **Exact check.** Every segment of the result is checked with the exact clearance
 //!    solver (24 paths per end point, 36 inside, [`ClearanceSolver`]); a segment whose solve
-//!    lost a path counts as clearance 0 (a failed clearance is never far away). Where a
+//!    lost a path counts as clearance 0 (a failed clearance is never far away). The distance
+//!    to I is 1-Lipschitz and every point of a segment of length L lies within L/2 of an end,
+//!    so a segment keeps at least min(D(a), D(b)) − L/2 from its end points' exact
+//!    clearances: only segments whose bound is below T, or below the least exact clearance
+//!    found so far, are solved inside (lowest bound first), and the reported least clearance
+//!    is still exact (every segment left unsolved has a bound above it). Where a
 //!    segment fails (the certified bounds of stages 2–3 rest on a heuristic δ), the graph
 //!    points nearest to it are pinned and stages 2–4 run again; after
 //!    [`ShortenOptions::repair_rounds`] failed rounds the graph path itself is returned.
@@ -190,8 +195,11 @@ pub struct ShortenReport {
     /// Exact smallest clearance over every segment of the shortened path (`None` when not
     /// checked: T = 0 or the check disabled; +∞ when I has no real points).
     pub min_clearance: Option<f64>,
-    /// Segments checked exactly in the last round.
+    /// Segments checked in the last round (every segment of the result).
     pub segments_checked: usize,
+    /// Of those, the segments whose interior was solved (36 paths); the others are
+    /// certified by the bound from their end points' exact clearances (module doc).
+    pub segments_solved: usize,
     /// Homotopy paths that failed in the exact checks (each made its segment count as
     /// clearance 0).
     pub failed_paths: usize,
@@ -314,11 +322,14 @@ impl Shortener {
         !self.constrained() || self.accel.segment_bounds(a, b).0 >= self.options.threshold
     }
 
-    /// Exact clearance of every segment (conservative: a lost path makes it 0), and the
-    /// number of failed paths.
-    fn exact_segment_clearances(&self, path: &[[f64; 6]]) -> Option<(Vec<f64>, usize)> {
+    /// The clearance of every segment, certified (conservative: a lost path makes it 0):
+    /// exact where the interior was solved, else the end points' bound min(D(a), D(b)) − L/2,
+    /// which is then at least T and at least the least exact value (module doc). Returns
+    /// them, the number of failed paths, and the number of interiors solved.
+    fn exact_segment_clearances(&self, path: &[[f64; 6]]) -> Option<(Vec<f64>, usize, usize)> {
         let solver = self.exact.as_ref()?;
         let seq = Parallelism::Sequential;
+        let t = self.options.threshold;
         let points: Vec<(f64, usize)> = path
             .par_iter()
             .map(|z| {
@@ -331,23 +342,52 @@ impl Shortener {
                 (d, c.counts.failed)
             })
             .collect();
-        let segments: Vec<(f64, usize)> = path
-            .par_windows(2)
-            .enumerate()
-            .map(|(k, w)| {
-                let (inner, counts) =
-                    solver.interior(&Config { z: w[0] }, &Config { z: w[1] }, seq);
-                let inner = if counts.failed > 0 {
-                    0.0
-                } else {
-                    inner.unwrap_or(f64::INFINITY)
-                };
-                (inner.min(points[k].0).min(points[k + 1].0), counts.failed)
-            })
+        let n = path.len() - 1;
+        let ends = |k: usize| points[k].0.min(points[k + 1].0);
+        let bound: Vec<f64> = (0..n)
+            .map(|k| ends(k) - 0.5 * distance(&path[k], &path[k + 1]))
             .collect();
-        let failed =
-            points.iter().map(|p| p.1).sum::<usize>() + segments.iter().map(|s| s.1).sum::<usize>();
-        Some((segments.into_iter().map(|s| s.0).collect(), failed))
+        let solve = |k: usize| {
+            let (inner, counts) =
+                solver.interior(&Config { z: path[k] }, &Config { z: path[k + 1] }, seq);
+            let inner = if counts.failed > 0 {
+                0.0
+            } else {
+                inner.unwrap_or(f64::INFINITY)
+            };
+            (inner.min(ends(k)), counts.failed)
+        };
+        let mut value = bound.clone();
+        let mut solved = vec![false; n];
+        let mut failed = points.iter().map(|p| p.1).sum::<usize>();
+        let mut least = f64::INFINITY;
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&a, &b| bound[a].total_cmp(&bound[b]));
+        loop {
+            // Every segment whose bound does not already put it above T and above the least
+            // exact clearance; with none solved yet, at least the lowest bound.
+            let cut = if least.is_finite() { t.max(least) } else { t };
+            let mut batch: Vec<usize> = order
+                .iter()
+                .copied()
+                .filter(|&k| !solved[k] && bound[k] < cut)
+                .collect();
+            if batch.is_empty() && least == f64::INFINITY {
+                batch.extend(order.iter().copied().find(|&k| !solved[k]));
+            }
+            if batch.is_empty() {
+                break;
+            }
+            let results: Vec<(f64, usize)> = batch.par_iter().map(|&k| solve(k)).collect();
+            for (&k, (v, f)) in batch.iter().zip(results) {
+                solved[k] = true;
+                value[k] = v;
+                failed += f;
+                least = least.min(v);
+            }
+        }
+        let interiors = solved.iter().filter(|s| **s).count();
+        Some((value, failed, interiors))
     }
 
     /// Shortens `path` (a densified graph path on C, start first), reporting progress per
@@ -419,7 +459,7 @@ impl Shortener {
             let zs: Vec<[f64; 6]> = relaxed.iter().map(|n| n.z).collect();
             let report = |zs: Vec<[f64; 6]>,
                           min_clearance: Option<f64>,
-                          segments_checked: usize,
+                          (segments_checked, segments_solved): (usize, usize),
                           failed_paths: usize,
                           fell_back: bool,
                           nodes: &[Node],
@@ -429,6 +469,7 @@ impl Shortener {
                     path_length_graph,
                     min_clearance,
                     segments_checked,
+                    segments_solved,
                     failed_paths,
                     graph_segments_below_threshold: graph_below,
                     kerf_exit_points,
@@ -448,8 +489,8 @@ impl Shortener {
             let checking = Instant::now();
             let checked = self.exact_segment_clearances(&zs);
             exact_check_ms += checking.elapsed().as_secs_f64() * 1e3;
-            let Some((clearance, failed)) = checked else {
-                return Ok(report(zs, None, 0, 0, false, &relaxed, exact_check_ms));
+            let Some((clearance, failed, solved)) = checked else {
+                return Ok(report(zs, None, (0, 0), 0, false, &relaxed, exact_check_ms));
             };
             // A segment between two consecutive pinned points is the graph path's own.
             let failing: Vec<usize> = (0..clearance.len())
@@ -460,7 +501,7 @@ impl Shortener {
                 return Ok(report(
                     zs,
                     Some(min),
-                    clearance.len(),
+                    (clearance.len(), solved),
                     failed,
                     false,
                     &relaxed,
@@ -470,7 +511,7 @@ impl Shortener {
             if repair_rounds == self.options.repair_rounds {
                 let zs: Vec<[f64; 6]> = base.iter().map(|n| n.z).collect();
                 let checking = Instant::now();
-                let (clearance, failed) = self
+                let (clearance, failed, solved) = self
                     .exact_segment_clearances(&zs)
                     .expect("the exact solver is set up");
                 exact_check_ms += checking.elapsed().as_secs_f64() * 1e3;
@@ -478,7 +519,7 @@ impl Shortener {
                 return Ok(report(
                     zs,
                     Some(min),
-                    clearance.len(),
+                    (clearance.len(), solved),
                     failed,
                     true,
                     &base,
