@@ -57,10 +57,26 @@ pub enum PlanError {
          between them keeps clear of the input singularities at this threshold"
     )]
     DifferentInputModes {
-        /// Start's mode label.
+        /// Start's mode, numbered from 1 as the legends number them.
         start_mode: u32,
-        /// Goal's mode label.
+        /// Goal's mode, numbered from 1.
         goal_mode: u32,
+    },
+    /// The start or goal lies inside the kerf around the input singularities, where no input
+    /// mode is (its nearest roadmap node is closer to I than T, or was pruned away), and the
+    /// nearest nodes that have a mode put start and goal in different ones.
+    #[error(
+        "the {which} lies inside the kerf: its nearest roadmap node is {clearance:.4} from the \
+         input singularities, closer than T = {threshold:.4}, so it has no input mode. Move it \
+         away from I, plan at a smaller T, or plan without avoidance"
+    )]
+    InsideKerf {
+        /// "start" or "goal".
+        which: &'static str,
+        /// Clearance of its nearest roadmap node (upper end of the node's bracket).
+        clearance: f64,
+        /// The roadmap's T.
+        threshold: f64,
     },
     /// No path (only without avoidance, in a disconnected radius graph).
     #[error("no path between the start and goal nodes in the radius graph")]
@@ -173,6 +189,17 @@ impl Planner {
         self.roadmap.input_modes()
     }
 
+    /// The nearest roadmap node to `c`, labelled or not, and its distance.
+    fn nearest_node(&self, c: &Config) -> (usize, f64) {
+        self.graph()
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(i, z)| (i, Config { z: *z }.distance(c)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("a roadmap has nodes")
+    }
+
     fn snap(
         &self,
         which: &'static str,
@@ -257,9 +284,22 @@ impl Planner {
             comps.labels[g].expect("snapped"),
         );
         if avoid && ls != lg {
+            // Inside the kerf, the nearest labelled node can be any mode's: say so first.
+            for (which, c) in [("start", start), ("goal", goal)] {
+                let (k, _) = self.nearest_node(c);
+                let clearance = self.roadmap.node_clearance().hi[k];
+                let threshold = self.roadmap.threshold();
+                if clearance < threshold || self.input_modes().labels[k].is_none() {
+                    return Err(PlanError::InsideKerf {
+                        which,
+                        clearance,
+                        threshold,
+                    });
+                }
+            }
             return Err(PlanError::DifferentInputModes {
-                start_mode: ls,
-                goal_mode: lg,
+                start_mode: super::modes::NodeModes::display_label(ls),
+                goal_mode: super::modes::NodeModes::display_label(lg),
             });
         }
         let mask = if avoid { &self.pruned } else { &self.all };
@@ -437,14 +477,23 @@ mod tests {
 
     /// A roadmap on `g` with every node at clearance 1 and the edges `keep`.
     fn roadmap_of(g: &RadiusGraph, keep: Vec<bool>) -> Arc<Roadmap> {
-        let (n, m) = (g.nodes.len(), g.n_edges());
+        roadmap_with_clearance(g, keep, vec![1.0; g.nodes.len()])
+    }
+
+    /// A roadmap on `g` (T = 0.1) with the node clearances `clearance` and the edges `keep`.
+    fn roadmap_with_clearance(
+        g: &RadiusGraph,
+        keep: Vec<bool>,
+        clearance: Vec<f64>,
+    ) -> Arc<Roadmap> {
+        let m = g.n_edges();
         Arc::new(Roadmap::from_parts(
             0.05,
             0.1,
             g.clone(),
             Brackets {
-                lo: vec![1.0; n],
-                hi: vec![1.0; n],
+                lo: clearance.clone(),
+                hi: clearance,
             },
             Brackets {
                 lo: vec![1.0; m],
@@ -540,6 +589,30 @@ mod tests {
                 matches!(r, Err(PlanError::DifferentInputModes { .. })),
                 "{r:?}"
             );
+            // Modes are named as the legends number them, from 1.
+            let msg = r.unwrap_err().to_string();
+            assert!(
+                msg.contains(&format!(
+                    "({} and {})",
+                    labels[a].unwrap() + 1,
+                    labels[b].unwrap() + 1
+                )),
+                "{msg}"
+            );
+            // A start whose nearest node is inside the kerf is told so, not "another mode".
+            let mut clearance = vec![1.0; g.nodes.len()];
+            clearance[a] = 0.05;
+            let keep2: Vec<bool> = g
+                .undirected_edges()
+                .iter()
+                .map(|&(i, j, _)| (g.nodes[i as usize][0] > 0.2) == (g.nodes[j as usize][0] > 0.2))
+                .collect();
+            let p2 = Planner::new(&d, roadmap_with_clearance(&g, keep2, clearance));
+            let r = p2.plan(&Config { z: g.nodes[a] }, &Config { z: g.nodes[b] }, true);
+            match r {
+                Err(PlanError::InsideKerf { which, .. }) => assert_eq!(which, "start"),
+                other => panic!("{other:?}"),
+            }
             // Without avoidance the whole radius graph is used.
             assert!(
                 p.plan(&Config { z: g.nodes[a] }, &Config { z: g.nodes[b] }, false)
