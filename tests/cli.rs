@@ -308,14 +308,74 @@ fn build_writes_the_cache_that_plan_reads() {
             .collect::<Vec<_>>()
             .join(",")
     };
-    let (s, g) = (z(0), z(0));
-    let mut plan = vec!["plan", "case2", "--start", &s, "--goal", &g, "--no-shorten"];
+    let s = z(0);
+    let fk2 = json(&["fk", "case2", "--phi", "0.5", "--psi", "-0.5", "--json"]);
+    let g: String = fk2["solutions"][0]["configuration"]["z"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap().to_string())
+        .collect::<Vec<_>>()
+        .join(",");
+    let mut plan = vec![
+        "plan",
+        "case2",
+        "--start",
+        &s,
+        "--goal",
+        &g,
+        "--no-shorten",
+        "--json",
+    ];
     plan.extend(common);
-    let (_, _, stderr) = fivebar(&plan);
+    let (ok, stdout, stderr) = fivebar(&plan);
+    assert!(ok, "the plan failed: {stderr}");
     assert!(
         stderr.contains("loaded the roadmap from"),
         "plan rebuilt instead of loading build's file: {stderr}"
     );
+    // A real pair: the path starts and ends at them, on C, no shorter than their distance.
+    let v: Value = serde_json::from_str(&stdout).expect("plan JSON");
+    let path = v["path"].as_array().unwrap();
+    let ends = |p: &Value, z: &str| {
+        let a: Vec<f64> = p
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let b: Vec<f64> = z.split(',').map(|x| x.parse().unwrap()).collect();
+        a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-9)
+    };
+    assert!(ends(&path[0], &s) && ends(path.last().unwrap(), &g));
+    let ambient = v["ambient_distance"].as_f64().unwrap();
+    assert!(ambient > 0.5, "{ambient}");
+    assert!(v["path_length"].as_f64().unwrap() >= ambient - 1e-9);
+    // `bench plan --json` on the same cached roadmap: every pair planned or counted as failed.
+    let mut bench = vec!["bench", "plan", "case2", "--pairs", "3", "--json"];
+    bench.extend(common);
+    let b = json(&bench);
+    for side in ["avoiding", "free"] {
+        let planned = b[side]["planned"].as_u64().unwrap();
+        let failed = b[side]["failed"].as_array().unwrap().len() as u64;
+        assert_eq!(planned + failed, 3, "{side}: {b}");
+        assert!(b[side]["query"]["median_ms"].as_f64().unwrap() >= 0.0);
+    }
+    assert!(b["load_ms"].as_f64().unwrap() > 0.0 && b["file_bytes"].as_u64().unwrap() > 0);
+    // `build --json` (it always builds, then saves) parses, with consistent counts.
+    let mut build_json = vec!["build", "case2", "--json"];
+    build_json.extend(common);
+    let r = json(&build_json);
+    assert_eq!(r["nodes"], b["nodes"]);
+    assert!(r["edges_pruned"].as_u64().unwrap() <= r["edges"].as_u64().unwrap());
+    assert!(
+        r["topology"]["input"]["exact"].as_u64().is_some(),
+        "{}",
+        r["topology"]
+    );
+    // `topology --json`: Case 2 has two input modes, the two sheets of C minus I.
+    let t = json(&["topology", "case2", "--n", "200", "--json"]);
+    assert_eq!(t["input"]["count"], 2, "{t}");
     std::fs::remove_dir_all(&dir).ok();
 }
 
