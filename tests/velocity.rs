@@ -17,14 +17,20 @@ use fivebar::model::{Config, Design, Mat2, VelocityEllipse};
 use nalgebra::Matrix2;
 use proptest::prelude::*;
 
+/// How close `c` is to a singularity: the largest of each collinearity's scale over its
+/// value — |C − A| |P − C| / |ACP|, |D − B| |F − D| / |BDF|, |F − C| |F − D| / |CDF| — so a
+/// design with a short link is not ill-conditioned everywhere merely by its proportions.
 fn kappa(design: &Design, c: &Config) -> f64 {
     let s = design.singularities(c);
-    let l = design.length_scale();
-    l * l
-        / s.output_acp
-            .abs()
-            .min(s.output_bdf.abs())
-            .min(s.input_cdf.abs())
+    let p = design.params();
+    let cp = p.p.hypot(p.q);
+    [
+        p.l1 * cp / s.output_acp.abs(),
+        p.l3 * p.l4 / s.output_bdf.abs(),
+        p.l2 * p.l4 / s.input_cdf.abs(),
+    ]
+    .into_iter()
+    .fold(0.0, f64::max)
 }
 
 fn fd_jacobian(design: &Design, c: &Config, h: f64) -> Mat2 {
@@ -108,13 +114,40 @@ fn paper_designs_jacobian_and_ellipse() {
     }
 }
 
+/// The property's body: a random design from `seed`, checked at random inputs, 20 at a time,
+/// until 5 configurations were checked or 4000 inputs drawn (some random designs assemble on a
+/// sliver of the input torus only); the count checked, which the callers require to be
+/// positive (a design none of whose draws is checked has tested nothing).
+fn random_design_checks(seed: u64) -> usize {
+    let mut rng = Rng::new(seed);
+    let d = random_design(&mut rng);
+    let mut checked = 0;
+    for _ in 0..200 {
+        checked += check(&d, &mut rng, 20);
+        if checked >= 5 {
+            break;
+        }
+    }
+    checked
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(100))]
     #[test]
     fn random_designs_jacobian_and_ellipse(seed in any::<u64>()) {
-        let mut rng = Rng::new(seed);
-        let d = random_design(&mut rng);
-        check(&d, &mut rng, 20);
+        let n = random_design_checks(seed);
+        prop_assert!(n > 0, "seed {}: no configuration was checked", seed);
+    }
+}
+
+/// The seeds in `tests/velocity.proptest-regressions`, replayed every time whatever
+/// proptest's file persistence does: the first failed an earlier check; the second is a
+/// design every configuration of which the earlier κ, against the
+/// design's overall length scale, called ill-conditioned, so it checked nothing.
+#[test]
+fn the_recorded_regression_seeds_pass() {
+    for seed in [2_903_844_737_037_757_230, 4_896_416_793_661_057_956] {
+        assert!(random_design_checks(seed) >= 5, "seed {seed}");
     }
 }
 
@@ -152,14 +185,20 @@ fn jacobian_is_refused_exactly_on_i() {
     assert!(d.jacobian(&sys, &c).is_ok());
     let mut rng = Rng::new(9);
     let design = random_design(&mut rng);
-    if let Some(on_i) = common::config_on_input_singularity(&design, 0.0) {
-        match design.jacobian(&design.system(), &on_i) {
-            Ok(j) => {
-                // Rounding leaves g ≈ 1e-17 instead of 0: the Jacobian is then huge.
-                let norm = j.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
-                assert!(norm > 1e6, "|J| = {norm:e} at an input singularity");
-            }
-            Err(e) => assert!(e.to_string().contains("input-singular")),
+    let on_i = common::config_on_input_singularity(&design, 0.0)
+        .expect("the random design has a configuration on I");
+    // The construction is on I: g vanishes to rounding, against its scale 4(p² + q²) l2 l4.
+    let p = design.params();
+    let g_scale = 4.0 * (p.p * p.p + p.q * p.q) * p.l2 * p.l4;
+    let g = design.g(&design.system(), &on_i);
+    assert!(g.abs() <= 1e-12 * g_scale, "g = {g:e} (scale {g_scale:e})");
+    match design.jacobian(&design.system(), &on_i) {
+        Ok(j) => {
+            // Rounding leaves g ≈ 1e-17 instead of 0: the Jacobian is then huge, never NaN.
+            assert!(j.iter().flatten().all(|v| v.is_finite()));
+            let norm = j.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
+            assert!(norm > 1e6, "|J| = {norm:e} at an input singularity");
         }
+        Err(e) => assert!(e.to_string().contains("input-singular"), "{e}"),
     }
 }
