@@ -206,29 +206,23 @@ impl Reader<'_> {
     fn f64(&mut self) -> Option<f64> {
         Some(f64::from_le_bytes(self.take(8)?.try_into().ok()?))
     }
-    fn f64s(&mut self, n: usize) -> Option<Vec<f64>> {
-        let b = self.take(n.checked_mul(8)?)?;
+    /// `n` little-endian values of `N` bytes each, decoded a slice at a time.
+    fn array<T, const N: usize>(&mut self, n: usize, decode: fn([u8; N]) -> T) -> Option<Vec<T>> {
+        let b = self.take(n.checked_mul(N)?)?;
         Some(
-            b.chunks_exact(8)
-                .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
+            b.chunks_exact(N)
+                .map(|c| decode(c.try_into().expect("N bytes")))
                 .collect(),
         )
+    }
+    fn f64s(&mut self, n: usize) -> Option<Vec<f64>> {
+        self.array(n, f64::from_le_bytes)
     }
     fn u32s(&mut self, n: usize) -> Option<Vec<u32>> {
-        let b = self.take(n.checked_mul(4)?)?;
-        Some(
-            b.chunks_exact(4)
-                .map(|c| u32::from_le_bytes(c.try_into().expect("4 bytes")))
-                .collect(),
-        )
+        self.array(n, u32::from_le_bytes)
     }
     fn f32s(&mut self, n: usize) -> Option<Vec<f32>> {
-        let b = self.take(n.checked_mul(4)?)?;
-        Some(
-            b.chunks_exact(4)
-                .map(|c| f32::from_le_bytes(c.try_into().expect("4 bytes")))
-                .collect(),
-        )
+        self.array(n, f32::from_le_bytes)
     }
     fn bools(&mut self, n: usize) -> Option<Vec<bool>> {
         Some(self.take(n)?.iter().map(|&v| v != 0).collect())
