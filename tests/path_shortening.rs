@@ -269,3 +269,46 @@ fn from_inside_the_kerf_the_path_climbs_out_then_keeps_t() {
         assert!(s.min_distance.unwrap() >= t, "{:?}", s.min_distance);
     }
 }
+
+/// Regression (session 18): with the goal on an output singularity, the unconstrained
+/// shortener returned paths longer than the graph path it started from (8.66 against 6.93 on
+/// this roadmap, without a projection failure). A shortened path is never longer than its
+/// input: every goal on both output-singularity curves, planned without avoidance.
+#[test]
+fn goals_on_output_singularities_are_never_lengthened() {
+    let design = Design::builtin("case2").unwrap();
+    let (b, _) = build_roadmap(
+        &design,
+        &BuildOptions {
+            epsilon: Some(0.45),
+            threshold: Some(0.1),
+            ..BuildOptions::default()
+        },
+        &mut |_| {},
+    )
+    .unwrap();
+    let b = std::sync::Arc::new(b);
+    let planner = Planner::new(&design, b.clone());
+    let free = Shortener::new(&design, ShortenOptions::new(0.0)).unwrap();
+    let start = design.forward_kinematics(1.2, -0.5).unwrap()[0].config;
+    let curves = design.singular_curves(360);
+    let mut planned = 0;
+    for line in curves.output_acp.iter().chain(&curves.output_bdf) {
+        for goal in line.iter().step_by((line.len() / 12).max(1)) {
+            let Ok(p) = planner.plan_shortened(&start, goal, false, &free, &Control::default())
+            else {
+                continue;
+            };
+            planned += 1;
+            assert!(
+                p.path_length <= p.path_length_graph * (1.0 + 1e-12),
+                "goal {:?}: shortened {} > graph {}",
+                goal.z,
+                p.path_length,
+                p.path_length_graph
+            );
+            assert_eq!(*p.path.last().unwrap(), goal.z);
+        }
+    }
+    assert!(planned >= 20, "only {planned} goals planned");
+}

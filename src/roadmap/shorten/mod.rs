@@ -39,6 +39,11 @@
 //! With T = 0 (planning without avoidance) there is no clearance constraint and no check: the
 //! path is only kept on C and continuous.
 //!
+//! A result longer than the path it started from is never returned: that path is kept
+//! instead (`fell_back_to_graph`), checked as any result is. (Seen with an end point on an
+//! output singularity, where the shortcut walks and the relaxation could lengthen it:
+//! `goals_on_output_singularities_are_never_lengthened`.)
+//!
 //! Files: this one holds the options, the report and the driver ([`Shortener::shorten`]: the
 //! stages and the exact check); [`kerf`] the exits from and margins around the kerf;
 //! [`walks`] resampling and shortcuts by walks on C; [`relax`] the relaxation.
@@ -486,6 +491,34 @@ impl Shortener {
                 },
                 path: zs,
             };
+            // Never longer than the path it started from (seen with an end point on an output
+            // singularity, where the walks and the relaxation can wander): keep that path,
+            // checked as the fallback below is. With T > 0 the start is the resampled graph
+            // path with its kerf exits, else the graph path itself.
+            let base_zs: Vec<[f64; 6]> = base.iter().map(|n| n.z).collect();
+            let reference = if self.constrained() {
+                polyline_length(&base_zs)
+            } else {
+                path_length_graph
+            };
+            if polyline_length(&zs) > reference {
+                let kept = if self.constrained() {
+                    base_zs
+                } else {
+                    path.to_vec()
+                };
+                let checking = Instant::now();
+                let checked = self.exact_segment_clearances(&kept);
+                exact_check_ms += checking.elapsed().as_secs_f64() * 1e3;
+                return Ok(match checked {
+                    Some((clearance, failed, solved)) => {
+                        let min = clearance.iter().copied().fold(f64::INFINITY, f64::min);
+                        let counts = (clearance.len(), solved);
+                        report(kept, Some(min), counts, failed, true, &base, exact_check_ms)
+                    }
+                    None => report(kept, None, (0, 0), 0, true, &base, exact_check_ms),
+                });
+            }
             let checking = Instant::now();
             let checked = self.exact_segment_clearances(&zs);
             exact_check_ms += checking.elapsed().as_secs_f64() * 1e3;
