@@ -142,21 +142,33 @@ fn shortened_paths_keep_t_stay_on_c_and_are_shorter_on_both_designs() {
     }
 }
 
-#[test]
-fn a_shortener_for_the_wrong_threshold_is_refused() {
-    let design = Design::builtin("case1").unwrap();
-    let (b, _) = build_roadmap(
-        &design,
+/// A planner on the roadmap of `design` at `epsilon` (T given, or the default rule's) and the
+/// unconstrained shortener.
+fn planner_and_free_shortener(
+    design: &Design,
+    epsilon: f64,
+    threshold: Option<f64>,
+) -> (Planner, Shortener) {
+    let (roadmap, _) = build_roadmap(
+        design,
         &BuildOptions {
-            epsilon: Some(0.2),
+            epsilon: Some(epsilon),
+            threshold,
             ..BuildOptions::default()
         },
         &mut |_| {},
     )
     .unwrap();
-    let b = std::sync::Arc::new(b);
-    let planner = Planner::new(&design, b.clone());
-    let free = Shortener::new(&design, ShortenOptions::new(0.0)).unwrap();
+    let planner = Planner::new(design, std::sync::Arc::new(roadmap));
+    let free = Shortener::new(design, ShortenOptions::new(0.0)).unwrap();
+    (planner, free)
+}
+
+#[test]
+fn a_shortener_for_the_wrong_threshold_is_refused() {
+    let design = Design::builtin("case1").unwrap();
+    let (planner, free) = planner_and_free_shortener(&design, 0.2, None);
+    let b = planner.roadmap().clone();
     let (s, g) = (
         Config {
             z: b.graph().nodes[0],
@@ -277,19 +289,7 @@ fn from_inside_the_kerf_the_path_climbs_out_then_keeps_t() {
 #[test]
 fn goals_on_output_singularities_are_never_lengthened() {
     let design = Design::builtin("case2").unwrap();
-    let (b, _) = build_roadmap(
-        &design,
-        &BuildOptions {
-            epsilon: Some(0.45),
-            threshold: Some(0.1),
-            ..BuildOptions::default()
-        },
-        &mut |_| {},
-    )
-    .unwrap();
-    let b = std::sync::Arc::new(b);
-    let planner = Planner::new(&design, b.clone());
-    let free = Shortener::new(&design, ShortenOptions::new(0.0)).unwrap();
+    let (planner, free) = planner_and_free_shortener(&design, 0.45, Some(0.1));
     let start = design.forward_kinematics(1.2, -0.5).unwrap()[0].config;
     let curves = design.singular_curves(360);
     let mut planned = 0;
