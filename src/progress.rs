@@ -20,6 +20,12 @@ impl Control {
         self.cancel.load(std::sync::atomic::Ordering::Relaxed)
     }
 
+    /// Ask the stage to stop (it returns its `Cancelled` error at its next check).
+    pub fn cancel(&self) {
+        self.cancel
+            .store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+
     /// Start a stage of `total` items.
     pub fn begin(&self, total: usize) {
         self.done.store(0, std::sync::atomic::Ordering::Relaxed);

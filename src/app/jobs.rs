@@ -81,17 +81,15 @@ impl PlanningKit {
     pub fn new(design: &Design, roadmap: Arc<Roadmap>) -> Result<Self, ShortenError> {
         let seed = BuildOptions::default().seed;
         let threshold = roadmap.threshold();
-        let avoiding = ShortenOptions::for_plan(true, threshold, seed);
+        let (avoiding, free) = Shortener::for_plans(design, threshold, seed)?;
+        let unchecked = ShortenOptions {
+            exact_check: false,
+            ..*avoiding.options()
+        };
         Ok(Self {
-            avoiding: Shortener::new(design, avoiding)?,
-            avoiding_unchecked: Shortener::new(
-                design,
-                ShortenOptions {
-                    exact_check: false,
-                    ..avoiding
-                },
-            )?,
-            free: Shortener::new(design, ShortenOptions::for_plan(false, threshold, seed))?,
+            avoiding_unchecked: Shortener::new(design, unchecked)?,
+            avoiding,
+            free,
             planner: Planner::new(design, roadmap),
         })
     }
@@ -180,11 +178,7 @@ impl Shared {
         let (Some(s), Some(g), Some(r)) = (self.start, self.goal, self.roadmap.clone()) else {
             return self.say("plan: pick a start, a goal and build the roadmap first");
         };
-        if let Some((_, control)) = self.jobs.plan.take() {
-            control
-                .cancel
-                .store(true, std::sync::atomic::Ordering::Relaxed);
-        }
+        self.cancel_check();
         self.check_due = None;
         let generation = self.endpoints_generation;
         let held = self.planning.clone().filter(|k| k.serves(&r));

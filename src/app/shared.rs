@@ -179,11 +179,9 @@ impl Shared {
     }
 
     /// Cancel a plan job (the exact check) that is running: its result will not be shown.
-    fn cancel_check(&mut self) {
+    pub(super) fn cancel_check(&mut self) {
         if let Some((_, control)) = self.jobs.plan.take() {
-            control
-                .cancel
-                .store(true, std::sync::atomic::Ordering::Relaxed);
+            control.cancel();
         }
     }
 

@@ -20,7 +20,7 @@ use fivebar::roadmap::modes::min_mode_size;
 use fivebar::roadmap::plan::{
     PlanResult, Planner, clearance_along, clearance_along_with, kerf_warning,
 };
-use fivebar::roadmap::shorten::{ShortenOptions, Shortener};
+use fivebar::roadmap::shorten::Shortener;
 
 /// The demo report (`DIR/report.json`).
 #[derive(Serialize)]
@@ -185,13 +185,7 @@ pub fn demo(a: &DemoArgs) -> Result<DemoReport> {
     let r = Arc::new(r);
     let planner = Planner::new(&design, r.clone());
     let mut plan_errors = Vec::new();
-    let shortener = |avoid| {
-        Shortener::new(
-            &design,
-            ShortenOptions::for_plan(avoid, r.threshold(), opts.seed),
-        )
-    };
-    let (avoiding_sh, free_sh) = (shortener(true)?, shortener(false)?);
+    let (avoiding_sh, free_sh) = Shortener::for_plans(&design, r.threshold(), opts.seed)?;
     let mut run = |avoid: bool| -> Result<Option<PlanResult>> {
         let shortener = if avoid { &avoiding_sh } else { &free_sh };
         let label = if avoid {

@@ -16,7 +16,7 @@ use crate::nag::Parallelism;
 use super::build::{BuildError, BuildOptions};
 use super::clearance::ClearanceSolver;
 use super::plan::Planner;
-use super::shorten::{ShortenOptions, Shortener};
+use super::shorten::Shortener;
 use crate::progress::Control;
 
 /// A start/goal pair with a name.
@@ -163,11 +163,8 @@ pub fn convergence_study(
         seed,
         ..BuildOptions::default()
     };
-    let shorten = |avoid: bool| -> Result<Shortener, BuildError> {
-        Shortener::new(design, ShortenOptions::for_plan(avoid, threshold, seed))
-            .map_err(|e| BuildError::InvalidOption(e.to_string()))
-    };
-    let (avoiding, free) = (shorten(true)?, shorten(false)?);
+    let (avoiding, free) = Shortener::for_plans(design, threshold, seed)
+        .map_err(|e| BuildError::InvalidOption(e.to_string()))?;
     let mut rows: Vec<ConvergenceRow> = pairs
         .iter()
         .flat_map(|p| {

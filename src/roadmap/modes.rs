@@ -30,17 +30,21 @@ impl NodeModes {
 /// Input, output and input/output modes of a radius graph with `keep` and `crosses_output`
 /// (both aligned with [`RadiusGraph::undirected_edges`]; see [`super::chord_filter`]).
 pub fn node_modes(graph: &RadiusGraph, keep: &[bool], crosses_output: &[bool]) -> NodeModes {
-    let mut modes = node_modes_except_input(graph, keep, crosses_output);
-    modes.input = components(graph, keep, true);
-    modes
+    let (output, io) = output_and_io_modes(graph, keep, crosses_output);
+    NodeModes {
+        input: components(graph, keep, true),
+        output,
+        io,
+    }
 }
 
-/// [`node_modes`] with the input modes left empty, for a caller that has them already.
-pub(crate) fn node_modes_except_input(
+/// The output and input/output modes of [`node_modes`], for a caller that has the input
+/// modes already.
+pub(crate) fn output_and_io_modes(
     graph: &RadiusGraph,
     keep: &[bool],
     crosses_output: &[bool],
-) -> NodeModes {
+) -> (Components, Components) {
     let output_keep: Vec<bool> = crosses_output.iter().map(|c| !c).collect();
     let output = components(graph, &output_keep, true);
     let io_keep: Vec<bool> = keep
@@ -49,14 +53,7 @@ pub(crate) fn node_modes_except_input(
         .map(|(k, c)| *k && !c)
         .collect();
     let io = components(graph, &io_keep, true);
-    NodeModes {
-        input: Components {
-            labels: Vec::new(),
-            sizes: Vec::new(),
-        },
-        output,
-        io,
-    }
+    (output, io)
 }
 
 /// Components smaller than this are listed but not counted as modes: `fraction` of the

@@ -17,7 +17,7 @@ use serde::Serialize;
 use crate::model::{Config, Design, FiveBarSystem};
 
 use super::crossings::{OutputCrossings, output_crossings};
-use super::graph::{Components, RadiusGraph, astar, components};
+use super::graph::{Components, RadiusGraph, astar, components, directed_mask};
 use super::roadmap::Roadmap;
 use super::shorten::{ShortenReport, Shortener};
 use crate::progress::Control;
@@ -149,9 +149,7 @@ impl Planner {
     /// graph wait for the first plan without avoidance).
     pub fn new(design: &Design, roadmap: Arc<Roadmap>) -> Self {
         let graph = roadmap.graph();
-        let undirected = graph.undirected_index();
-        let keep = roadmap.keep();
-        let pruned = undirected.iter().map(|&u| keep[u as usize]).collect();
+        let pruned = directed_mask(graph, roadmap.keep());
         roadmap.input_modes();
         Self {
             design: design.clone(),
@@ -189,15 +187,15 @@ impl Planner {
         self.roadmap.input_modes()
     }
 
-    /// The nearest roadmap node to `c`, labelled or not, and its distance.
-    fn nearest_node(&self, c: &Config) -> (usize, f64) {
+    /// The nearest roadmap node to `c` among those `usable` accepts, and its distance.
+    fn nearest_node(&self, c: &Config, usable: impl Fn(usize) -> bool) -> Option<(usize, f64)> {
         self.graph()
             .nodes
             .iter()
             .enumerate()
+            .filter(|(i, _)| usable(*i))
             .map(|(i, z)| (i, Config { z: *z }.distance(c)))
             .min_by(|a, b| a.1.total_cmp(&b.1))
-            .expect("a roadmap has nodes")
     }
 
     fn snap(
@@ -210,19 +208,13 @@ impl Planner {
         if residual > 1e-6 {
             return Err(PlanError::NotOnManifold { which, residual });
         }
-        let (best, d) = self
-            .graph()
-            .nodes
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| comps.labels[*i].is_some())
-            .map(|(i, z)| (i, Config { z: *z }.distance(c)))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .ok_or(PlanError::NoNodeNear {
-                which,
-                distance: f64::INFINITY,
-                radius: self.graph().radius,
-            })?;
+        let (best, d) =
+            self.nearest_node(c, |i| comps.labels[i].is_some())
+                .ok_or(PlanError::NoNodeNear {
+                    which,
+                    distance: f64::INFINITY,
+                    radius: self.graph().radius,
+                })?;
         if d > self.graph().radius {
             return Err(PlanError::NoNodeNear {
                 which,
@@ -286,7 +278,7 @@ impl Planner {
         if avoid && ls != lg {
             // Inside the kerf, the nearest labelled node can be any mode's: say so first.
             for (which, c) in [("start", start), ("goal", goal)] {
-                let (k, _) = self.nearest_node(c);
+                let (k, _) = self.nearest_node(c, |_| true).expect("a roadmap has nodes");
                 let clearance = self.roadmap.node_clearance().hi[k];
                 let threshold = self.roadmap.threshold();
                 if clearance < threshold || self.input_modes().labels[k].is_none() {

@@ -16,7 +16,7 @@ use serde::Serialize;
 use super::build::BuildOptions;
 use super::plan::Planner;
 use super::roadmap::Roadmap;
-use super::shorten::{ShortenError, ShortenOptions, Shortener};
+use super::shorten::{ShortenError, Shortener};
 use crate::model::{Config, Design};
 use crate::nag::Rng;
 use crate::progress::Control;
@@ -184,14 +184,7 @@ pub fn bench_plan(
     let planner_ms = t.elapsed().as_secs_f64() * 1e3;
     let seed = BuildOptions::default().seed;
     let t = Instant::now();
-    let avoiding_sh = Shortener::new(
-        design,
-        ShortenOptions::for_plan(true, roadmap.threshold(), seed),
-    )?;
-    let free_sh = Shortener::new(
-        design,
-        ShortenOptions::for_plan(false, roadmap.threshold(), seed),
-    )?;
+    let (avoiding_sh, free_sh) = Shortener::for_plans(design, roadmap.threshold(), seed)?;
     let shorteners_ms = t.elapsed().as_secs_f64() * 1e3;
     let nodes = &roadmap.graph().nodes;
     let side = |avoid: bool, shortener: &Shortener| {

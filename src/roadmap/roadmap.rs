@@ -15,7 +15,7 @@ use crate::model::Design;
 use crate::progress::Control;
 
 use super::graph::{Components, RadiusGraph, components};
-use super::modes::{NodeModes, node_modes_except_input};
+use super::modes::{NodeModes, output_and_io_modes};
 use super::options::{BuildError, BuildOptions};
 use super::prune::Brackets;
 use super::prune::rethreshold;
@@ -120,9 +120,12 @@ impl Roadmap {
     /// The input, output and input/output modes (computed on first use).
     pub fn modes(&self) -> &NodeModes {
         self.modes.get_or_init(|| {
-            let mut modes = node_modes_except_input(&self.graph, &self.keep, &self.crosses_output);
-            modes.input = self.input_modes().clone();
-            modes
+            let (output, io) = output_and_io_modes(&self.graph, &self.keep, &self.crosses_output);
+            NodeModes {
+                input: self.input_modes().clone(),
+                output,
+                io,
+            }
         })
     }
 

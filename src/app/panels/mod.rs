@@ -59,6 +59,6 @@ fn progress_with_cancel(ui: &mut egui::Ui, label: String, control: &Control, can
     let total = control.total.load(Ordering::Relaxed).max(1);
     ui.add(egui::ProgressBar::new(done as f32 / total as f32).text(label));
     if ui.button(cancel).clicked() {
-        control.cancel.store(true, Ordering::Relaxed);
+        control.cancel();
     }
 }

@@ -308,6 +308,23 @@ impl Shortener {
         })
     }
 
+    /// The two shorteners plans on a roadmap pruned at `roadmap_threshold` need
+    /// ([`ShortenOptions::for_plan`]): (keeping T, for avoiding plans; unconstrained, for the
+    /// others).
+    pub fn for_plans(
+        design: &Design,
+        roadmap_threshold: f64,
+        seed: u64,
+    ) -> Result<(Self, Self), ShortenError> {
+        let make = |avoid| {
+            Self::new(
+                design,
+                ShortenOptions::for_plan(avoid, roadmap_threshold, seed),
+            )
+        };
+        Ok((make(true)?, make(false)?))
+    }
+
     /// The exact solvers, when set up (reuse them for other clearance queries).
     pub fn clearance_solver(&self) -> Option<&ClearanceSolver> {
         self.exact.as_ref()
@@ -501,23 +518,28 @@ impl Shortener {
             } else {
                 path_length_graph
             };
-            if polyline_length(&zs) > reference {
-                let kept = if self.constrained() {
-                    base_zs
-                } else {
-                    path.to_vec()
-                };
+            // The path kept instead of a result (the guard here, or the repairs running out
+            // below), checked exactly when T > 0, reported as a fallback.
+            let fall_back = |kept: Vec<[f64; 6]>, mut exact_check_ms: f64| {
                 let checking = Instant::now();
                 let checked = self.exact_segment_clearances(&kept);
                 exact_check_ms += checking.elapsed().as_secs_f64() * 1e3;
-                return Ok(match checked {
+                match checked {
                     Some((clearance, failed, solved)) => {
                         let min = clearance.iter().copied().fold(f64::INFINITY, f64::min);
                         let counts = (clearance.len(), solved);
                         report(kept, Some(min), counts, failed, true, &base, exact_check_ms)
                     }
                     None => report(kept, None, (0, 0), 0, true, &base, exact_check_ms),
-                });
+                }
+            };
+            if polyline_length(&zs) > reference {
+                let kept = if self.constrained() {
+                    base_zs
+                } else {
+                    path.to_vec()
+                };
+                return Ok(fall_back(kept, exact_check_ms));
             }
             let checking = Instant::now();
             let checked = self.exact_segment_clearances(&zs);
@@ -542,22 +564,7 @@ impl Shortener {
                 ));
             }
             if repair_rounds == self.options.repair_rounds {
-                let zs: Vec<[f64; 6]> = base.iter().map(|n| n.z).collect();
-                let checking = Instant::now();
-                let (clearance, failed, solved) = self
-                    .exact_segment_clearances(&zs)
-                    .expect("the exact solver is set up");
-                exact_check_ms += checking.elapsed().as_secs_f64() * 1e3;
-                let min = clearance.iter().copied().fold(f64::INFINITY, f64::min);
-                return Ok(report(
-                    zs,
-                    Some(min),
-                    (clearance.len(), solved),
-                    failed,
-                    true,
-                    &base,
-                    exact_check_ms,
-                ));
+                return Ok(fall_back(base_zs, exact_check_ms));
             }
             repair_rounds += 1;
             for k in failing {
@@ -612,7 +619,7 @@ mod tests {
             s.shorten(&[z, bad], &c),
             Err(ShortenError::NonFinite(1))
         ));
-        c.cancel.store(true, std::sync::atomic::Ordering::Relaxed);
+        c.cancel();
         assert!(matches!(
             s.shorten(&[z, z], &c),
             Err(ShortenError::Cancelled)
