@@ -1,14 +1,22 @@
 //! The Jacobian d(x,y)/d(φ,ψ) against finite differences of closed-form FK, and the velocity
 //! ellipse against nalgebra's SVD.
 //!
-//! Central differences with step h have truncation error ≈ h²/6 · |∂³P| and rounding error
-//! ≈ ε ℓ / h. |∂³P| is not bounded by the conditioning κ = ℓ²/min(|ACP|,|BDF|,|CDF|) alone: a
-//! random design (the seed pinned in `velocity.proptest-regressions`) has |∂³P|/6 ≈ 70 at κ ≈ 20,
-//! where plain central differences at h = 1e-5 are off by 7e-6 (the error scaled exactly as h²
-//! over h = 1e-4, 1e-5, 1e-6, so J itself was right). The reference is therefore Richardson's
-//! extrapolation (4 D(h/2) − D(h))/3 with h = 1e-4, whose truncation error is O(h⁴) and whose
-//! rounding error is ≈ ε ℓ / h ≈ 1e-12; 1e-6 relative to |J| is a wide margin over both. The check
-//! stays restricted to κ ≤ 20, where derivatives of all orders are moderate.
+//! Forward kinematics is analytic in (φ, ψ) except at its folds, where |CD| reaches l2 + l4 or
+//! |l2 − l4| (C, D, F collinear: the input singularity). Near a fold P behaves like the square
+//! root of the distance δ = min(l2 + l4 − |CD|, |CD| − |l2 − l4|), so its Taylor series in φ (or
+//! ψ) has radius ρ ≈ δ / max(l1, l3): |CD| moves at most l1 per radian of φ and l3 per radian of
+//! ψ. The reference is Richardson's extrapolation (4 D(h/2) − D(h))/3 of central differences,
+//! whose truncation error relative to |J| is O((h/ρ)⁴); with h = min(1e-4, ρ/100) that is ≈ 1e-8,
+//! and the rounding error of FK differenced over h ≥ 1e-6 stays below 1e-9 relative, so 1e-6
+//! relative is a wide margin over both. Configurations with ρ < 1e-4 (within ≈ 1e-4 of I in
+//! input space) are not differenced; their ellipse is still checked.
+//!
+//! An earlier filter, a conditioning κ of the collinearities, let through a configuration with
+//! κ ≈ 9 whose |CD| was 1.3e-4 short of l2 + l4 (the seed 11596219958605233692, replayed below):
+//! there h = 1e-4 is comparable to ρ and the plain difference was off by 2e-6 relative while J
+//! itself was right (the error fell as h⁴ with smaller steps). κ measures the wrong thing: the
+//! output collinearities do not make FK singular at all, and the sine of CDF measures the
+//! distance to the fold only to first order.
 
 mod common;
 
@@ -17,20 +25,14 @@ use fivebar::model::{Config, Design, Mat2, VelocityEllipse};
 use nalgebra::Matrix2;
 use proptest::prelude::*;
 
-/// How close `c` is to a singularity: the largest of each collinearity's scale over its
-/// value — |C − A| |P − C| / |ACP|, |D − B| |F − D| / |BDF|, |F − C| |F − D| / |CDF| — so a
-/// design with a short link is not ill-conditioned everywhere merely by its proportions.
-fn kappa(design: &Design, c: &Config) -> f64 {
-    let s = design.singularities(c);
+/// ρ: the radius, in radians of φ or ψ, within which forward kinematics stays analytic
+/// around `c` (see the module doc).
+fn fold_radius(design: &Design, c: &Config) -> f64 {
     let p = design.params();
-    let cp = p.p.hypot(p.q);
-    [
-        p.l1 * cp / s.output_acp.abs(),
-        p.l3 * p.l4 / s.output_bdf.abs(),
-        p.l2 * p.l4 / s.input_cdf.abs(),
-    ]
-    .into_iter()
-    .fold(0.0, f64::max)
+    let joints = design.joints(c);
+    let cd = (joints.d[0] - joints.c[0]).hypot(joints.d[1] - joints.c[1]);
+    let delta = (p.l2 + p.l4 - cd).min(cd - (p.l2 - p.l4).abs());
+    delta / p.l1.max(p.l3)
 }
 
 fn fd_jacobian(design: &Design, c: &Config, h: f64) -> Mat2 {
@@ -57,26 +59,34 @@ fn check(design: &Design, rng: &mut Rng, n: usize) -> usize {
             continue;
         };
         for s in sols {
-            if kappa(design, &s.config) > 20.0 {
+            let rho = fold_radius(design, &s.config);
+            let Ok(j) = design.jacobian(&sys, &s.config) else {
+                assert!(rho < 1e-4, "no Jacobian at ρ = {rho:e}");
                 continue;
+            };
+            if rho >= 1e-4 {
+                let h = (rho / 100.0).min(1e-4);
+                let (coarse, fine) = (
+                    fd_jacobian(design, &s.config, h),
+                    fd_jacobian(design, &s.config, h / 2.0),
+                );
+                let fd: Mat2 = std::array::from_fn(|r| {
+                    std::array::from_fn(|c| (4.0 * fine[r][c] - coarse[r][c]) / 3.0)
+                });
+                let norm = j.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+                let err = j
+                    .iter()
+                    .flatten()
+                    .zip(fd.iter().flatten())
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                assert!(
+                    err <= 1e-6 * norm,
+                    "|J − J_fd| = {err:e}, |J| = {norm:e}, ρ = {rho:e}, h = {h:e}"
+                );
+                checked += 1;
             }
-            let j = design.jacobian(&sys, &s.config).unwrap();
-            let (coarse, fine) = (
-                fd_jacobian(design, &s.config, 1e-4),
-                fd_jacobian(design, &s.config, 5e-5),
-            );
-            let fd: Mat2 = std::array::from_fn(|r| {
-                std::array::from_fn(|c| (4.0 * fine[r][c] - coarse[r][c]) / 3.0)
-            });
-            let norm = j.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
-            let err = j
-                .iter()
-                .flatten()
-                .zip(fd.iter().flatten())
-                .map(|(a, b)| (a - b).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            assert!(err <= 1e-6 * norm, "|J − J_fd| = {err:e}, |J| = {norm:e}");
 
             let e = design.velocity_ellipse(&sys, &s.config).unwrap();
             let m = Matrix2::new(j[0][0], j[0][1], j[1][0], j[1][1]);
@@ -99,7 +109,6 @@ fn check(design: &Design, rng: &mut Rng, n: usize) -> usize {
             }
             assert!(e.major_axis_angle_rad > -std::f64::consts::FRAC_PI_2);
             assert!(e.major_axis_angle_rad <= std::f64::consts::FRAC_PI_2);
-            checked += 1;
         }
     }
     checked
@@ -114,13 +123,28 @@ fn paper_designs_jacobian_and_ellipse() {
     }
 }
 
-/// The property's body: a random design from `seed`, checked at random inputs, 20 at a time,
-/// until 5 configurations were checked or 4000 inputs drawn (some random designs assemble on a
-/// sliver of the input torus only); the count checked, which the callers require to be
-/// positive (a design none of whose draws is checked has tested nothing).
+/// The width of the |CD| interval on which the design assembles: the overlap of the range |CD|
+/// sweeps over all inputs with [|l2 − l4|, l2 + l4]. The largest fold distance δ is half of it.
+fn assembly_width(design: &Design) -> f64 {
+    let p = design.params();
+    let (lo, hi) = design.cd_range();
+    hi.min(p.l2 + p.l4) - lo.max((p.l2 - p.l4).abs())
+}
+
+/// The property's body: the first random design from `seed` that assembles on a |CD| interval
+/// at least 0.05 wide (a valid random design may assemble on a sliver only: seed
+/// 12537334625463509802 draws one 2.6e-5 wide, every configuration of which lies within 1e-4 of
+/// I, where nothing can be differenced), checked at random inputs, 20 at a time, until 5
+/// configurations were checked or 4000 inputs drawn; the count checked, which the callers
+/// require to be positive (a design none of whose draws is checked has tested nothing).
 fn random_design_checks(seed: u64) -> usize {
     let mut rng = Rng::new(seed);
-    let d = random_design(&mut rng);
+    let d = loop {
+        let d = random_design(&mut rng);
+        if assembly_width(&d) >= 0.05 {
+            break d;
+        }
+    };
     let mut checked = 0;
     for _ in 0..200 {
         checked += check(&d, &mut rng, 20);
@@ -142,11 +166,18 @@ proptest! {
 
 /// The seeds in `tests/velocity.proptest-regressions`, replayed every time whatever
 /// proptest's file persistence does: the first failed an earlier check; the second is a
-/// design every configuration of which the earlier κ, against the
-/// design's overall length scale, called ill-conditioned, so it checked nothing.
+/// design every configuration of which an earlier κ, against the design's overall length
+/// scale, called ill-conditioned, so it checked nothing; the third differenced FK across a
+/// step comparable to its distance to a fold (module doc); the fourth draws a design that
+/// assembles on a sliver only.
 #[test]
 fn the_recorded_regression_seeds_pass() {
-    for seed in [2_903_844_737_037_757_230, 4_896_416_793_661_057_956] {
+    for seed in [
+        2_903_844_737_037_757_230,
+        4_896_416_793_661_057_956,
+        11_596_219_958_605_233_692,
+        12_537_334_625_463_509_802,
+    ] {
         assert!(random_design_checks(seed) >= 5, "seed {seed}");
     }
 }
