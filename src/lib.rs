@@ -12,6 +12,8 @@
 //!   and cache, planning and path shortening.
 //! - [`cases`]: the paper's case-study questions about one design (Case 1's ellipse pair,
 //!   Case 2's ceiling over floor).
+//! - [`study`]: design studies (many designs, their measures, the local runner, Slurm job
+//!   arrays, the collected table).
 //! - `render` (feature `gui`): wgpu offscreen rendering of the views, PNG/GIF export.
 //! - `app` (feature `gui`): the eframe desktop app.
 //!
@@ -31,3 +33,4 @@ pub mod progress;
 pub mod render;
 pub mod roadmap;
 pub mod store;
+pub mod study;

@@ -85,6 +85,9 @@ enum Command {
     BottleneckCount(cli::bottleneck_count::BottleneckCountArgs),
     /// Benchmarks.
     Bench(cli::bench::BenchArgs),
+    /// Design studies: many designs from one study file, their measures compared, run here
+    /// on every core or on a Slurm cluster as a job array (docs/studies.md).
+    Study(cli::study::StudyArgs),
 }
 
 /// Loads a design by path, or by built-in name when no such file exists.
@@ -155,6 +158,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Topology(args) => cli::topology::run(&args, json),
         Command::BottleneckCount(args) => cli::bottleneck_count::run(&args, json),
         Command::ExportDistanceSystem(args) => cli::export_distance_system::run(&args, json),
+        Command::Study(args) => cli::study::run(&args, json),
     }
 }
 

@@ -569,3 +569,69 @@ fn dragging_the_goal_replans_live_and_certifies_after_the_check() {
         );
     }
 }
+
+#[test]
+fn a_study_folder_opens_in_its_window_and_a_click_loads_the_design() {
+    use fivebar::study::Study;
+    use fivebar::study::runner::{prepare_folder, run_designs};
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("app-study");
+    std::fs::remove_dir_all(&dir).ok();
+    let study = Study::from_toml_str(
+        r#"
+[study]
+name = "app-study"
+base = "case1"
+[vary]
+l1 = [0.44, 0.49]
+l2 = [0.33, 0.37]
+[sampling]
+plan = "grid"
+points = 2
+[settings]
+topology_grid = 60
+[measures]
+compute = ["workspace_area"]
+"#,
+        std::path::Path::new("."),
+    )
+    .unwrap();
+    prepare_folder(&study, &dir).unwrap();
+    run_designs(&study, &dir, 0..4, &Default::default(), &|_| {}).unwrap();
+
+    let mut h = harness(FivebarApp::new("case1").unwrap());
+    h.run_steps(2);
+    {
+        let app = h.state_mut();
+        app.panels
+            .study
+            .open_folder(dir.to_str().unwrap(), &mut app.shared);
+        let o = app.panels.study.opened.as_mut().unwrap();
+        o.color = "workspace_area".to_owned();
+    }
+    // The plot is drawn in the frame that opens the window; the next knows where it is.
+    h.run_steps(3);
+    let window = h.state();
+    let o = window.panels.study.opened.as_ref().unwrap();
+    assert_eq!(o.collected.results.len(), 4);
+    let want = o.collected.results[2].1.params;
+    let pos = window
+        .panels
+        .study
+        .screen_pos_of(2)
+        .expect("the plot was drawn");
+    assert_ne!(window.shared.design().params(), &want);
+    click_at(&h, pos);
+    h.run_steps(2);
+    assert_eq!(h.state().shared.design().params(), &want);
+    assert_eq!(
+        h.state().panels.study.opened.as_ref().unwrap().selected,
+        Some(2)
+    );
+    assert!(h.state().shared.design().name().contains("app-study #"));
+    let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-out");
+    std::fs::create_dir_all(&out).unwrap();
+    h.render()
+        .unwrap()
+        .save(out.join("app-study-window.png"))
+        .unwrap();
+}

@@ -1,9 +1,10 @@
 //! The picture of the four views drawn on eframe's own wgpu device, with nothing read back.
 //!
-//! A [`Renderer`] is made on the device and queue eframe renders the window with (its
-//! pipelines once, at start-up); a [`GpuCanvas`] keeps the canvas's buffers across frames; the
-//! renderer's frame texture (Rgba8Unorm, sRGB bytes, as egui-wgpu expects of a native
-//! texture) is registered with egui-wgpu and shown by the central panel as an image. Per
+//! A [`CanvasTexture`] holds a `Renderer` made on the device and queue eframe renders the
+//! window with (its pipelines once, at start-up), a `GpuCanvas` that keeps the canvas's buffers
+//! across frames, and the renderer's frame texture (Rgba8Unorm, sRGB bytes, as egui-wgpu
+//! expects of a native texture) registered with egui-wgpu and shown by the central panel as an
+//! image. Per
 //! frame the work is:
 //! - nothing on the GPU when neither the scene, the frame size nor the camera changed (egui
 //!   draws the registered texture);
@@ -21,9 +22,10 @@
 
 use egui_wgpu::RenderState;
 
+use super::canvas_texture::CanvasTexture;
 use crate::render::gpu_canvas::UploadCounts;
 use crate::render::views::{Layout, compose};
-use crate::render::{Gpu, GpuCanvas, Orbit, RenderError, Renderer, Scene, View};
+use crate::render::{Gpu, Orbit, RenderError, Scene, View};
 
 /// What the texture shows, to decide what must be redrawn.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -35,12 +37,8 @@ struct Shown {
 
 /// The renderer on eframe's device and the texture it draws into (see the module doc).
 pub struct DeviceViews {
-    render_state: RenderState,
-    renderer: Renderer,
-    canvas: GpuCanvas,
-    texture: Option<(egui::TextureId, [u32; 2])>,
+    texture: CanvasTexture,
     shown: Option<Shown>,
-    frames_drawn: u64,
 }
 
 /// Data key of a scene version at a frame size (splat radii scale with the panel size): one
@@ -53,31 +51,20 @@ fn data_key(scene_version: u64, size: [u32; 2]) -> u64 {
 impl DeviceViews {
     /// Pipelines on eframe's device.
     pub fn new(render_state: &RenderState) -> Self {
-        let gpu = Gpu::from_parts(
-            render_state.device.clone(),
-            render_state.queue.clone(),
-            render_state.adapter.get_info(),
-        );
-        let canvas = GpuCanvas::new(&gpu.device);
         Self {
-            render_state: render_state.clone(),
-            renderer: Renderer::new(gpu),
-            canvas,
-            texture: None,
+            texture: CanvasTexture::new(render_state),
             shown: None,
-            frames_drawn: 0,
         }
     }
 
     /// The device, for a second renderer on another thread (GIF and PNG exports).
     pub fn gpu(&self) -> Gpu {
-        let g = self.renderer.gpu();
-        Gpu::from_parts(g.device.clone(), g.queue.clone(), g.adapter_info.clone())
+        self.texture.gpu()
     }
 
     /// The adapter, in one line.
     pub fn describe(&self) -> String {
-        self.renderer.gpu().describe()
+        self.texture.describe()
     }
 
     /// Whether the texture shows `scene_version` at `size`.
@@ -88,7 +75,7 @@ impl DeviceViews {
 
     /// Frames drawn on the GPU so far, and what their uploads wrote.
     pub fn stats(&self) -> (u64, UploadCounts) {
-        (self.frames_drawn, self.canvas.counts())
+        self.texture.stats()
     }
 
     /// The texture showing `scene` (version `scene_version`) at `size`, drawing it first if
@@ -105,53 +92,16 @@ impl DeviceViews {
             size,
             orbit: scene.orbit,
         };
-        if let (Some(shown), Some((id, _))) = (self.shown, self.texture)
+        if let (Some(shown), Some(id)) = (self.shown, self.texture.id())
             && shown == want
         {
             return Ok((id, None));
         }
-        let (canvas, layout) = compose(scene, View::All, size[0], size[1], self.renderer.atlas());
-        self.renderer.upload(
-            &canvas,
-            &mut self.canvas,
-            Some(data_key(scene_version, size)),
-        )?;
-        let device = &self.render_state.device;
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("fivebar views"),
-        });
-        self.renderer.draw(&self.canvas, &mut encoder)?;
-        self.render_state.queue.submit([encoder.finish()]);
-        self.frames_drawn += 1;
-        let view = self
-            .renderer
-            .frame_view()
-            .expect("the renderer has a frame after drawing");
-        let mut egui_renderer = self.render_state.renderer.write();
-        let id = match self.texture {
-            Some((id, s)) if s == size => id,
-            Some((id, _)) => {
-                // The frame texture was remade at the new size: point the id at it.
-                egui_renderer.update_egui_texture_from_wgpu_texture(
-                    device,
-                    view,
-                    wgpu::FilterMode::Linear,
-                    id,
-                );
-                id
-            }
-            None => egui_renderer.register_native_texture(device, view, wgpu::FilterMode::Linear),
-        };
-        self.texture = Some((id, size));
+        let (canvas, layout) = compose(scene, View::All, size[0], size[1], self.texture.atlas());
+        let id = self
+            .texture
+            .draw(&canvas, Some(data_key(scene_version, size)), size)?;
         self.shown = Some(want);
         Ok((id, Some(layout)))
-    }
-}
-
-impl Drop for DeviceViews {
-    fn drop(&mut self) {
-        if let Some((id, _)) = self.texture.take() {
-            self.render_state.renderer.write().free_texture(&id);
-        }
     }
 }

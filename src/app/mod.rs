@@ -17,10 +17,13 @@
 //! failures; [`probe`] what lies under the pointer; [`drag`] dragging start and goal;
 //! [`overlay`] what egui paints on the picture; [`animation`] playing the path;
 //! [`trajectory_plot`] the joint trajectories; [`export`] PNG, GIF and path files;
-//! [`device_views`] the views on eframe's device; [`worker`] the export thread and job
+//! [`device_views`] the views on eframe's device, through [`canvas_texture`] (a canvas drawn
+//! into a texture egui shows), which the design-study window ([`study_window`]: a study
+//! folder's plot, a click loads a design) uses too; [`worker`] the export thread and job
 //! threads.
 
 mod animation;
+mod canvas_texture;
 mod device_views;
 pub mod drag;
 mod export;
@@ -31,6 +34,7 @@ pub mod panels;
 pub mod picture;
 mod probe;
 pub mod shared;
+pub mod study_window;
 mod trajectory_plot;
 pub mod worker;
 
@@ -225,6 +229,7 @@ impl FivebarApp {
             });
         egui::CentralPanel::default().show(ui, |ui| picture.ui(ui, shared));
         panels.animation.window(&ctx, shared);
+        panels.study.window(&ctx, shared, render_state);
         let busy = shared.is_busy() || !picture.is_current(shared);
         if shared.anim.as_ref().is_some_and(|a| a.playing) {
             let dt = ctx.input(|i| i.stable_dt).min(0.1) as f64;

@@ -23,6 +23,11 @@ pub mod progress;
 pub mod render;
 pub mod sample;
 pub mod solve_distance;
+pub mod study;
+#[cfg(feature = "gui")]
+pub mod study_plot;
+pub mod study_slurm;
+pub mod study_status;
 pub mod topology;
 #[cfg(feature = "gui")]
 pub mod tour;

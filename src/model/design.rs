@@ -16,7 +16,7 @@ use super::frame::CanonicalFrame;
 /// A = (a_x, a_y), B = (b_x, b_y) are the ground pivots; l1 = |AC|, l2 = |CF|, l3 = |BD|,
 /// l4 = |DF| are link lengths; the end effector P sits at (p, q) in the frame of link CF
 /// (origin C, +x from C towards F, +y a quarter turn counter-clockwise from it).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct DesignParams {
     /// x of ground pivot A, base frame.
     pub a_x: f64,

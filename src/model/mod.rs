@@ -27,7 +27,7 @@ pub mod velocity;
 
 pub use config::{Config, ConfigError, Joints};
 pub use curves::{Polyline, SingularCurves};
-pub use design::{BUILTIN_DESIGNS, Design, DesignError, DesignParams};
+pub use design::{BUILTIN_DESIGNS, Design, DesignError, DesignParams, PARAM_NAMES};
 pub use drag::{DragResult, DragStop};
 pub use frame::CanonicalFrame;
 pub use kinematics::{FkSolution, IkSolution, KinematicsError, WorkingMode};

@@ -1,7 +1,8 @@
 //! The left-hand control panels, one file each, each a struct that owns its state and draws
 //! from it with the [`Shared`] state handed down (egui's demo-app shape): [`design`],
-//! [`roadmap`], [`plan`], [`animation`], [`export`]; [`Panels`] stacks them, then the
-//! picture's readout of what lies under the pointer.
+//! [`roadmap`], [`plan`], [`animation`], [`export`], and the design-study entry (whose
+//! window is [`super::study_window`]); [`Panels`] stacks them, then the picture's readout of
+//! what lies under the pointer.
 
 pub mod animation;
 pub mod design;
@@ -24,6 +25,8 @@ pub struct Panels {
     pub animation: animation::AnimationPanel,
     /// Exports.
     pub export: export::ExportPanel,
+    /// The design-study folder and its window.
+    pub study: super::study_window::StudyWindow,
 }
 
 impl Panels {
@@ -35,6 +38,7 @@ impl Panels {
             plan: plan::PlanPanel,
             animation: animation::AnimationPanel::default(),
             export: export::ExportPanel,
+            study: super::study_window::StudyWindow::default(),
         }
     }
 
@@ -48,6 +52,8 @@ impl Panels {
         self.animation.ui(ui, shared);
         ui.separator();
         self.export.ui(ui, shared);
+        ui.separator();
+        self.study.ui(ui, shared);
         ui.separator();
     }
 }

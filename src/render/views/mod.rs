@@ -10,8 +10,9 @@
 //! Curves that cross the cut of an angle (a jump of more than π) are split there.
 //!
 //! Files: [`scene`] (what is drawn), [`axes`] and [`strokes`] (chrome and primitives), one
-//! file per view ([`manifold`], [`workspace`], [`input`], [`mechanism`]), [`legend`], and the
-//! composition here ([`compose`]).
+//! file per view ([`manifold`], [`workspace`], [`input`], [`mechanism`]), [`legend`], the
+//! composition here ([`compose`]), and a design study's plot ([`study_plot`]: two dimensions
+//! coloured by a measure), which is not a view of one design.
 
 mod axes;
 mod input;
@@ -20,6 +21,7 @@ mod manifold;
 mod mechanism;
 mod scene;
 mod strokes;
+mod study_plot;
 mod workspace;
 
 pub use input::draw_input;
@@ -27,6 +29,7 @@ pub use legend::{draw_legend, legend_entries, legend_rows_needed};
 pub use manifold::draw_manifold;
 pub use mechanism::draw_mechanism;
 pub use scene::{Scene, SceneEdges, ScenePath};
+pub use study_plot::{StudyPlot, draw_study_plot, pick_design, study_plot_canvas};
 pub use workspace::draw_workspace;
 
 use super::camera::Ortho2d;
