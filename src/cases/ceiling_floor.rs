@@ -5,7 +5,8 @@
 //!
 //! - **Arcs.** Each output-singularity curve (A, C, P or B, D, F collinear), mapped to the
 //!   workspace, is a fold of the workspace: regular motion near a point of it goes to one
-//!   side only (FK on a small input circle, displacements along the curve's normal). Maximal runs of
+//!   side only (FK at input steps along ker J, displacements along the curve's normal:
+//!   [`super::search::motion_side`]). Maximal runs of
 //!   points with the same side and monotone x are the arcs: *ceilings* (motion below) and
 //!   *floors* (motion above).
 //! - **Modes.** The two output modes that meet along an arc are the working modes of the
@@ -149,11 +150,12 @@ fn modes_beside(design: &Design, c: &Config, family: &str) -> [[i8; 2]; 2] {
 /// The arcs of every output bound (module docs).
 pub fn bound_arcs(design: &Design) -> Vec<BoundArc> {
     let curves = design.singular_curves(1440);
+    let system = design.system();
     let mut arcs = Vec::new();
     for (family, lines) in [("ACP", &curves.output_acp), ("BDF", &curves.output_bdf)] {
         for line in lines {
             let sides: Vec<i8> = (0..line.len())
-                .map(|k| fold_side(design, line, k, 0.02).unwrap_or(0))
+                .map(|k| fold_side(design, &system, line, k, 0.02).unwrap_or(0))
                 .collect();
             let mut start = 0;
             for k in 1..=line.len() {
@@ -190,7 +192,13 @@ pub fn bound_arcs(design: &Design) -> Vec<BoundArc> {
 /// side is that of the displacements P' − P, for inputs on a circle of radius `h` (same FK
 /// branch), along the curve's normal in the workspace (the fold is second order, so they all
 /// fall on one side); "below" is the side of the downward normal.
-fn fold_side(design: &Design, line: &[Config], k: usize, h: f64) -> Option<i8> {
+fn fold_side(
+    design: &Design,
+    system: &crate::model::FiveBarSystem,
+    line: &[Config],
+    k: usize,
+    h: f64,
+) -> Option<i8> {
     let (a, b) = (
         &line[k.saturating_sub(1)],
         &line[(k + 1).min(line.len() - 1)],
@@ -205,7 +213,7 @@ fn fold_side(design: &Design, line: &[Config], k: usize, h: f64) -> Option<i8> {
     if normal[1] > 0.0 {
         normal = [-normal[0], -normal[1]];
     }
-    motion_side(design, &line[k], h, normal)
+    motion_side(design, system, &line[k], h, normal)
 }
 
 /// A run of points split where x turns back (the turning point in both pieces).
@@ -368,5 +376,72 @@ mod tests {
         assert_ne!(mode(&r.start), mode(&r.goal));
         assert!(r.start.z[1] < c.y_at(r.start.z[0]).unwrap());
         assert!(r.goal.z[1] > f.y_at(r.goal.z[0]).unwrap());
+    }
+
+    /// Every arc's side against closed-form IK: just beside a ceiling (below it) each of its
+    /// two modes reaches P, just above it neither does, and the other way round for a floor —
+    /// at the arcs' interior points where the neighbourhood is clear of other bounds of the
+    /// same modes (IK is unique per working mode, so "reaches" is a yes/no question).
+    #[test]
+    fn arc_sides_agree_with_ik_beside_them() {
+        let d = Design::builtin("case2").unwrap();
+        let arcs = bound_arcs(&d);
+        let h = 2e-3 * d.length_scale();
+        let (mut checked, mut wrong) = (0, Vec::new());
+        for (i, a) in arcs
+            .iter()
+            .enumerate()
+            .filter(|(_, a)| a.configs.len() >= 20)
+        {
+            for c in a
+                .configs
+                .iter()
+                .skip(5)
+                .step_by(7)
+                .take(a.configs.len() / 7 - 1)
+            {
+                let reaches = |dy: f64| {
+                    a.modes.map(|[left, right]| {
+                        d.ik_in_mode(
+                            c.z[0],
+                            c.z[1] + dy,
+                            crate::model::WorkingMode { left, right },
+                        )
+                        .is_ok()
+                    })
+                };
+                let (below, above) = (reaches(-h), reaches(h));
+                // Both modes on the motion side, neither on the other; skip points where
+                // another bound of these modes lies within h (the answers are then mixed).
+                let expect = |v: [bool; 2], yes: bool| v == [yes, yes];
+                let clear = (expect(below, true) && expect(above, false))
+                    || (expect(below, false) && expect(above, true));
+                if !clear {
+                    continue;
+                }
+                checked += 1;
+                let motion_below = expect(below, true);
+                if motion_below != (a.side == 1) {
+                    wrong.push((i, a.family, a.side, c.z[0], c.z[1]));
+                }
+            }
+        }
+        assert!(checked > 100, "only {checked} points checked");
+        assert!(wrong.is_empty(), "sides against IK: {wrong:?}");
+    }
+
+    /// The paper's Case 2: "nearly on top of". The pair found is within 0.02 on average
+    /// (an independent search found a pair about 0.02 apart: the lower rim of the hole in the
+    /// ACP− region over the floor of the ACP+ teardrop, x ≈ −0.59…0.11), and it is that pair.
+    #[test]
+    fn case2_ceiling_is_nearly_on_top_of_its_floor() {
+        let d = Design::builtin("case2").unwrap();
+        let r = ceiling_over_floor(&d).unwrap();
+        let p = &r.pairs[0];
+        let (c, f) = (&r.arcs[p.ceiling], &r.arcs[p.floor]);
+        assert!(p.gap_mean_abs < 0.02, "mean |gap| {}", p.gap_mean_abs);
+        assert!(p.overlap > 0.5, "overlap {}", p.overlap);
+        assert!(c.modes.iter().all(|m| m[0] == -1) && f.modes.iter().all(|m| m[0] == 1));
+        assert!(p.x_closest > -0.6 && p.x_closest < 0.12, "{}", p.x_closest);
     }
 }

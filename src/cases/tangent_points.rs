@@ -48,15 +48,21 @@ pub struct CeilingFloorCase {
 }
 
 /// Which side of its bound the regular motion near a singular `config` takes: the sign of
-/// −Δy over inputs perturbed on a small circle (same FK branch), `None` if mixed.
-fn bound_side(design: &Design, config: &Config, h: f64) -> Option<i8> {
-    motion_side(design, config, h, [0.0, -1.0])
+/// −Δy for input steps along ker J (same FK branch, [`motion_side`]), `None` if mixed.
+fn bound_side(
+    design: &Design,
+    system: &crate::model::FiveBarSystem,
+    config: &Config,
+    h: f64,
+) -> Option<i8> {
+    motion_side(design, system, config, h, [0.0, -1.0])
 }
 
 /// Case 2: the closest ceiling/floor pair in the workspace.
 pub fn ceiling_and_floor(design: &Design) -> Result<CeilingFloorCase, CaseError> {
     let curves = design.singular_curves(2880);
     let scale = design.length_scale();
+    let system = design.system();
     let mut ceilings = Vec::new();
     let mut floors = Vec::new();
     for (family, lines) in [("ACP", &curves.output_acp), ("BDF", &curves.output_bdf)] {
@@ -70,7 +76,7 @@ pub fn ceiling_and_floor(design: &Design) -> Result<CeilingFloorCase, CaseError>
                     continue;
                 }
                 let c = w[1];
-                if let Some(side) = bound_side(design, &c, 0.02) {
+                if let Some(side) = bound_side(design, &system, &c, 0.02) {
                     let bp = BoundPoint {
                         config: c,
                         family,

@@ -19,7 +19,9 @@ pub use measures::{DesignResult, DesignTimes};
 pub use runner::{Collected, RunProgress, RunSummary, StudyStatus};
 pub use spec::{Measure, Study, StudyDesign};
 
-/// Format version of the result files (part of every result key).
+/// Version of the result files and of the measures behind them (part of every result key):
+/// bump it when a measure would compute differently for the same design and settings, so
+/// that a resumed study never mixes old and new results.
 pub const RESULT_VERSION: u32 = 1;
 
 /// Why a study cannot run or be read.
