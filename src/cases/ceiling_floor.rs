@@ -430,16 +430,24 @@ mod tests {
         assert!(wrong.is_empty(), "sides against IK: {wrong:?}");
     }
 
-    /// The paper's Case 2: "nearly on top of". The pair found is within 0.02 on average
-    /// (an independent search found a pair about 0.02 apart: the lower rim of the hole in the
-    /// ACP− region over the floor of the ACP+ teardrop, x ≈ −0.59…0.11), and it is that pair.
+    /// The paper's Case 2: "nearly on top of". The bound: the offset at which start and goal
+    /// are placed beside their arcs (2 % of the length scale, 0.027 here); arcs nearer each
+    /// other than that on average are nearer than either end point is to its own arc, which
+    /// is what "on top of" asks at the resolution the demo works at. The pair found is also
+    /// within the 0.02 an independent search found (the lower rim of the hole in the ACP−
+    /// region over the floor of the ACP+ teardrop, x ≈ −0.59…0.11), and it is that pair.
     #[test]
     fn case2_ceiling_is_nearly_on_top_of_its_floor() {
         let d = Design::builtin("case2").unwrap();
         let r = ceiling_over_floor(&d).unwrap();
         let p = &r.pairs[0];
         let (c, f) = (&r.arcs[p.ceiling], &r.arcs[p.floor]);
-        assert!(p.gap_mean_abs < 0.02, "mean |gap| {}", p.gap_mean_abs);
+        assert!(
+            p.gap_mean_abs < r.offset.min(0.02),
+            "mean |gap| {} (offset {})",
+            p.gap_mean_abs,
+            r.offset
+        );
         assert!(p.overlap > 0.5, "overlap {}", p.overlap);
         assert!(c.modes.iter().all(|m| m[0] == -1) && f.modes.iter().all(|m| m[0] == 1));
         assert!(p.x_closest > -0.6 && p.x_closest < 0.12, "{}", p.x_closest);
