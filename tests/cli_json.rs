@@ -1,0 +1,206 @@
+//! The JSON of the commands that `tests/cli.rs` does not cover, each parsed and checked against
+//! what `docs/cli-json.md` says and against facts the numbers must satisfy: `demo` (coarse ε,
+//! no images), `converge` (two coarse ε), `bench nag --quick`, and with the GUI stack `render`
+//! and `animate` (software adapter). `build`, `topology`, `bench plan`, `plan` and the cheap
+//! commands are in `tests/cli.rs`, the `study` commands in `tests/study.rs`.
+
+use serde_json::Value;
+
+fn fivebar(args: &[&str]) -> Value {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_fivebar"))
+        .args(args)
+        .output()
+        .expect("run fivebar");
+    assert!(
+        o.status.success(),
+        "fivebar {args:?} failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout)
+        .unwrap_or_else(|e| panic!("fivebar {args:?}: not one JSON document: {e}"))
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    std::fs::remove_dir_all(&d).ok();
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+#[test]
+fn demo_json_is_the_report_it_writes() {
+    let dir = tmp("cli-json-demo");
+    let (out, cache) = (dir.join("out"), dir.join("cache"));
+    let r = fivebar(&[
+        "--json",
+        "demo",
+        "case2",
+        "--out",
+        out.to_str().unwrap(),
+        "--eps",
+        "0.15",
+        "--no-images",
+        "--cache",
+        cache.to_str().unwrap(),
+    ]);
+    let written: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(r, written);
+    assert_eq!(r["case"], "case2");
+    assert_eq!(f(&r["epsilon"]), 0.15);
+    assert_eq!(f(&r["threshold"]), 0.3, "T = 2ε by default");
+    assert!(r["nodes"].as_u64().unwrap() > 500);
+    let pairs = r["search"]["pairs"].as_array().unwrap();
+    assert!(!pairs.is_empty() && r["search"]["qualifying_pairs"].as_u64().unwrap() >= 1);
+    // Every listed pair is ordered by mean gap; the plans, where found, are no shorter than
+    // the straight chord in ℝ⁶ between their ends, and their crossings add up.
+    for w in pairs.windows(2) {
+        assert!(f(&w[0]["gap_mean_abs"]) <= f(&w[1]["gap_mean_abs"]));
+    }
+    let ambient = f(&r["ambient_distance"]);
+    for which in ["avoiding", "not_avoiding"] {
+        match r[format!("path_length_{which}")].as_f64() {
+            Some(len) => {
+                assert!(len >= ambient - 1e-9, "{which}: {len} < {ambient}");
+                let c = &r[format!("output_crossings_{which}")];
+                assert_eq!(
+                    c["total"].as_u64(),
+                    Some(c["acp"].as_u64().unwrap() + c["bdf"].as_u64().unwrap())
+                );
+            }
+            None => assert!(!r["plan_errors"].as_array().unwrap().is_empty()),
+        }
+    }
+    assert!(
+        r["images"].as_array().unwrap().is_empty(),
+        "--no-images wrote images"
+    );
+}
+
+#[test]
+fn converge_json_has_a_cell_per_epsilon_and_pair() {
+    let dir = tmp("cli-json-converge");
+    let r = fivebar(&[
+        "--json",
+        "converge",
+        "case2",
+        "--eps",
+        "0.25,0.2",
+        "--threshold",
+        "0.1",
+        "--pairs",
+        "0",
+        "--cache",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(f(&r["threshold"]), 0.1);
+    let eps: Vec<f64> = r["epsilons"].as_array().unwrap().iter().map(f).collect();
+    assert_eq!(eps, vec![0.25, 0.2], "coarsest first");
+    let pairs = r["pairs"].as_array().unwrap().len();
+    assert_eq!(pairs, 1, "the case-study pair only");
+    let rows = r["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 2 * pairs, "two rows (avoiding or not) per pair");
+    for row in rows {
+        let cells = row["cells"].as_array().unwrap();
+        assert_eq!(cells.len(), 2);
+        assert!(
+            cells[1]["nodes"].as_u64() > cells[0]["nodes"].as_u64(),
+            "finer ε, more nodes"
+        );
+        for c in cells {
+            if let Some(len) = c["path_length"].as_f64() {
+                // Shortening never lengthens (the shortener's guard).
+                assert!(len <= f(&c["path_length_graph"]) + 1e-9);
+            } else {
+                assert!(c["error"].is_string());
+            }
+        }
+    }
+}
+
+#[test]
+fn bench_nag_quick_json_lists_its_systems() {
+    let r = fivebar(&["--json", "bench", "nag", "--quick"]);
+    let rows = r.as_array().unwrap();
+    let names: Vec<&str> = rows.iter().map(|x| x["name"].as_str().unwrap()).collect();
+    for want in ["katsura8", "cyclic6", "fivebar_endpoint", "fivebar_segment"] {
+        assert!(names.contains(&want), "{names:?} lacks {want}");
+    }
+    for x in rows {
+        assert!(f(&x["paths_per_s_all"]) > 0.0 && x["threads"].as_u64().unwrap() >= 1);
+        let name = x["name"].as_str().unwrap();
+        if name == "fivebar_endpoint" {
+            assert_eq!(x["paths"], 24);
+        }
+        if name == "fivebar_segment" {
+            assert_eq!(x["paths"], 36);
+        }
+    }
+}
+
+#[cfg(feature = "gui")]
+#[test]
+fn render_and_animate_json_name_the_files_they_wrote() {
+    let dir = tmp("cli-json-render");
+    let png = dir.join("ws.png");
+    let r = fivebar(&[
+        "--json",
+        "render",
+        "case2",
+        "--view",
+        "workspace",
+        "--width",
+        "320",
+        "--height",
+        "240",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        (r["width"].as_u64(), r["height"].as_u64()),
+        (Some(320), Some(240))
+    );
+    let img = image::open(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (320, 240));
+    assert!(r["points"].as_u64().unwrap() > 0);
+
+    let gif = dir.join("path.gif");
+    let cache = dir.join("cache");
+    let a = fivebar(&[
+        "--json",
+        "animate",
+        "case1",
+        "--start-ik",
+        "0.0,0.6,++",
+        "--goal-ik",
+        "0.0,0.6,--",
+        "--eps",
+        "0.15",
+        "--threshold",
+        "0",
+        "--no-avoid",
+        "--frames",
+        "3",
+        "--width",
+        "240",
+        "--height",
+        "180",
+        "--out",
+        gif.to_str().unwrap(),
+        "--cache",
+        cache.to_str().unwrap(),
+    ]);
+    assert_eq!(a["frames"].as_u64(), Some(3));
+    assert_eq!(a["avoid"], false);
+    assert!(f(&a["path_length"]) > 0.0);
+    assert_eq!(
+        a["gif"].as_str().map(std::path::PathBuf::from),
+        Some(gif.clone())
+    );
+    assert!(std::fs::metadata(&gif).unwrap().len() > 1000);
+    assert!(a["frames_dir"].is_null());
+}
