@@ -140,19 +140,34 @@ fn the_designs_that_failed_earlier_models_pass() {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
 
+    /// Draws until 8 FK configurations and one IK point were checked (or 2000 of each); a design that
+    /// assembles on a |CD| interval ≥ 0.05 wide must have had some checked — an empty check
+    /// is allowed only for slivers, where random inputs miss C.
     #[test]
     fn random_designs_fk_ik_on_c_and_round_trips(seed in any::<u64>()) {
         let mut rng = Rng::new(seed);
         let design = random_design(&mut rng);
-        check_design(&design, &mut rng, 40);
+        let (mut n_fk, mut n_ik) = (0, 0);
+        for _ in 0..50 {
+            let (f, i) = check_design(&design, &mut rng, 40);
+            (n_fk, n_ik) = (n_fk + f, n_ik + i);
+            if n_fk >= 8 && n_ik >= 1 {
+                break;
+            }
+        }
+        if common::assembly_width(&design) >= 0.05 {
+            prop_assert!(n_fk > 0 && n_ik > 0, "seed {}: {} FK and {} IK checked", seed, n_fk, n_ik);
+        }
     }
 
+    /// The same rule for the branch signs: regular configurations (|g| > 1e-9) checked.
     #[test]
     fn fk_branches_carry_the_sign_of_g(seed in any::<u64>()) {
         let mut rng = Rng::new(seed);
         let design = random_design(&mut rng);
         let sys = design.system();
-        for _ in 0..20 {
+        let mut checked = 0;
+        for _ in 0..2000 {
             let phi = rng.uniform(-3.2, 3.2);
             let psi = rng.uniform(-3.2, 3.2);
             if let Ok(sols) = design.forward_kinematics(phi, psi) {
@@ -160,9 +175,16 @@ proptest! {
                     let g = design.g(&sys, &s.config);
                     if s.branch != 0 && g.abs() > 1e-9 {
                         prop_assert_eq!(s.branch, g.signum() as i8);
+                        checked += 1;
                     }
                 }
             }
+            if checked >= 20 {
+                break;
+            }
+        }
+        if common::assembly_width(&design) >= 0.05 {
+            prop_assert!(checked > 0, "seed {}: no configuration checked", seed);
         }
     }
 }

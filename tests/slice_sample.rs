@@ -7,18 +7,19 @@ use fivebar::manifold::sample::{check_set, coverage_radius};
 use fivebar::manifold::slices::slice_sample;
 use fivebar::model::{Config, Design};
 
+/// Case 2 at ε = 0.3, about 1.3 W (W = 0.238) and within reach of the resolutions a coarse
+/// build uses (the slices' cost grows as 1/ε²: 1.8 M paths here, the default ε = W/4 would be
+/// 16 times that); Case 1 and a random valid design at ε = 1.0, where nothing but the general
+/// machinery runs (no closed-form kinematics).
 #[test]
 fn slice_sample_is_an_epsilon_sample_of_c() {
-    for name in ["case1", "case2"] {
-        check(&Design::builtin(name).unwrap());
-    }
-    // And a random valid design: nothing here uses the closed-form kinematics.
-    check(&common::random_design(&mut common::Rng::new(2026)));
+    check(&Design::builtin("case2").unwrap(), 0.3);
+    check(&Design::builtin("case1").unwrap(), 1.0);
+    check(&common::random_design(&mut common::Rng::new(2026)), 1.0);
 }
 
-fn check(design: &Design) {
+fn check(design: &Design, eps: f64) {
     let design = design.clone();
-    let eps = 1.0;
     let s = slice_sample(
         &design,
         eps,

@@ -20,7 +20,7 @@
 
 mod common;
 
-use common::{Rng, nearest, random_design, test_designs};
+use common::{Rng, assembly_width, nearest, random_design, test_designs};
 use fivebar::model::{Config, Design, Mat2, VelocityEllipse};
 use nalgebra::Matrix2;
 use proptest::prelude::*;
@@ -121,14 +121,6 @@ fn paper_designs_jacobian_and_ellipse() {
         let n = check(&d, &mut rng, 400);
         assert!(n > 50, "{}: only {n} configurations checked", d.name());
     }
-}
-
-/// The width of the |CD| interval on which the design assembles: the overlap of the range |CD|
-/// sweeps over all inputs with [|l2 − l4|, l2 + l4]. The largest fold distance δ is half of it.
-fn assembly_width(design: &Design) -> f64 {
-    let p = design.params();
-    let (lo, hi) = design.cd_range();
-    hi.min(p.l2 + p.l4) - lo.max((p.l2 - p.l4).abs())
 }
 
 /// The property's body: the first random design from `seed` that assembles on a |CD| interval

@@ -50,6 +50,16 @@ pub fn random_design(rng: &mut Rng) -> Design {
     }
 }
 
+/// The width of the |CD| interval on which the design assembles: the overlap of the range |CD|
+/// sweeps over all inputs with [|l2 − l4|, l2 + l4]. The largest fold distance δ is half of it;
+/// a valid design may assemble on a sliver only (widths of 1e-5 occur among random designs),
+/// where random draws find no configuration at all.
+pub fn assembly_width(design: &Design) -> f64 {
+    let p = design.params();
+    let (lo, hi) = design.cd_range();
+    hi.min(p.l2 + p.l4) - lo.max((p.l2 - p.l4).abs())
+}
+
 /// The paper's designs followed by `n_random` random ones.
 pub fn test_designs(seed: u64, n_random: usize) -> Vec<Design> {
     let mut rng = Rng::new(seed);
