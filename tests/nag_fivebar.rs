@@ -24,26 +24,29 @@ fn i_equations(d: &Design) -> Vec<Poly> {
 }
 
 fn solvers(d: &Design) -> (DistanceSolver, DistanceSolver) {
+    solvers_expecting(d, Some(24), Some(36))
+}
+
+/// The two generic solvers; `None` lets monodromy run until it saturates instead of stopping
+/// at the count it is told (so the count it reaches is its own finding).
+fn solvers_expecting(
+    d: &Design,
+    endpoint: Option<usize>,
+    line: Option<usize>,
+) -> (DistanceSolver, DistanceSolver) {
     let eqs = i_equations(d);
     let o = SolveOptions::default();
     let ep = DistanceSolver::new(
         &eqs,
         DistanceKind::Endpoint,
-        Some(24),
+        endpoint,
         1,
         &o,
         Parallelism::Rayon,
     )
     .expect("endpoint solver");
-    let ln = DistanceSolver::new(
-        &eqs,
-        DistanceKind::Line,
-        Some(36),
-        2,
-        &o,
-        Parallelism::Rayon,
-    )
-    .expect("line solver");
+    let ln = DistanceSolver::new(&eqs, DistanceKind::Line, line, 2, &o, Parallelism::Rayon)
+        .expect("line solver");
     (ep, ln)
 }
 
@@ -72,7 +75,9 @@ fn generic_counts_are_24_from_a_point_and_36_from_a_line() {
     designs.push(random_design(&mut rng));
     designs.push(random_design(&mut rng));
     for d in &designs {
-        let (ep, ln) = solvers(d);
+        // Not told the counts: monodromy saturates, so a spurious or a lost solution would
+        // show as 23, 25, 35 or 37 (the stop at a known count could not see a spurious one).
+        let (ep, ln) = solvers_expecting(d, None, None);
         println!(
             "{}: endpoint {} ({} loops, {} of {} segments lost), line {} ({} loops, {} of {} lost)",
             d.name(),
