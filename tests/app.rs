@@ -635,3 +635,107 @@ compute = ["workspace_area"]
         .save(out.join("app-study-window.png"))
         .unwrap();
 }
+
+/// A start inside the kerf is named as such, and the plan panel's offer moves it out by
+/// steepest ascent and plans again: Case 2 at ε = 0.2, T = 0.3; the start just off I on the
+/// sheet where the CDF sign is +, the goal far from I on the other sheet. The first plan says
+/// the start has no input mode; after the move the start is outside the kerf (exact clearance)
+/// on its own sheet, and the plan says what is then true: the two lie in different input modes.
+#[test]
+fn a_start_inside_the_kerf_is_named_and_moved_out_on_request() {
+    use fivebar::model::Design;
+    use fivebar::nag::{Parallelism, SolveOptions};
+    use fivebar::roadmap::clearance::ClearanceSolver;
+    let design = Design::builtin("case2").unwrap();
+    let check = ClearanceSolver::new(&design, 7, &SolveOptions::default()).unwrap();
+    let clearance = |c: &fivebar::model::Config| {
+        check
+            .point(c, Parallelism::Rayon)
+            .min_distance
+            .expect("I has real points")
+    };
+    let side = |c: &fivebar::model::Config| design.singularities(c).input_cdf.signum();
+    let on_i = common::config_on_input_singularity(&design, 0.0).unwrap();
+    let start = design
+        .forward_kinematics(on_i.phi_rad() + 0.002, on_i.psi_rad())
+        .unwrap()
+        .into_iter()
+        .map(|s| s.config)
+        .find(|c| side(c) > 0.0)
+        .unwrap();
+    let t = 0.3;
+    assert!(clearance(&start) < 0.5 * t, "{}", clearance(&start));
+    // The goal: the configuration on the other sheet farthest from I on a coarse input grid.
+    let goal = (0..24)
+        .flat_map(|i| (0..24).map(move |j| (i, j)))
+        .filter_map(|(i, j)| {
+            let (phi, psi) = (-3.0 + 0.25 * f64::from(i), -3.0 + 0.25 * f64::from(j));
+            design.forward_kinematics(phi, psi).ok()
+        })
+        .flatten()
+        .map(|s| s.config)
+        .filter(|c| side(c) < 0.0)
+        .max_by(|a, b| {
+            let s = |c: &fivebar::model::Config| design.singularities(c).input_cdf.abs();
+            s(a).total_cmp(&s(b))
+        })
+        .unwrap();
+    assert!(clearance(&goal) > t);
+
+    let mut app = FivebarApp::new("case2").unwrap();
+    app.panels.roadmap.eps_text = "0.2".into();
+    app.panels.roadmap.threshold_text = format!("{t}");
+    let cache = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-cache/app-kerf");
+    let _ = std::fs::remove_dir_all(&cache);
+    app.shared.cache_dir = cache;
+    let mut h = harness(app);
+    h.run_steps(2);
+    h.get_by_label("Build roadmap").click();
+    h.run_steps(2);
+    h.state_mut().wait_for_jobs(Duration::from_secs(600));
+    for _ in 0..600 {
+        h.run_steps(1);
+        if h.state().has_planner() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    assert!(h.state().has_planner(), "{:?}", h.state().shared.status);
+    h.state_mut().shared.start = Some(start);
+    h.state_mut().shared.goal = Some(goal);
+    h.run_steps(1);
+    h.get_by_label("Plan").click();
+    h.run_steps(2);
+    h.state_mut().wait_for_jobs(Duration::from_secs(600));
+    h.run_steps(2);
+    let status = h.state().shared.status.join("\n");
+    assert_eq!(h.state().shared.kerf_offer, Some("start"), "{status}");
+    assert!(
+        status.contains("the start lies inside the kerf"),
+        "{status}"
+    );
+
+    h.get_by_label("Move the start out of the kerf").click();
+    h.run_steps(2);
+    h.state_mut().wait_for_jobs(Duration::from_secs(600));
+    h.run_steps(2);
+    let moved = h.state().shared.start.unwrap();
+    let status = h.state().shared.status.join("\n");
+    assert!(status.contains("moved the start out"), "{status}");
+    assert!(clearance(&moved) >= t, "{} from I", clearance(&moved));
+    assert_eq!(side(&moved), side(&start), "the ascent crossed I");
+    assert_eq!(h.state().shared.kerf_offer, None);
+    let last_avoiding = h
+        .state()
+        .shared
+        .status
+        .iter()
+        .rev()
+        .find(|l| l.starts_with("with avoidance"))
+        .cloned()
+        .unwrap_or_default();
+    assert!(
+        last_avoiding.contains("different input modes"),
+        "{last_avoiding}\n{status}"
+    );
+}

@@ -312,3 +312,40 @@ fn goals_on_output_singularities_are_never_lengthened() {
     }
     assert!(planned >= 20, "only {planned} goals planned");
 }
+
+/// The app's offer for an end point inside the kerf (`Shortener::leave_kerf`): the Case 1
+/// pair's ends, 0.26 and 0.17 from I, moved out of a kerf of T = 0.3 by steepest ascent end
+/// on C, on the same side of I (the ascent never crosses it), at least T + margin from I by
+/// the exact clearance; with T = 0 there is no kerf and no offer.
+#[test]
+fn leave_kerf_moves_an_end_point_out_by_the_margin_asked() {
+    use fivebar::cases::ellipse_pair::ellipse_candidates;
+    let design = Design::builtin("case1").unwrap();
+    let r = ellipse_candidates(&design, 4.0, 60).unwrap();
+    let pair = &r.candidates[r.chosen].configs;
+    let (t, margin) = (0.3, 0.05);
+    let shortener = Shortener::new(&design, ShortenOptions::new(t)).unwrap();
+    let check = ClearanceSolver::new(&design, 7, &SolveOptions::default()).unwrap();
+    let clearance = |c: &Config| {
+        let p = check.point(c, Parallelism::Rayon);
+        assert_eq!(p.counts.failed, 0);
+        p.min_distance.unwrap()
+    };
+    let sys = design.system();
+    for c in pair {
+        let before = clearance(c);
+        assert!(before < t, "the pair's end is inside the kerf ({before})");
+        let moved = Config {
+            z: shortener
+                .leave_kerf(&c.z, margin)
+                .expect("the ascent reaches the goal"),
+        };
+        let after = clearance(&moved);
+        assert!(after >= t + margin, "{before} → {after}");
+        assert!(design.relative_residual(&sys, &moved) < 1e-9);
+        let side = |c: &Config| design.singularities(c).input_cdf.signum();
+        assert_eq!(side(c), side(&moved), "the ascent crossed I");
+    }
+    let free = Shortener::new(&design, ShortenOptions::new(0.0)).unwrap();
+    assert!(free.leave_kerf(&pair[0].z, margin).is_none());
+}

@@ -94,6 +94,16 @@ impl PlanningKit {
         })
     }
 
+    /// `config` moved out of the kerf by steepest ascent of the clearance on C, far enough
+    /// (the kerf goal plus ε) that its nearest roadmap node has an input mode, as the
+    /// shortener leaves the kerf from a start or goal inside it; `None` if the ascent stalls.
+    pub fn leave_kerf(&self, config: &Config) -> Option<Config> {
+        let margin = self.planner.roadmap().epsilon();
+        self.avoiding
+            .leave_kerf(&config.z, margin)
+            .map(|z| Config { z })
+    }
+
     /// Whether it was built for `roadmap` (the same value, not an equal one).
     pub fn serves(&self, roadmap: &Arc<Roadmap>) -> bool {
         Arc::ptr_eq(self.planner.roadmap(), roadmap)
@@ -349,6 +359,11 @@ impl Shared {
             };
             self.say(line);
         }
+        // A start or goal inside the kerf: the plan panel offers to move it out.
+        self.kerf_offer = match r.0.as_ref().err().map(|e| &**e) {
+            Some(JobError::Plan(PlanError::InsideKerf { which, .. })) => Some(which),
+            _ => None,
+        };
         self.install_plans(r, true);
     }
 

@@ -75,6 +75,9 @@ pub struct Shared {
     /// Status line (errors and results), newest last.
     pub status: Vec<String>,
     pub(super) last_error: Option<Arc<JobError>>,
+    /// "start" or "goal" when the last plan found it inside the kerf (the plan panel offers
+    /// to move it out by steepest ascent).
+    pub kerf_offer: Option<&'static str>,
     pub(super) view: ViewSettings,
     pub(super) scene: Arc<Scene>,
     pub(super) scene_version: u64,
@@ -113,6 +116,7 @@ impl Shared {
             anim: None,
             trajectory: None,
             last_error: None,
+            kerf_offer: None,
             view: ViewSettings {
                 coloring: Coloring::WorkingMode,
                 stage: None,
@@ -220,6 +224,51 @@ impl Shared {
             }
         }
         Ok(())
+    }
+
+    /// Moves the start or goal the last plan found inside the kerf out of it, by steepest
+    /// ascent of the clearance on C (what the shortener does with an end point inside the
+    /// kerf; [`super::jobs::PlanningKit::leave_kerf`]), and plans again. Says what it did,
+    /// or why it could not.
+    pub fn leave_kerf(&mut self) {
+        let Some(which) = self.kerf_offer.take() else {
+            return;
+        };
+        let (Some(kit), Some(c)) = (
+            self.planning.clone(),
+            if which == "start" {
+                self.start
+            } else {
+                self.goal
+            },
+        ) else {
+            self.say(format!("kerf: no planner or no {which} yet"));
+            return;
+        };
+        match kit.leave_kerf(&c) {
+            Some(moved) => {
+                let target = if which == "start" {
+                    super::drag::DragTarget::Start
+                } else {
+                    super::drag::DragTarget::Goal
+                };
+                self.say(format!(
+                    "kerf: moved the {which} out by steepest ascent of the clearance, P \
+                     ({:.3}, {:.3}) → ({:.3}, {:.3}), {:.3} along C; planning again",
+                    c.z[0],
+                    c.z[1],
+                    moved.z[0],
+                    moved.z[1],
+                    c.distance(&moved)
+                ));
+                self.set_endpoint(target, moved);
+                self.start_plan();
+            }
+            None => self.say(format!(
+                "kerf: the steepest ascent from the {which} stalled; move it by hand, plan at a \
+                 smaller T, or plan without avoidance"
+            )),
+        }
     }
 
     /// Move start or goal (a drag). With a planner held and both end points set, the live

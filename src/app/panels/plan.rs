@@ -64,6 +64,21 @@ impl PlanPanel {
                 }
             ));
         }
+        if let Some(which) = shared.kerf_offer {
+            ui.label(format!(
+                "The {which} lies inside the kerf around I (closer than T): it has no input mode."
+            ));
+            if ui
+                .button(format!("Move the {which} out of the kerf"))
+                .on_hover_text(
+                    "Steepest ascent of the clearance on C until it is T + ε from I, as the \
+                     path shortener leaves the kerf; then plan again",
+                )
+                .clicked()
+            {
+                shared.leave_kerf();
+            }
+        }
         let ready = shared.start.is_some() && shared.goal.is_some() && shared.roadmap.is_some();
         if let Some((job, control)) = &shared.jobs.plan {
             progress_with_cancel(ui, job.label.clone(), control, "Cancel plan");

@@ -11,10 +11,28 @@ impl Shortener {
     /// clearance on C: a curve fixed by the geometry, not by the graph). `None` if it stalls
     /// (the gradient nearly normal to C) or takes more than 8T/h steps.
     pub(super) fn kerf_exit(&self, z: &[f64; 6]) -> Option<Vec<[f64; 6]>> {
-        let (h, goal) = (self.options.spacing, self.kerf_goal());
+        self.ascend_to(z, self.kerf_goal())
+    }
+
+    /// A configuration moved out of the kerf for a designer (the app's offer when a start or
+    /// goal lies inside it): the end of the steepest ascent of the clearance on C from `z`
+    /// until the certified clearance reaches the kerf goal plus `margin` (a roadmap's ε, so
+    /// that the nearest roadmap node is outside the kerf too). `z` itself when it is already
+    /// that far; `None` if the ascent stalls or T = 0 (there is no kerf).
+    pub fn leave_kerf(&self, z: &[f64; 6], margin: f64) -> Option<[f64; 6]> {
+        if !self.constrained() || !(margin.is_finite() && margin >= 0.0) {
+            return None;
+        }
+        self.ascend_to(z, self.kerf_goal() + margin)
+            .and_then(|path| path.last().copied())
+    }
+
+    /// Steepest ascent from `z` until the certified clearance reaches `goal` (the points).
+    fn ascend_to(&self, z: &[f64; 6], goal: f64) -> Option<Vec<[f64; 6]>> {
+        let h = self.options.spacing;
         let mut out = vec![*z];
         let mut q = *z;
-        let max_steps = (8.0 * self.options.threshold / h).ceil() as usize + 8;
+        let max_steps = (8.0 * goal.max(self.options.threshold) / h).ceil() as usize + 8;
         for _ in 0..max_steps {
             let (d, s) = self.accel.nearest_sample(&q)?;
             if d - self.accel.delta >= goal {
