@@ -20,7 +20,7 @@ impl Shortener {
     /// that the nearest roadmap node is outside the kerf too). `z` itself when it is already
     /// that far; `None` if the ascent stalls or T = 0 (there is no kerf).
     pub fn leave_kerf(&self, z: &[f64; 6], margin: f64) -> Option<[f64; 6]> {
-        if !self.constrained() || !(margin.is_finite() && margin >= 0.0) {
+        if !(self.constrained() && margin.is_finite() && margin >= 0.0) {
             return None;
         }
         self.ascend_to(z, self.kerf_goal() + margin)
