@@ -178,7 +178,7 @@ impl StudyWindow {
     pub(in crate::app) fn ui(&mut self, ui: &mut egui::Ui, shared: &mut Shared) {
         let label = ui.label("Design study (output folder)");
         ui.horizontal(|ui| {
-            ui.add(egui::TextEdit::singleline(&mut self.dir).desired_width(200.0))
+            ui.add(egui::TextEdit::singleline(&mut self.dir).desired_width(170.0))
                 .labelled_by(label.id);
             if ui.button("Open study").clicked() {
                 let dir = self.dir.clone();
