@@ -213,26 +213,33 @@ pub struct StudyStatus {
 /// The status of the study in `dir`.
 pub fn status(dir: &Path) -> Result<StudyStatus, StudyError> {
     let study = load_folder(dir)?;
-    let (mut done, mut failed, mut first_missing) = (0, 0, Vec::new());
+    Ok(read_results(&study, dir).1)
+}
+
+/// The stored results of `study` in `dir` in study order, with their indices, and the status
+/// they make: each result file read once, for `status` and `collect` alike.
+fn read_results(study: &Study, dir: &Path) -> (Vec<(usize, DesignResult)>, StudyStatus) {
+    let (mut results, mut failed, mut first_missing) = (Vec::new(), 0, Vec::new());
     for index in 0..study.len() {
         let key = study.result_key(&study.design(index).params);
         match stored_result(dir, key) {
             Some(r) => {
-                done += 1;
                 failed += usize::from(!r.errors.is_empty());
+                results.push((index, r));
             }
             None if first_missing.len() < 20 => first_missing.push(index),
             None => {}
         }
     }
-    Ok(StudyStatus {
+    let status = StudyStatus {
         study: study.name.clone(),
         designs: study.len(),
-        done,
+        done: results.len(),
         failed,
-        missing: study.len() - done,
+        missing: study.len() - results.len(),
         first_missing,
-    })
+    };
+    (results, status)
 }
 
 /// Least, median and largest of one column over the designs that have it.
@@ -279,22 +286,17 @@ fn csv_field(s: &str) -> String {
 
 /// Reads every stored result of the study in `dir` into one table.
 pub fn collect(dir: &Path) -> Result<Collected, StudyError> {
-    let status = status(dir)?;
     let study = load_folder(dir)?;
-    let mut results = Vec::new();
-    let mut total_time_s = 0.0;
-    for index in 0..study.len() {
-        let key = study.result_key(&study.design(index).params);
-        if let Some(r) = stored_result(dir, key) {
-            if let Some(t) = std::fs::read(times_path(dir, key))
-                .ok()
-                .and_then(|b| serde_json::from_slice::<super::measures::DesignTimes>(&b).ok())
-            {
-                total_time_s += t.total_ms / 1e3;
-            }
-            results.push((index, r));
-        }
-    }
+    let (results, status) = read_results(&study, dir);
+    let total_time_s: f64 = results
+        .iter()
+        .filter_map(|(_, r)| {
+            let key = u64::from_str_radix(&r.key, 16).ok()?;
+            let bytes = std::fs::read(times_path(dir, key)).ok()?;
+            serde_json::from_slice::<super::measures::DesignTimes>(&bytes).ok()
+        })
+        .map(|t| t.total_ms / 1e3)
+        .sum();
     let mut header: Vec<String> = vec!["index".into(), "key".into()];
     header.extend(crate::model::PARAM_NAMES.iter().map(|s| (*s).to_owned()));
     header.extend(COLUMNS.iter().map(|s| (*s).to_owned()));
