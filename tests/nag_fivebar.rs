@@ -447,33 +447,90 @@ fn bench_segment(design: &str, phi: f64, psi: f64) -> fivebar::nag::critical::Cr
 /// A Case 2 segment (found by `fivebar bench nag`'s targets) whose line system has very
 /// large finite critical points (|x| ~ 10³–10⁴ in the affine chart, condition ~10⁸–10⁹).
 /// Session 10: the affine track ended them as winding-1 endgame estimates and the projective
-/// re-track called two of them infinite (34 finite). Now the affine tracks reach t = 0 and
-/// their end points, refined in the chart from there, come out ill-conditioned
-/// (`Singular { winding: 1 }`, κ below 1e10): 36 finite, pairwise distinct (a point refined
-/// onto another path's would show as a duplicate).
+/// re-track called two of them infinite (34 finite). Now the affine tracks reach t = 0, their
+/// end points are refined in the chart from there, where double precision leaves them
+/// ill-conditioned, and the double-double refinement (`nag/critical/polish.rs`) makes them
+/// what they are: nonsingular, κ far above double precision's 1e10 bound's reach (≥ 1e7),
+/// residual at the double-double floor. 36 finite and nonsingular, pairwise distinct (a point
+/// refined onto another path's would show as a duplicate).
 #[test]
 fn large_finite_critical_points_of_a_segment_are_kept() {
-    use fivebar::nag::PathStatus;
     let seg = bench_segment("case2", -1.235011, -1.278532);
     assert_eq!(seg.counts.failed, 0, "{:?}", seg.counts);
     assert_eq!(seg.counts.finite, 36, "{:?}", seg.counts);
+    assert_eq!(seg.counts.nonsingular, 36, "{:?}", seg.counts);
     let options = SolveOptions::default();
-    let ill_conditioned = seg
+    let polished = seg
         .result
         .paths
         .iter()
-        .filter(|p| {
-            p.status == PathStatus::Singular { winding: 1 }
-                && p.retracked
-                && p.condition < options.singular_condition
-        })
+        .filter(|p| p.retracked && p.condition > 1e7 && p.residual < 1e-20)
         .count();
-    assert!(ill_conditioned >= 1, "{:?}", seg.counts);
+    assert!(polished >= 1, "{:?}", seg.counts);
     let mut distinct = fivebar::nag::point_set::PointSet::new();
     for p in &seg.result.paths {
         distinct.insert(p.solution.clone().unwrap(), options.same_point_tol);
     }
     assert_eq!(distinct.len(), 36);
+}
+
+/// A solution's class does not depend on the route its path took. The same 300 bench-style
+/// segments of each design are solved from two generic starts (seeds 1 and 2: other start
+/// parameters, so other paths): every segment has 36 nonsingular interior solutions from both,
+/// and the classes add up to the paths. Before the double-double refinement of the end points
+/// double precision left singular (`nag/critical/polish.rs`), 2 (Case 1) and 8 (Case 2) of
+/// these segments had different counts from the two seeds (35, 34 or 32 nonsingular: large
+/// ill-conditioned solutions, κ ~ 10⁷–10⁹, whose double-precision Newton stalled above the
+/// acceptance tolerance or not, depending on where the path arrived).
+#[test]
+fn a_solutions_class_does_not_depend_on_the_route_its_path_took() {
+    use fivebar::roadmap::clearance::ClearanceSolver;
+    let options = SolveOptions::default();
+    for (k, name) in ["case1", "case2"].into_iter().enumerate() {
+        let d = Design::builtin(name).unwrap();
+        let seeds = [1, 2].map(|seed| ClearanceSolver::new(&d, seed, &options).unwrap());
+        let frame = d.frame();
+        // The bench's targets (`fivebar bench nag`): seeded inputs, a neighbour each.
+        let mut rng = fivebar::nag::Rng::new(11 + k as u64);
+        let mut segments = 0;
+        while segments < 300 {
+            let phi = std::f64::consts::PI * (2.0 * rng.uniform() - 1.0);
+            let psi = std::f64::consts::PI * (2.0 * rng.uniform() - 1.0);
+            let (Ok(a), Ok(b)) = (
+                d.forward_kinematics(phi, psi),
+                d.forward_kinematics(phi + 0.03, psi - 0.02),
+            ) else {
+                continue;
+            };
+            segments += 1;
+            let (a, b) = (
+                frame.z_to_canonical(&a[0].config.z),
+                frame.z_to_canonical(&b[0].config.z),
+            );
+            let counts = seeds.each_ref().map(|s| {
+                s.line_solver()
+                    .solve_segment(&a, &b, Parallelism::Sequential)
+                    .0
+                    .counts
+            });
+            for c in &counts {
+                assert_eq!(
+                    c.nonsingular + c.singular + c.at_infinity + c.failed,
+                    c.paths,
+                    "{name} segment {segments}: {c:?}"
+                );
+                assert_eq!(
+                    c.nonsingular, 36,
+                    "{name} segment {segments} ({phi}, {psi}): {c:?}"
+                );
+            }
+            assert_eq!(
+                (counts[0].nonsingular, counts[0].singular, counts[0].real),
+                (counts[1].nonsingular, counts[1].singular, counts[1].real),
+                "{name} segment {segments} ({phi}, {psi}): seeds 1 and 2 differ"
+            );
+        }
+    }
 }
 
 /// Bench segments on which a path ended on another path's solution (found by checking every
@@ -510,9 +567,10 @@ fn paths_that_end_on_another_paths_solution_are_separated() {
 /// and 3.3·10⁴, κ ≈ 2–4·10¹⁰) are beyond double precision — four paths end on other paths'
 /// solutions however they are tracked in double, and no double-precision route found more
 /// than 33 — and the double-double track of the groups' members (`nag/precise.rs`) reaches
-/// all four: 36 distinct, nothing failed, the four ill-conditioned (`Singular { winding: 1 }`)
-/// with residuals at the double-double floor. Fails without it (32 distinct, four
-/// `Duplicate`).
+/// all four: 36 distinct, nothing failed, the four with residuals at the double-double floor
+/// and κ above double precision's bound (1e10) but below double-double's
+/// (`PRECISE_SINGULAR_CONDITION` = 1e15), so nonsingular. Fails without the double-double
+/// track (32 distinct, four `Duplicate`).
 #[test]
 fn a_segment_near_solutions_at_infinity_gets_all_36_in_double_double() {
     use fivebar::nag::PathStatus;
@@ -520,6 +578,7 @@ fn a_segment_near_solutions_at_infinity_gets_all_36_in_double_double() {
     let c = seg.counts;
     assert_eq!(c.failed, 0, "{c:?}");
     assert_eq!(seg.result.distinct_finite(), 36, "{c:?}");
+    assert_eq!(c.nonsingular, 36, "{c:?}");
     let huge: Vec<_> = seg
         .result
         .paths
@@ -531,7 +590,7 @@ fn a_segment_near_solutions_at_infinity_gets_all_36_in_double_double() {
         .collect();
     assert_eq!(huge.len(), 4, "{c:?}");
     for p in huge {
-        assert_eq!(p.status, PathStatus::Singular { winding: 1 }, "{p:?}");
+        assert_eq!(p.status, PathStatus::Nonsingular, "{p:?}");
         assert!(p.condition > 1e10 && p.residual < 1e-25, "{p:?}");
         assert!(!p.is_real(1e-8), "{p:?}");
     }

@@ -22,7 +22,8 @@
 //!
 //! Files: the equations (`equations`: systems, charts, the paper's Fritz John system), the
 //! hub (`hub`), the separation of duplicated end points (`duplicates`), the completion by
-//! complex conjugation (`conjugates`); the solver here.
+//! complex conjugation (`conjugates`), the double-double refinement that classifies the
+//! end points double precision left singular (`polish`); the solver here.
 
 use crate::poly::Poly;
 
@@ -40,6 +41,7 @@ mod conjugates;
 mod duplicates;
 mod equations;
 mod hub;
+mod polish;
 pub use duplicates::COMPLETION_LOOPS;
 pub use equations::{distance_polys, paper_fritz_john_system, segment_params, variable_groups};
 use equations::{distance_polys_with_params, projective_system, to_chart};
@@ -520,6 +522,7 @@ impl DistanceSolver {
         };
         self.separate_duplicates(&mut result, &target, par);
         self.complete_conjugates(&mut result, &target);
+        self.polish_singular(&mut result, &target);
         let n = self.n;
         let mut real = Vec::new();
         let mut singular_real = 0;

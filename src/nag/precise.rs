@@ -415,42 +415,106 @@ pub fn track_precisely(
         }
     }
     // Newton at t = 0 down to the double-double floor.
-    let mut delta = vec![Cdd::ZERO; n];
-    let mut update = f64::INFINITY;
-    for _ in 0..8 {
-        tracker
-            .solve_at(&x, Dd::ZERO, Rhs::Values, &mut delta)
-            .ok_or(PreciseFailure::SingularJacobian { t: 0.0 })?;
-        let size = norm_inf(&delta) / (1.0 + norm_inf(&x));
-        for (xi, d) in x.iter_mut().zip(&delta) {
-            *xi = *xi + *d;
-        }
-        update = size;
-        if size <= 1e-28 {
-            break;
-        }
-    }
-    if update > options.accept_tol {
-        return Err(PreciseFailure::NotRefined { update });
-    }
-    tracker.h.evaluate(&x, Dd::ZERO, &mut tracker.eval);
-    let residual = norm_inf(&tracker.eval.values);
-    let x64: Vec<C64> = x.iter().map(|v| v.to_c64()).collect();
-    let jac64: Vec<C64> = tracker.eval.jac.iter().map(|v| v.to_c64()).collect();
-    let mut lu = Lu::new(n);
-    let col_scale: Vec<f64> = x64.iter().map(|v| v.norm().max(1.0)).collect();
-    let condition = if lu.factor(&jac64) {
-        lu.scaled_condition_inf(&jac64, &col_scale)
-    } else {
-        f64::INFINITY
+    tracker.refine_at_target(&mut x, 8, None, options.accept_tol)?;
+    Ok(tracker.end(&x, accepted, rejected))
+}
+
+/// The largest κ at which a point refined in double-double ([`polish_precisely`]) is
+/// nonsingular: its Newton update reached 1e-16 relative, and κ∞ is still estimated
+/// meaningfully from the Jacobian rounded to double (u·κ ≤ 10⁻¹); double-double leaves it
+/// ≥ 17 correct digits (u_dd·κ ≤ 1.2·10⁻¹⁷), more than a double-precision point at the
+/// double-precision bound (`singular_condition` = 10¹⁰, ~6 digits).
+pub const PRECISE_SINGULAR_CONDITION: f64 = 1e15;
+
+/// Newton's method at the target (t = 0) in double-double from `x`, a finite solution known
+/// to double precision only, for a point too ill-conditioned for double precision to refine
+/// (κ ~ 10⁷–10⁹: its updates stall near u·κ ≈ 10⁻⁹–10⁻⁷, above the tolerance a nonsingular
+/// end point must reach). Each update must shrink to at most a quarter of the one before, as
+/// Newton's quadratic convergence at a nonsingular root does from this close (a singular root or
+/// a point at infinity converges linearly, by a factor ½ or worse, and fails here), and the
+/// last must be below `options.accept_tol` relative within 6 iterations: then the point,
+/// rounded to double, is returned with κ and the residual evaluated in double-double.
+pub fn polish_precisely(
+    system: &PolySystem,
+    p_target: &[C64],
+    x: &[C64],
+    options: &PreciseOptions,
+) -> Result<PreciseEnd, PreciseFailure> {
+    let h = PreciseHomotopy::new(system, p_target, p_target);
+    let n = h.n;
+    assert_eq!(x.len(), n, "a point of the system");
+    let mut tracker = PreciseTracker {
+        eval: Evaluation {
+            values: vec![Cdd::ZERO; n],
+            jac: vec![Cdd::ZERO; n * n],
+            dt: vec![Cdd::ZERO; n],
+        },
+        h,
     };
-    Ok(PreciseEnd {
-        x: x64,
-        condition,
-        residual,
-        steps: accepted,
-        rejected_steps: rejected,
-    })
+    let mut xd: Vec<Cdd> = x.iter().map(|&v| Cdd::from_c64(v)).collect();
+    tracker.refine_at_target(&mut xd, 6, Some(0.25), options.accept_tol)?;
+    Ok(tracker.end(&xd, 0, 0))
+}
+
+impl PreciseTracker {
+    /// Newton at t = 0 from `x`: at most `iters` updates, stopping at the double-double floor
+    /// (1e-28 relative); with `contraction`, each update at most that fraction of the one
+    /// before. Fails unless the last update is at most `accept_tol` relative.
+    fn refine_at_target(
+        &mut self,
+        x: &mut [Cdd],
+        iters: usize,
+        contraction: Option<f64>,
+        accept_tol: f64,
+    ) -> Result<(), PreciseFailure> {
+        let mut delta = vec![Cdd::ZERO; self.h.n];
+        let mut update = f64::INFINITY;
+        for _ in 0..iters {
+            self.solve_at(x, Dd::ZERO, Rhs::Values, &mut delta)
+                .ok_or(PreciseFailure::SingularJacobian { t: 0.0 })?;
+            let size = norm_inf(&delta) / (1.0 + norm_inf(x));
+            // Quadratic convergence is asked for on the way down, not at the floor u·κ,
+            // where the updates stall (a point that has reached `accept_tol` is refined).
+            if contraction.is_some_and(|c| update > accept_tol && size > c * update) {
+                return Err(PreciseFailure::NotRefined { update: size });
+            }
+            for (xi, d) in x.iter_mut().zip(&delta) {
+                *xi = *xi + *d;
+            }
+            update = size;
+            if size <= 1e-28 || (contraction.is_some() && size <= accept_tol) {
+                break;
+            }
+        }
+        if update > accept_tol {
+            return Err(PreciseFailure::NotRefined { update });
+        }
+        Ok(())
+    }
+
+    /// The end point `x` at t = 0: rounded to double, with its residual (double-double) and
+    /// κ∞ (rows equilibrated, columns scaled by max(1, |x_j|)).
+    fn end(&mut self, x: &[Cdd], steps: usize, rejected_steps: usize) -> PreciseEnd {
+        let n = self.h.n;
+        self.h.evaluate(x, Dd::ZERO, &mut self.eval);
+        let residual = norm_inf(&self.eval.values);
+        let x64: Vec<C64> = x.iter().map(|v| v.to_c64()).collect();
+        let jac64: Vec<C64> = self.eval.jac.iter().map(|v| v.to_c64()).collect();
+        let mut lu = Lu::new(n);
+        let col_scale: Vec<f64> = x64.iter().map(|v| v.norm().max(1.0)).collect();
+        let condition = if lu.factor(&jac64) {
+            lu.scaled_condition_inf(&jac64, &col_scale)
+        } else {
+            f64::INFINITY
+        };
+        PreciseEnd {
+            x: x64,
+            condition,
+            residual,
+            steps,
+            rejected_steps,
+        }
+    }
 }
 
 #[cfg(test)]
@@ -478,6 +542,44 @@ mod tests {
         assert!((end.x[0] - C64::new(2f64.sqrt(), 0.0)).norm() <= 2.0 * f64::EPSILON);
         assert!(end.residual < 1e-30, "{end:?}");
         assert!(end.steps > 0);
+    }
+
+    /// The polish tells a nonsingular but ill-conditioned root from a double one. (x − 1)² = δ²
+    /// with δ = 1e-6 has the simple root 1 + δ, 2δ from the other (in double its Newton
+    /// update stalls near u/δ ≈ 1e-10 relative): from 1 + δ(1 + 1e-3) the double-double Newton
+    /// reaches it quadratically, to the last bit of double. At δ = 0 the root 1 is double: Newton halves the error each step, and
+    /// the polish refuses it.
+    #[test]
+    fn the_polish_refines_an_ill_conditioned_root_and_refuses_a_double_one() {
+        let x = Poly::var(2, 0);
+        let p = Poly::var(2, 1);
+        let one = Poly::constant(2, 1.0);
+        let xm1 = &x - &one;
+        let f = &(&xm1 * &xm1) - &p;
+        let system = PolySystem::from_polys(&[f], 1, 1);
+        let delta = 1e-6;
+        let end = polish_precisely(
+            &system,
+            &[C64::new(delta * delta, 0.0)],
+            &[C64::new(1.0 + delta * (1.0 + 1e-3), 0.0)],
+            &PreciseOptions::default(),
+        )
+        .expect("a simple root refines");
+        assert!(
+            (end.x[0].re - (1.0 + delta)).abs() <= 2.0 * f64::EPSILON,
+            "{end:?}"
+        );
+        assert!(end.condition < PRECISE_SINGULAR_CONDITION, "{end:?}");
+        let double = polish_precisely(
+            &system,
+            &[C64::new(0.0, 0.0)],
+            &[C64::new(1.0 + 1e-7, 0.0)],
+            &PreciseOptions::default(),
+        );
+        assert!(
+            matches!(double, Err(PreciseFailure::NotRefined { .. })),
+            "{double:?}"
+        );
     }
 
     /// Two roots 2e-9 apart at the target, (x − 1)² = δ² with δ = 1e-9: in double precision

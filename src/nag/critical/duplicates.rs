@@ -138,7 +138,8 @@ impl DistanceSolver {
     /// double-double precision from their start solutions in the projective chart
     /// ([`track_precisely`]). A new end point is nonsingular if its κ is below
     /// `singular_condition`, else ill-conditioned (`Singular { winding: 1 }`: finite and
-    /// accurate, but beyond what double precision can refine). Measured on the 2000 bench
+    /// accurate, but beyond what double precision can refine; [`DistanceSolver::solve`]'s last
+    /// step, `polish`, classifies it by double-double's bound). Measured on the 2000 bench
     /// segments (`docs/nag.md`): runs on the one segment left short, whose four missing
     /// critical points (|w| ≈ 3·10⁴, κ ≈ 2–4·10¹⁰) are near solutions at infinity, and finds
     /// all four.
