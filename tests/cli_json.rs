@@ -1,7 +1,8 @@
 //! The JSON of the commands that `tests/cli.rs` does not cover, each parsed and checked against
 //! what `docs/cli-json.md` says and against facts the numbers must satisfy: `demo` (coarse ε,
-//! no images), `converge` (two coarse ε), `bench nag --quick`, and with the GUI stack `render`
-//! and `animate` (software adapter). `build`, `topology`, `bench plan`, `plan` and the cheap
+//! no images), `converge` (two coarse ε), `bench nag --quick`, `bottleneck-count --paths`, and
+//! with the GUI stack `render`, `animate`, `tour` and `bench render --quick` (software
+//! adapter). `build`, `topology`, `bench plan`, `plan` and the cheap
 //! commands are in `tests/cli.rs`, the `study` commands in `tests/study.rs`.
 
 use serde_json::Value;
@@ -203,4 +204,126 @@ fn render_and_animate_json_name_the_files_they_wrote() {
     );
     assert!(std::fs::metadata(&gif).unwrap().len() > 1000);
     assert!(a["frames_dir"].is_null());
+}
+
+/// A partial count (the first 200 of 345 600 paths) reports what it tracked, is not
+/// certified, and its classes add up; the design it writes is the one it counted.
+#[test]
+fn bottleneck_count_json_of_a_partial_run() {
+    let dir = tmp("cli-json-bottleneck-count");
+    let design = dir.join("random-1.toml");
+    let r = fivebar(&[
+        "--json",
+        "bottleneck-count",
+        "--random-design",
+        "1",
+        "--paths",
+        "200",
+        "--write-design",
+        design.to_str().unwrap(),
+    ]);
+    let c = &r["count"];
+    assert_eq!(c["bezout"].as_u64(), Some(345_600), "{c}");
+    assert_eq!(c["tracked"].as_u64(), Some(200), "{c}");
+    assert_eq!(c["certified"], false, "a partial count is never certified");
+    assert_eq!(r["options"]["max_paths"].as_u64(), Some(200));
+    let classes: u64 = [
+        "nonsingular",
+        "duplicate_endpoints",
+        "singular",
+        "at_infinity",
+        "failed",
+    ]
+    .iter()
+    .map(|k| c[*k].as_u64().unwrap())
+    .sum();
+    assert_eq!(classes, 200, "{c}");
+    assert!(
+        c["at_infinity"].as_u64().unwrap() > 100,
+        "most paths of the Bézout count go to infinity (341 906 of 345 600): {c}"
+    );
+    let info = fivebar(&["--json", "info", design.to_str().unwrap()]);
+    let dims: Vec<f64> = r["dimensions"].as_array().unwrap().iter().map(f).collect();
+    let p = &info["params"];
+    let from_file: Vec<f64> = ["a_x", "a_y", "b_x", "b_y", "l1", "l2", "l3", "l4", "p", "q"]
+        .iter()
+        .map(|k| f(&p[*k]))
+        .collect();
+    assert_eq!(dims, from_file);
+}
+
+#[cfg(feature = "gui")]
+#[test]
+fn tour_json_names_a_picture_per_stage() {
+    let dir = tmp("cli-json-tour");
+    let (out, cache) = (dir.join("out"), dir.join("cache"));
+    let r = fivebar(&[
+        "--json",
+        "tour",
+        "case2",
+        "--out",
+        out.to_str().unwrap(),
+        "--eps",
+        "0.15",
+        "--width",
+        "320",
+        "--height",
+        "200",
+        "--seconds",
+        "0.5",
+        "--cache",
+        cache.to_str().unwrap(),
+    ]);
+    let stages: Vec<&str> = r["stages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["stage"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        stages,
+        [
+            "sample",
+            "radius-graph",
+            "clearance",
+            "pruned-graph",
+            "input-modes",
+            "output-modes",
+            "io-modes",
+            "path"
+        ]
+    );
+    for s in r["stages"].as_array().unwrap() {
+        assert!(!s["caption"].as_str().unwrap().is_empty());
+        let img = image::open(s["png"].as_str().unwrap()).unwrap().to_rgba8();
+        assert_eq!(img.dimensions(), (320, 200));
+        let first = img.get_pixel(0, 0);
+        assert!(img.pixels().any(|p| p != first), "{} is blank", s["stage"]);
+    }
+    assert!(std::fs::metadata(r["gif"].as_str().unwrap()).unwrap().len() > 1000);
+}
+
+#[cfg(feature = "gui")]
+#[test]
+fn bench_render_quick_json_has_its_sizes_and_times() {
+    let r = fivebar(&["--json", "bench", "render", "--quick"]);
+    assert_eq!(r["quick"], true);
+    assert_eq!(r["splats"].as_u64(), Some(10_000));
+    assert_eq!(
+        (r["width"].as_u64(), r["height"].as_u64()),
+        (Some(640), Some(400))
+    );
+    assert_eq!(r["gif_frames"].as_u64(), Some(6));
+    assert!(r["adapter"].as_str().is_some_and(|a| !a.is_empty()));
+    for k in [
+        "manifold_ms_per_frame",
+        "composite_ms_per_frame",
+        "gif_render_ms",
+    ] {
+        assert!(f(&r[k]) > 0.0, "{k}: {}", r[k]);
+    }
+    assert!(
+        f(&r["gif_s"]) * 1e3 >= f(&r["gif_render_ms"]),
+        "the GIF's time includes its render"
+    );
 }

@@ -354,5 +354,29 @@ fn the_study_commands_print_their_json() {
             !ok && stderr.contains("`nodez` is not a column"),
             "{stderr}"
         );
+        let (ok, stdout, stderr) = fivebar(&[
+            "--json",
+            "study",
+            "plot",
+            o,
+            "--color",
+            "workspace_area",
+            "--width",
+            "300",
+            "--height",
+            "240",
+            "--out",
+            png.to_str().unwrap(),
+        ]);
+        assert!(ok, "{stderr}");
+        let p = json(&stdout);
+        assert_eq!(
+            (p["designs"].clone(), p["with_value"].clone()),
+            (4.into(), 4.into())
+        );
+        assert_eq!(p["color"], "workspace_area");
+        assert_eq!(p["out"].as_str().map(PathBuf::from), Some(png.clone()));
+        let img = image::open(&png).unwrap().to_rgba8();
+        assert_eq!(img.dimensions(), (300, 240));
     }
 }

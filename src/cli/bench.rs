@@ -250,7 +250,8 @@ pub struct BenchArgs {
     /// What to benchmark.
     #[arg(value_enum)]
     pub what: BenchWhat,
-    /// Smaller systems, fewer targets.
+    /// `nag`: smaller systems, fewer targets; `render`: fewer splats, smaller frames, a short
+    /// GIF (checks that it works; not the documented figures).
     #[arg(long)]
     pub quick: bool,
     /// The systems of scripts/bench-vs-bertini.sh instead.
@@ -277,7 +278,7 @@ pub fn run_cmd(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
     }
     if a.what == BenchWhat::Render {
         #[cfg(feature = "gui")]
-        return super::bench_render::bench_render(json);
+        return super::bench_render::bench_render(quick, json);
         #[cfg(not(feature = "gui"))]
         anyhow::bail!("`bench render` needs the GUI stack (built without the `gui` feature)");
     }

@@ -1,5 +1,6 @@
 //! `fivebar bench render`: frame time with 100k splats at 1280×800 (manifold view, lit), the
-//! composite at the same size, and a 120-frame GIF at 960×600.
+//! composite at the same size, and a 120-frame GIF at 960×600; `--quick`: 10k splats at
+//! 640×400 and a 6-frame GIF at 480×300 (a check that the command works, not a figure).
 
 use anyhow::Result;
 
@@ -9,25 +10,54 @@ use fivebar::render::{Renderer, Scene, ScenePath, View, palette};
 
 use super::render::renderer;
 
-/// `fivebar bench render`: frame time with 100k splats at 1280×800 (manifold view, lit),
-/// the composite at the same size, and a 120-frame GIF at 960×600.
-pub fn bench_render(json: bool) -> Result<()> {
+/// What one run of the bench draws.
+struct Sizes {
+    splats: usize,
+    /// FK grid per input angle, fine enough for `splats` points.
+    grid: usize,
+    frame: (u32, u32),
+    gif: (u32, u32),
+    gif_frames: usize,
+}
+
+/// The figures' sizes, and `--quick`'s.
+const FULL: Sizes = Sizes {
+    splats: 100_000,
+    grid: 300,
+    frame: (1280, 800),
+    gif: (960, 600),
+    gif_frames: 120,
+};
+const QUICK: Sizes = Sizes {
+    splats: 10_000,
+    grid: 100,
+    frame: (640, 400),
+    gif: (480, 300),
+    gif_frames: 6,
+};
+
+/// `fivebar bench render [--quick]`: frame time with 100k splats at 1280×800 (manifold view,
+/// lit), the composite at the same size, and a 120-frame GIF at 960×600 (`--quick`: the
+/// smaller [`QUICK`] sizes).
+pub fn bench_render(quick: bool, json: bool) -> Result<()> {
+    let size = if quick { QUICK } else { FULL };
     let design = Design::builtin("case2")?;
     let mut renderer = renderer()?;
     let adapter = renderer.gpu().describe();
-    let mut pts = Scene::fk_grid_points(&design, 300);
+    let mut pts = Scene::fk_grid_points(&design, size.grid);
     anyhow::ensure!(
-        pts.len() >= 100_000,
+        pts.len() >= size.splats,
         "grid too coarse: {} points",
         pts.len()
     );
-    pts.truncate(100_000);
+    pts.truncate(size.splats);
     let (colors, legend) = fivebar::render::coloring::by_working_mode(&design, &pts);
     let mut s = Scene::new(&design);
     s.splat_px = 1.6;
     s.set_points(pts, colors, legend);
     let time = |r: &mut Renderer, s: &Scene, view: View, n: usize| -> Result<f64> {
-        let (canvas, _) = fivebar::render::views::compose(s, view, 1280, 800, r.atlas());
+        let (w, h) = size.frame;
+        let (canvas, _) = fivebar::render::views::compose(s, view, w, h, r.atlas());
         r.render_image(&canvas)?; // warm-up (pipelines, targets)
         let t = std::time::Instant::now();
         for _ in 0..n {
@@ -59,9 +89,9 @@ pub fn bench_render(json: bool) -> Result<()> {
         &mut renderer,
         &s,
         View::All,
-        960,
-        600,
-        120,
+        size.gif.0,
+        size.gif.1,
+        size.gif_frames,
         Some(&gif),
         None,
         50,
@@ -69,25 +99,31 @@ pub fn bench_render(json: bool) -> Result<()> {
     )?;
     let gif_s = t.elapsed().as_secs_f64();
     let _ = std::fs::remove_file(&gif);
+    let ((w, h), (gw, gh), frames) = (size.frame, size.gif, size.gif_frames);
     let out = serde_json::json!({
         "adapter": adapter,
-        "splats": 100_000,
-        "manifold_1280x800_ms_per_frame": manifold_ms,
-        "composite_1280x800_ms_per_frame": all_ms,
-        "gif_120_frames_960x600_s": gif_s,
+        "quick": quick,
+        "splats": size.splats,
+        "width": w,
+        "height": h,
+        "manifold_ms_per_frame": manifold_ms,
+        "composite_ms_per_frame": all_ms,
+        "gif_frames": frames,
+        "gif_width": gw,
+        "gif_height": gh,
+        "gif_s": gif_s,
         "gif_render_ms": rep.render_ms,
         "gif_encode_ms": rep.encode_ms,
     });
     if json {
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
+        let k = size.splats / 1000;
         println!("adapter: {adapter}");
+        println!("manifold view, {k}k splats, {w}×{h}: {manifold_ms:.1} ms/frame (incl. readback)");
+        println!("composite (3 views × {k}k splats), {w}×{h}: {all_ms:.1} ms/frame");
         println!(
-            "manifold view, 100k splats, 1280×800: {manifold_ms:.1} ms/frame (incl. readback)"
-        );
-        println!("composite (3 views × 100k splats), 1280×800: {all_ms:.1} ms/frame");
-        println!(
-            "GIF 120 frames 960×600: {gif_s:.1} s (render {:.1} s, encode {:.1} s)",
+            "GIF {frames} frames {gw}×{gh}: {gif_s:.1} s (render {:.1} s, encode {:.1} s)",
             rep.render_ms / 1e3,
             rep.encode_ms / 1e3
         );

@@ -31,6 +31,10 @@ pub struct BottleneckCountArgs {
     /// Parameters in general position instead of symmetric ones (a = b, c = −e).
     #[arg(long)]
     pub general_parameters: bool,
+    /// Track only the first N of the paths (a timing probe or a quick check of the command):
+    /// the count is partial and reported as not certified.
+    #[arg(long)]
+    pub paths: Option<usize>,
 }
 
 #[derive(Serialize)]
@@ -78,6 +82,7 @@ pub fn run(args: &BottleneckCountArgs, json: bool) -> Result<()> {
     let options = FibreCountOptions {
         seed: args.seed,
         symmetric: !args.general_parameters,
+        max_paths: args.paths,
         ..FibreCountOptions::default()
     };
     let clock = std::time::Instant::now();
@@ -100,8 +105,8 @@ pub fn run(args: &BottleneckCountArgs, json: bool) -> Result<()> {
     }
     println!(
         "{}: {} distinct finite nonsingular solutions of the bottleneck system at random \
-         parameters ({}), {} paths (multihomogeneous Bézout number): {} at infinity, {} \
-         singular, {} failed ({} before {} re-tracks with new γ), {} duplicate end points; {:.0} s",
+         parameters ({}), {} of {} paths (multihomogeneous Bézout number) tracked: {} at \
+         infinity, {} singular, {} failed ({} before {} re-tracks with new γ), {} duplicate end points; {:.0} s",
         design.name(),
         count.nonsingular,
         if count.certified {
@@ -109,6 +114,7 @@ pub fn run(args: &BottleneckCountArgs, json: bool) -> Result<()> {
         } else {
             "NOT certified"
         },
+        count.tracked,
         count.bezout,
         count.at_infinity,
         count.singular,

@@ -40,6 +40,9 @@ pub struct FibreCountOptions {
     /// Symmetric parameters (a = b, c = −e), the family of the W search's base point and
     /// target (the default), or parameters in general position.
     pub symmetric: bool,
+    /// Track only the first this many start paths (a timing probe, or a quick run of the
+    /// command): the count is then partial and never certified. `None`: every path.
+    pub max_paths: Option<usize>,
     /// Threads ([`Parallelism::install`]).
     #[serde(skip)]
     pub parallelism: Parallelism,
@@ -51,6 +54,7 @@ impl Default for FibreCountOptions {
             seed: 1,
             retracks: 3,
             symmetric: true,
+            max_paths: None,
             parallelism: Parallelism::Rayon,
         }
     }
@@ -61,6 +65,8 @@ impl Default for FibreCountOptions {
 pub struct FibreCount {
     /// The multihomogeneous Bézout number: paths tracked.
     pub bezout: u128,
+    /// Paths tracked: `bezout`, or fewer with [`FibreCountOptions::max_paths`].
+    pub tracked: usize,
     /// Distinct finite nonsingular end points: the generic fibre's size when certified.
     pub nonsingular: usize,
     /// Paths that ended at a nonsingular point another path ended at too (path jumping).
@@ -73,7 +79,8 @@ pub struct FibreCount {
     pub failed_first: usize,
     /// Paths still failed after the re-tracks.
     pub failed: usize,
-    /// Whether `nonsingular` is the exact generic count: no failed path, no duplicate.
+    /// Whether `nonsingular` is the exact generic count: every path tracked, none failed, no
+    /// duplicate.
     pub certified: bool,
     /// Wall time, seconds.
     pub seconds: f64,
@@ -155,7 +162,10 @@ fn count_on_pool(
     let (polys, groups) = bottleneck_system_at_random_parameters(f, options.symmetric, &mut rng);
     let sizes: Vec<usize> = groups.iter().map(Vec::len).collect();
     let bezout = bezout_number(&multidegrees(&polys, &groups), &sizes);
-    let (homotopy, starts, coords) = multihomogeneous_homotopy(&polys, &groups, &mut rng);
+    let (homotopy, mut starts, coords) = multihomogeneous_homotopy(&polys, &groups, &mut rng);
+    if let Some(m) = options.max_paths {
+        starts.truncate(m);
+    }
     // The paths need a short endgame only: the points counted are nonsingular (winding 1),
     // and a path to infinity is classified by its homogenising coordinates. On a sample of
     // 864 paths the default endgame (winding ≤ 16, 10 radii) gave the same classes 20 %
@@ -214,13 +224,14 @@ fn count_on_pool(
     }
     Ok(FibreCount {
         bezout,
+        tracked: total,
         nonsingular: found.len(),
         duplicate_endpoints,
         singular,
         at_infinity,
         failed_first,
         failed: failed_n,
-        certified: failed_n == 0 && duplicate_endpoints == 0,
+        certified: total as u128 == bezout && failed_n == 0 && duplicate_endpoints == 0,
         seconds: clock.elapsed().as_secs_f64(),
     })
 }
@@ -246,7 +257,28 @@ mod tests {
             assert!(count.certified, "{count:?}");
             assert_eq!(count.nonsingular, 140, "symmetric {symmetric}: {count:?}");
             assert_eq!(count.nonsingular + count.at_infinity + count.singular, 288);
+            assert_eq!(count.tracked, 288);
         }
+    }
+
+    /// A run over the first paths only says so and is never certified; every path it
+    /// tracked has one class.
+    #[test]
+    fn a_partial_count_is_not_certified() {
+        let (f, _) = crate::manifold::wfs::tests::two_ellipses();
+        let options = FibreCountOptions {
+            max_paths: Some(40),
+            ..FibreCountOptions::default()
+        };
+        let count = count_generic_fibre(&f, &options, &mut |_, _| true).unwrap();
+        assert_eq!((count.bezout, count.tracked), (288, 40), "{count:?}");
+        assert!(!count.certified, "{count:?}");
+        let classes = count.nonsingular
+            + count.duplicate_endpoints
+            + count.at_infinity
+            + count.singular
+            + count.failed;
+        assert_eq!(classes, 40, "{count:?}");
     }
 
     /// A cancelled count says how far it got.
