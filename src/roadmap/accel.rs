@@ -25,13 +25,22 @@
 //! the best distance so far is skipped, so the answer is exact (the minimum over all points).
 //!
 //! So [D_pts − δ, D_pts] brackets the exact clearance, and the homotopy solve is needed only
-//! when the threshold T falls inside that bracket. `tests/accel_clearance.rs` checks the
+//! when the threshold T falls inside that bracket. The shortener mostly asks a yes-or-no
+//! question, whether a chord keeps T by the bracket's lower end: [`AccelClearance::segment_keeps`]
+//! answers it without the minimum (no order of the spheres, out at the first point too
+//! near), the same answer as [`AccelClearance::segment_bounds`] at 40 % less of a Case 2
+//! plan's shortening. `tests/accel_clearance.rs` checks the
 //! bracket against the exact 24/36-path homotopy on random configurations and edges.
 
 use crate::model::Design;
 
 /// Points per chunk and chunks per group of the sphere hierarchy.
 pub const CHUNK: usize = 16;
+
+/// How far above a decision's limit a sphere's lower bound must be for the sphere to be
+/// skipped: far above the rounding of the bound (~10⁻¹⁶ of coordinates of order one), far
+/// below any clearance that matters, so the decision is the one the minimum gives.
+const PRUNE_MARGIN: f64 = 1e-9;
 
 /// A bounding sphere of a run of items.
 #[derive(Clone, Copy, Debug)]
@@ -171,18 +180,7 @@ impl AccelClearance {
         if self.points.is_empty() {
             return None;
         }
-        let mut order: Vec<(f64, usize)> = self
-            .groups
-            .iter()
-            .enumerate()
-            .map(|(k, g)| (lower(g), k))
-            .collect();
-        order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-        let mut best = (f64::INFINITY, 0);
-        for (lb, g) in order {
-            if lb >= best.0 {
-                break;
-            }
+        let search = |g: usize, best: &mut (f64, usize)| {
             let group = &self.groups[g];
             for chunk in &self.chunks[group.start..group.end] {
                 if lower(chunk) >= best.0 {
@@ -191,12 +189,63 @@ impl AccelClearance {
                 for (k, p) in self.points[chunk.start..chunk.end].iter().enumerate() {
                     let d = dist(p);
                     if d < best.0 {
-                        best = (d, chunk.start + k);
+                        *best = (d, chunk.start + k);
                     }
                 }
             }
+        };
+        // The group of least bound first (it usually holds the minimum), then, in order of
+        // their bounds, only the groups below what it gave: sorting those few instead of all
+        // groups (the sort was a tenth of a Case 2 plan's shortening).
+        let bounds: Vec<f64> = self.groups.iter().map(lower).collect();
+        let first = (0..bounds.len())
+            .min_by(|&a, &b| bounds[a].total_cmp(&bounds[b]))
+            .expect("a sample has groups");
+        let mut best = (f64::INFINITY, 0);
+        search(first, &mut best);
+        let mut order: Vec<(f64, usize)> = (0..bounds.len())
+            .filter(|&g| g != first && bounds[g] < best.0)
+            .map(|g| (bounds[g], g))
+            .collect();
+        order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        for (lb, g) in order {
+            if lb >= best.0 {
+                break;
+            }
+            search(g, &mut best);
         }
         Some(best)
+    }
+
+    /// Whether every sample point has `dist` at least `limit` (by `lower(sphere)`, a lower
+    /// bound of `dist` over a sphere's points, spheres certainly above are skipped: their
+    /// bound is above `limit` by more than rounding can move it). The decision
+    /// [`Self::min_over_points`] ≥ `limit` without the minimum: no order, and it stops at the
+    /// first point below.
+    fn all_points_at_least(
+        &self,
+        dist: &dyn Fn(&[f64; 6]) -> f64,
+        lower: &dyn Fn(&Sphere) -> f64,
+        limit: f64,
+    ) -> bool {
+        let skip = limit + PRUNE_MARGIN;
+        for group in &self.groups {
+            if lower(group) >= skip {
+                continue;
+            }
+            for chunk in &self.chunks[group.start..group.end] {
+                if lower(chunk) >= skip {
+                    continue;
+                }
+                if self.points[chunk.start..chunk.end]
+                    .iter()
+                    .any(|p| dist(p) < limit)
+                {
+                    return false;
+                }
+            }
+        }
+        true
     }
 
     /// The sample point of I nearest to `z` and its distance (`None` when I has no real
@@ -230,6 +279,32 @@ impl AccelClearance {
         }
     }
 
+    /// Whether the segment a → b keeps `threshold` > 0 by the bracket's lower end:
+    /// `segment_bounds(a, b).0 >= threshold`, decided without the minimum (every sample point
+    /// at least threshold + δ away; `true` when I has no real points).
+    pub fn segment_keeps(&self, a: &[f64; 6], b: &[f64; 6], threshold: f64) -> bool {
+        debug_assert!(threshold > 0.0);
+        let delta = self.delta;
+        // d − δ ≥ T for every point, in the same rounding as (min d) − δ ≥ T.
+        self.all_points_at_least(
+            &|p| point_segment_distance(p, a, b) - delta,
+            &|s| point_segment_distance(&s.centre, a, b) - s.radius - delta,
+            threshold,
+        )
+    }
+
+    /// Whether the bracket's upper end is below `threshold`: `segment_bounds(a, b).1 <
+    /// threshold` (some sample point of I nearer than it, so the segment certainly comes
+    /// closer), decided without the minimum.
+    pub fn segment_certainly_below(&self, a: &[f64; 6], b: &[f64; 6], threshold: f64) -> bool {
+        !self.points.is_empty()
+            && !self.all_points_at_least(
+                &|p| point_segment_distance(p, a, b),
+                &|s| point_segment_distance(&s.centre, a, b) - s.radius,
+                threshold,
+            )
+    }
+
     /// Bracket [lo, hi] of the distance from the segment a → b to I.
     pub fn segment_bounds(&self, a: &[f64; 6], b: &[f64; 6]) -> (f64, f64) {
         let d = self.min_over_points(&|p| point_segment_distance(p, a, b), &|s| {
@@ -258,6 +333,61 @@ mod tests {
         q[0] = 3.0;
         assert!((point_segment_distance(&q, &a, &b) - 1.25f64.sqrt()).abs() < 1e-15);
         assert!((point_segment_distance(&q, &a, &a) - (9.0f64 + 0.25).sqrt()).abs() < 1e-15);
+    }
+
+    /// The decisions and the nearest-point search give what brute force over every sample
+    /// point gives: on 400 seeded segments between FK configurations of Case 2, the nearest
+    /// sample distance equals the minimum over all points, and `segment_keeps`
+    /// (`segment_certainly_below`) at thresholds at, just below and just above the bracket's
+    /// lower (upper) end says what `segment_bounds` says.
+    #[test]
+    fn decisions_and_nearest_points_agree_with_brute_force() {
+        let d = Design::builtin("case2").unwrap();
+        let accel = AccelClearance::new(&d, 0.01);
+        let mut rng = crate::nag::Rng::new(5);
+        let mut checked = 0;
+        while checked < 400 {
+            let (phi, psi) = (6.3 * rng.uniform(), 6.3 * rng.uniform());
+            let step = 0.3 * rng.uniform();
+            let (Ok(a), Ok(b)) = (
+                d.forward_kinematics(phi, psi),
+                d.forward_kinematics(phi + step, psi - step),
+            ) else {
+                continue;
+            };
+            checked += 1;
+            let (a, b) = (a[0].config.z, b[0].config.z);
+            let brute = accel
+                .points
+                .iter()
+                .map(|p| norm(&sub(p, &a)))
+                .fold(f64::INFINITY, f64::min);
+            let (near, _) = accel.nearest_sample(&a).unwrap();
+            assert_eq!(near, brute);
+            let (lo, _) = accel.segment_bounds(&a, &b);
+            for t in [
+                lo,
+                lo * (1.0 - 1e-12),
+                lo * (1.0 + 1e-12),
+                0.5 * lo,
+                2.0 * lo + 0.01,
+            ] {
+                if t > 0.0 {
+                    assert_eq!(accel.segment_keeps(&a, &b, t), lo >= t, "lo {lo}, t {t}");
+                }
+            }
+            let (_, hi) = accel.segment_bounds(&a, &b);
+            for t in [
+                hi,
+                hi * (1.0 - 1e-12),
+                hi * (1.0 + 1e-12),
+                0.5 * hi,
+                2.0 * hi,
+            ] {
+                let below = accel.segment_certainly_below(&a, &b, t);
+                assert_eq!(below, hi < t, "hi {hi}, t {t}");
+            }
+        }
     }
 
     #[test]

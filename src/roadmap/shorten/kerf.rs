@@ -120,11 +120,10 @@ impl Shortener {
     /// decides, by the exact solver otherwise (a lost path counts as below).
     pub(super) fn below_threshold(&self, a: &[f64; 6], b: &[f64; 6]) -> bool {
         let t = self.options.threshold;
-        let (lo, hi) = self.accel.segment_bounds(a, b);
-        if lo >= t {
+        if self.accel.segment_keeps(a, b, t) {
             return false;
         }
-        if hi < t {
+        if self.accel.segment_certainly_below(a, b, t) {
             return true;
         }
         match &self.exact {

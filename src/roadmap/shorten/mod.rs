@@ -341,7 +341,7 @@ impl Shortener {
 
     /// Whether the chord a → b keeps T by the certified lower bound (always, for T = 0).
     fn chord_keeps_threshold(&self, a: &[f64; 6], b: &[f64; 6]) -> bool {
-        !self.constrained() || self.accel.segment_bounds(a, b).0 >= self.options.threshold
+        !self.constrained() || self.accel.segment_keeps(a, b, self.options.threshold)
     }
 
     /// The clearance of every segment, certified (conservative: a lost path makes it 0):
