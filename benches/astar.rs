@@ -1,14 +1,14 @@
 //! A* on a built roadmap: ours (`roadmap::graph::astar` on the CSR with a keep mask) against
 //! petgraph's `algo::astar` on a `petgraph::csr::Csr` holding the same kept edges, the same
 //! Euclidean heuristic, the same queries. Decides whether petgraph replaces our A*
-//! (docs/benchmarks.md). `cargo bench --bench astar -- --warm-up-time 1 --measurement-time 3`
+//! (docs/benchmarks.md). Also ours with landmark bounds (`roadmap::graph::landmarks`). `cargo bench --bench astar -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use petgraph::csr::Csr;
 
 use fivebar::model::Design;
 use fivebar::roadmap::build::{BuildOptions, build_roadmap};
-use fivebar::roadmap::graph::{astar, directed_mask};
+use fivebar::roadmap::graph::{DEFAULT_LANDMARKS, Landmarks, astar, directed_mask};
 
 fn dist(a: &[f64; 6], b: &[f64; 6]) -> f64 {
     (0..6).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
@@ -61,7 +61,7 @@ fn bench_astar(c: &mut Criterion) {
         .collect();
     // Same lengths from both (an independent check that they solve the same problem).
     for &(s, t) in &queries {
-        let ours = astar(g, &mask, s, t).map(|p| p.1);
+        let ours = astar(g, &mask, s, t, None).map(|p| p.1);
         let theirs = petgraph::algo::astar(
             &csr,
             s as u32,
@@ -84,7 +84,23 @@ fn bench_astar(c: &mut Criterion) {
     c.bench_function("astar_ours_16_queries", |bch| {
         bch.iter(|| {
             for &(s, t) in &queries {
-                std::hint::black_box(astar(g, &mask, s, t));
+                std::hint::black_box(astar(g, &mask, s, t, None));
+            }
+        })
+    });
+    let landmarks = Landmarks::select(g, &mask, |i| labels[i].is_some(), DEFAULT_LANDMARKS);
+    for &(s, t) in &queries {
+        let plain = astar(g, &mask, s, t, None).map(|p| p.1);
+        let with = astar(g, &mask, s, t, Some(&landmarks)).map(|p| p.1);
+        match (plain, with) {
+            (Some(a), Some(b2)) => assert!((a - b2).abs() <= 1e-9 * a.max(1.0), "{a} vs {b2}"),
+            (a, b2) => assert_eq!(a.is_some(), b2.is_some()),
+        }
+    }
+    c.bench_function("astar_ours_landmarks_16_queries", |bch| {
+        bch.iter(|| {
+            for &(s, t) in &queries {
+                std::hint::black_box(astar(g, &mask, s, t, Some(&landmarks)));
             }
         })
     });

@@ -362,6 +362,23 @@ fn build_writes_the_cache_that_plan_reads() {
         assert!(b[side]["query"]["median_ms"].as_f64().unwrap() >= 0.0);
     }
     assert!(b["load_ms"].as_f64().unwrap() > 0.0 && b["file_bytes"].as_u64().unwrap() > 0);
+    assert!(
+        b["prepare_ms"].as_f64().unwrap() > 0.0,
+        "prepared by default: {b}"
+    );
+    let mut plain = vec![
+        "bench",
+        "plan",
+        "case2",
+        "--pairs",
+        "3",
+        "--unprepared",
+        "--json",
+    ];
+    plain.extend(common);
+    let p = json(&plain);
+    assert_eq!(p["prepare_ms"].as_f64(), Some(0.0), "{p}");
+    assert_eq!(p["avoiding"]["planned"], b["avoiding"]["planned"]);
     // `build --json` (it always builds, then saves) parses, with consistent counts.
     let mut build_json = vec!["build", "case2", "--json"];
     build_json.extend(common);

@@ -104,6 +104,13 @@ impl PlanningKit {
             .map(|z| Config { z })
     }
 
+    /// Prepares the planner for many queries (A*'s landmark bounds, the node tree for
+    /// snapping: about a second at paper scale; queries before it ends scan and use the
+    /// Euclidean bound alone, with the same results). Returns the milliseconds spent.
+    pub fn prepare_for_queries(&self) -> f64 {
+        self.planner.prepare_for_queries()
+    }
+
     /// Whether it was built for `roadmap` (the same value, not an equal one).
     pub fn serves(&self, roadmap: &Arc<Roadmap>) -> bool {
         Arc::ptr_eq(self.planner.roadmap(), roadmap)

@@ -4,7 +4,9 @@
 //! check — what the user sees follow the marker, drawn as uncertified. Requests and results
 //! are single slots (the newest replaces an older one not yet taken), so the worker never
 //! queues stale work and the UI thread never waits on it. The exact check is the ordinary plan
-//! job ([`super::jobs`]), started when the drag pauses or ends.
+//! job ([`super::jobs`]), started when the drag pauses or ends. The kit's planner is prepared
+//! for many queries (A*'s landmark bounds, the node tree) on a thread of its own when the
+//! worker starts; plans before it is ready give the same results, more slowly.
 
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
@@ -37,8 +39,15 @@ pub(super) struct LivePlanner {
 }
 
 impl LivePlanner {
-    /// Starts the worker on `kit`; `repaint` is asked for a frame when a result is ready.
+    /// Starts the worker on `kit`, and beside it a thread that prepares the kit's planner for
+    /// the many queries a drag makes; `repaint` is asked for a frame when a result
+    /// is ready.
     pub(super) fn spawn(kit: Arc<PlanningKit>, repaint: Option<egui::Context>) -> Self {
+        let preparing_kit = kit.clone();
+        std::thread::Builder::new()
+            .name("fivebar-prepare-queries".into())
+            .spawn(move || preparing_kit.prepare_for_queries())
+            .expect("spawn the query preparation");
         let slots = Arc::new((Mutex::new(Slots::default()), Condvar::new()));
         let (worker_slots, worker_kit) = (slots.clone(), kit.clone());
         let thread = std::thread::Builder::new()

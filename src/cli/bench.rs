@@ -268,6 +268,10 @@ pub struct BenchArgs {
     /// `bench plan`: seed of the pairs.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// `bench plan`: without preparing the planner for many queries (A*'s landmark bounds,
+    /// the node tree for snapping): what a one-off `fivebar plan` does.
+    #[arg(long)]
+    pub unprepared: bool,
 }
 
 /// Runs `fivebar bench`.

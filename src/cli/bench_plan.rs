@@ -45,6 +45,7 @@ pub fn run(a: &BenchArgs, json: bool) -> Result<()> {
     let options = PlanBenchOptions {
         pairs: a.pairs,
         seed: a.seed,
+        prepare: !a.unprepared,
         ..PlanBenchOptions::default()
     };
     let report = bench_plan(&design, Arc::new(roadmap), &options)?;
@@ -58,7 +59,7 @@ pub fn run(a: &BenchArgs, json: bool) -> Result<()> {
     }
     println!(
         "{}: {} nodes, {} edges (ε = {:.5}, T = {:.4}); cache {:.1} MB loaded in {load_ms:.0} ms; \
-         planner {:.0} ms, shorteners {:.0} ms (once per roadmap)",
+         planner {:.0} ms, prepared for queries in {:.0} ms, shorteners {:.0} ms (once per roadmap)",
         design.name(),
         report.nodes,
         report.edges,
@@ -66,6 +67,7 @@ pub fn run(a: &BenchArgs, json: bool) -> Result<()> {
         report.threshold,
         file_bytes as f64 / 1e6,
         report.planner_ms,
+        report.prepare_ms,
         report.shorteners_ms
     );
     println!(

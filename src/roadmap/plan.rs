@@ -7,17 +7,24 @@
 //! A [`Planner`] is built once per roadmap (and so per threshold: a new T is a new
 //! [`Roadmap`]) and kept for every query: its directed edge masks come from the CSR's own
 //! structure ([`RadiusGraph::undirected_index`], linear in the edges), its components from the
-//! roadmap's modes.
+//! roadmap's modes. A planner that answers many queries (the app while a marker is dragged,
+//! `fivebar bench plan`) prepares for them once ([`Planner::prepare_for_queries`]): landmark
+//! bounds for A* ([`super::graph::landmarks`]: the same paths, fewer nodes expanded) and a
+//! KD-tree of the nodes for snapping (the same nodes, without a scan of all of them); a
+//! one-off plan (`fivebar plan`) does not wait for either.
 
 use std::sync::Arc;
 use std::time::Instant;
 
 use serde::Serialize;
 
+use crate::manifold::kdtree::KdTree;
 use crate::model::{Config, Design, FiveBarSystem};
 
 use super::crossings::{OutputCrossings, output_crossings};
-use super::graph::{Components, RadiusGraph, astar, components, directed_mask};
+use super::graph::{
+    Components, DEFAULT_LANDMARKS, Landmarks, RadiusGraph, astar, components, directed_mask,
+};
 use super::roadmap::Roadmap;
 use super::shorten::{ShortenReport, Shortener};
 use crate::progress::Control;
@@ -142,6 +149,11 @@ pub struct Planner {
     all: Vec<bool>,
     /// Components of the whole radius graph (made on the first plan without avoidance).
     all_components: std::sync::OnceLock<Components>,
+    /// Landmark bounds over `pruned` and over `all` ([`Planner::prepare_for_queries`]).
+    landmarks: std::sync::OnceLock<[Landmarks; 2]>,
+    /// A KD-tree of the nodes for snapping ([`Planner::prepare_for_queries`]; without it a
+    /// snap scans every node).
+    node_tree: std::sync::OnceLock<KdTree<6>>,
 }
 
 impl Planner {
@@ -157,8 +169,38 @@ impl Planner {
             pruned,
             all: vec![true; graph.neighbors.len()],
             all_components: std::sync::OnceLock::new(),
+            landmarks: std::sync::OnceLock::new(),
+            node_tree: std::sync::OnceLock::new(),
             roadmap,
         }
+    }
+
+    /// Prepares for many queries, once: [`DEFAULT_LANDMARKS`] landmarks per keep mask (the
+    /// pruned graph's input modes, the whole graph's components) with their graph distances,
+    /// which every later A* query uses, and the KD-tree of the nodes every later snap uses.
+    /// The three run in parallel (16 Dijkstra searches in all). Returns the milliseconds
+    /// spent (0 when already prepared).
+    pub fn prepare_for_queries(&self) -> f64 {
+        if self.landmarks.get().is_some() {
+            return 0.0;
+        }
+        let t = Instant::now();
+        let graph = self.graph();
+        let select = |mask: &[bool], labels: &[Option<u32>]| {
+            Landmarks::select(graph, mask, |i| labels[i].is_some(), DEFAULT_LANDMARKS)
+        };
+        let ((avoiding, free), tree) = rayon::join(
+            || {
+                rayon::join(
+                    || select(&self.pruned, &self.input_modes().labels),
+                    || select(&self.all, &self.all_components().labels),
+                )
+            },
+            || KdTree::new(&graph.nodes),
+        );
+        let _ = self.node_tree.set(tree);
+        let _ = self.landmarks.set([avoiding, free]);
+        t.elapsed().as_secs_f64() * 1e3
     }
 
     fn all_components(&self) -> &Components {
@@ -208,13 +250,36 @@ impl Planner {
         if residual > 1e-6 {
             return Err(PlanError::NotOnManifold { which, residual });
         }
-        let (best, d) =
-            self.nearest_node(c, |i| comps.labels[i].is_some())
-                .ok_or(PlanError::NoNodeNear {
-                    which,
-                    distance: f64::INFINITY,
-                    radius: self.graph().radius,
-                })?;
+        let usable = |i: usize| comps.labels[i].is_some();
+        let radius = self.graph().radius;
+        // With the node tree, the usable nodes within the radius (the nearest of them, ties
+        // to the lower index, as the scan decides); the scan where there is no tree or none
+        // is that near (then only to say how far the nearest is).
+        let near = self.node_tree.get().and_then(|tree| {
+            let mut within = Vec::new();
+            tree.within(&c.z, radius, &mut within);
+            within
+                .into_iter()
+                .filter(|&i| usable(i))
+                .map(|i| {
+                    (
+                        i,
+                        Config {
+                            z: self.graph().nodes[i],
+                        }
+                        .distance(c),
+                    )
+                })
+                .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+        });
+        let (best, d) = match near {
+            Some(found) => found,
+            None => self.nearest_node(c, usable).ok_or(PlanError::NoNodeNear {
+                which,
+                distance: f64::INFINITY,
+                radius,
+            })?,
+        };
         if d > self.graph().radius {
             return Err(PlanError::NoNodeNear {
                 which,
@@ -297,7 +362,8 @@ impl Planner {
         let mask = if avoid { &self.pruned } else { &self.all };
         let t = Instant::now();
         let graph = self.graph();
-        let (nodes, len) = astar(graph, mask, s, g).ok_or(PlanError::NoPath)?;
+        let landmarks = self.landmarks.get().map(|l| &l[usize::from(!avoid)]);
+        let (nodes, len) = astar(graph, mask, s, g, landmarks).ok_or(PlanError::NoPath)?;
         let query_ms = t.elapsed().as_secs_f64() * 1e3;
         let mut coarse = vec![start.z];
         coarse.extend(nodes.iter().map(|&i| graph.nodes[i]));

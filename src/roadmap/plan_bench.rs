@@ -33,6 +33,9 @@ pub struct PlanBenchOptions {
     pub seed: u64,
     /// Pairs closer than this in ℝ⁶ are drawn again (a trivial query measures nothing).
     pub min_distance: f64,
+    /// Prepare the planner for many queries first ([`Planner::prepare_for_queries`]: A*'s
+    /// landmark bounds, the node tree), as the app does; `false`: as a one-off `fivebar plan`.
+    pub prepare: bool,
 }
 
 impl Default for PlanBenchOptions {
@@ -41,6 +44,7 @@ impl Default for PlanBenchOptions {
             pairs: 20,
             seed: 1,
             min_distance: 0.5,
+            prepare: true,
         }
     }
 }
@@ -118,6 +122,8 @@ pub struct PlanBenchReport {
     pub threshold: f64,
     /// Building the planner (directed masks, components), once per roadmap.
     pub planner_ms: f64,
+    /// Preparing it for many queries, once per roadmap (0 without).
+    pub prepare_ms: f64,
     /// Setting up the two shorteners (sample of I, exact solvers), once per design and T.
     pub shorteners_ms: f64,
     /// Pairs drawn.
@@ -182,6 +188,11 @@ pub fn bench_plan(
     let t = Instant::now();
     let planner = Planner::new(design, roadmap.clone());
     let planner_ms = t.elapsed().as_secs_f64() * 1e3;
+    let prepare_ms = if options.prepare {
+        planner.prepare_for_queries()
+    } else {
+        0.0
+    };
     let seed = BuildOptions::default().seed;
     let t = Instant::now();
     let (avoiding_sh, free_sh) = Shortener::for_plans(design, roadmap.threshold(), seed)?;
@@ -221,6 +232,7 @@ pub fn bench_plan(
         epsilon: roadmap.epsilon(),
         threshold: roadmap.threshold(),
         planner_ms,
+        prepare_ms,
         shorteners_ms,
         pairs: pairs.len(),
         avoiding,

@@ -1,5 +1,6 @@
 //! The radius graph on a sample as a symmetric CSR (this file), with [`components`]
-//! (union–find components and the crate's one labelling rule) and [`astar`] (A* on the CSR).
+//! (union–find components and the crate's one labelling rule), [`astar`] (A* on the CSR) and
+//! [`landmarks`] (its landmark lower bounds).
 //!
 //! Conventions: nodes are base-frame configurations; edge weights are Euclidean lengths in
 //! ℝ⁶; the graph is stored as a symmetric CSR (each undirected edge twice).
@@ -12,6 +13,7 @@
 
 pub mod astar;
 pub mod components;
+pub mod landmarks;
 
 use rayon::prelude::*;
 
@@ -20,6 +22,7 @@ use crate::model::config::distance as dist;
 
 pub use astar::{astar, directed_mask};
 pub use components::{Components, LabelledSets, components, label_sets};
+pub use landmarks::{DEFAULT_LANDMARKS, Landmarks, dijkstra};
 
 /// r(ε) = 4ε√(2n/(n+1)) for n = 6.
 pub fn radius_for_epsilon(epsilon: f64) -> f64 {
@@ -187,9 +190,9 @@ mod tests {
                 .unwrap();
             assert_eq!(u[k_ij as usize], u[k_ji as usize]);
         }
-        assert!(astar(&g, &dm, 0, 5).is_none());
+        assert!(astar(&g, &dm, 0, 5, None).is_none());
         let all = directed_mask(&g, &vec![true; g.n_edges()]);
-        let (path, len) = astar(&g, &all, 0, 5).unwrap();
+        let (path, len) = astar(&g, &all, 0, 5, None).unwrap();
         assert_eq!(path, vec![0, 1, 2, 3, 4, 5]);
         assert!((len - 5.0).abs() < 1e-6);
     }
