@@ -19,7 +19,7 @@ pub struct ConvergeArgs {
     /// The ε to compare, comma-separated (default: W/2, W/3, W/4, W/6; W/2 is the paper's).
     #[arg(long, value_delimiter = ',')]
     pub eps: Option<Vec<f64>>,
-    /// The fixed threshold T (default: r at the default ε, the default build's T).
+    /// The fixed threshold T (default: the default build's T at the default ε, 2ε).
     #[arg(long)]
     pub threshold: Option<f64>,
     /// Random pairs besides the case study's.
