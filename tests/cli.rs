@@ -1,26 +1,10 @@
 //! The `fivebar` binary: JSON schemas and error handling, as a user meets them.
 
-use std::process::Command;
+mod common;
 
 use serde_json::Value;
 
-fn fivebar(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_fivebar"))
-        .args(args)
-        .output()
-        .expect("run fivebar");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn json(args: &[&str]) -> Value {
-    let (ok, stdout, stderr) = fivebar(args);
-    assert!(ok, "fivebar {args:?} failed: {stderr}");
-    serde_json::from_str(&stdout).expect("valid JSON")
-}
+use common::cli::{fivebar, fivebar_json as json};
 
 /// Every configuration object carries the documented fields.
 fn assert_configuration_schema(c: &Value) {

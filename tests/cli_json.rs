@@ -1,25 +1,15 @@
 //! The JSON of the commands that `tests/cli.rs` does not cover, each parsed and checked against
 //! what `docs/cli-json.md` says and against facts the numbers must satisfy: `demo` (coarse ε,
 //! no images), `converge` (two coarse ε), `bench nag --quick`, `bottleneck-count --paths`, and
-//! with the GUI stack `render`, `animate`, `tour` and `bench render --quick` (software
-//! adapter). `build`, `topology`, `bench plan`, `plan` and the cheap
-//! commands are in `tests/cli.rs`, the `study` commands in `tests/study.rs`.
+//! with the GUI stack `render`, `animate` and `bench render --quick` (software adapter).
+//! `build`, `topology`, `bench plan`, `plan` and the cheap commands are in `tests/cli.rs`,
+//! `tour` in `tests/render.rs`, the `study` commands in `tests/study.rs`.
+
+mod common;
 
 use serde_json::Value;
 
-fn fivebar(args: &[&str]) -> Value {
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_fivebar"))
-        .args(args)
-        .output()
-        .expect("run fivebar");
-    assert!(
-        o.status.success(),
-        "fivebar {args:?} failed: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    serde_json::from_slice(&o.stdout)
-        .unwrap_or_else(|e| panic!("fivebar {args:?}: not one JSON document: {e}"))
-}
+use common::cli::fivebar_json;
 
 fn tmp(name: &str) -> std::path::PathBuf {
     let d = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
@@ -36,7 +26,7 @@ fn f(v: &Value) -> f64 {
 fn demo_json_is_the_report_it_writes() {
     let dir = tmp("cli-json-demo");
     let (out, cache) = (dir.join("out"), dir.join("cache"));
-    let r = fivebar(&[
+    let r = fivebar_json(&[
         "--json",
         "demo",
         "case2",
@@ -85,7 +75,7 @@ fn demo_json_is_the_report_it_writes() {
 #[test]
 fn converge_json_has_a_cell_per_epsilon_and_pair() {
     let dir = tmp("cli-json-converge");
-    let r = fivebar(&[
+    let r = fivebar_json(&[
         "--json",
         "converge",
         "case2",
@@ -125,7 +115,7 @@ fn converge_json_has_a_cell_per_epsilon_and_pair() {
 
 #[test]
 fn bench_nag_quick_json_lists_its_systems() {
-    let r = fivebar(&["--json", "bench", "nag", "--quick"]);
+    let r = fivebar_json(&["--json", "bench", "nag", "--quick"]);
     let rows = r.as_array().unwrap();
     let names: Vec<&str> = rows.iter().map(|x| x["name"].as_str().unwrap()).collect();
     for want in ["katsura8", "cyclic6", "fivebar_endpoint", "fivebar_segment"] {
@@ -148,7 +138,7 @@ fn bench_nag_quick_json_lists_its_systems() {
 fn render_and_animate_json_name_the_files_they_wrote() {
     let dir = tmp("cli-json-render");
     let png = dir.join("ws.png");
-    let r = fivebar(&[
+    let r = fivebar_json(&[
         "--json",
         "render",
         "case2",
@@ -171,7 +161,7 @@ fn render_and_animate_json_name_the_files_they_wrote() {
 
     let gif = dir.join("path.gif");
     let cache = dir.join("cache");
-    let a = fivebar(&[
+    let a = fivebar_json(&[
         "--json",
         "animate",
         "case1",
@@ -212,7 +202,7 @@ fn render_and_animate_json_name_the_files_they_wrote() {
 fn bottleneck_count_json_of_a_partial_run() {
     let dir = tmp("cli-json-bottleneck-count");
     let design = dir.join("random-1.toml");
-    let r = fivebar(&[
+    let r = fivebar_json(&[
         "--json",
         "bottleneck-count",
         "--random-design",
@@ -242,7 +232,7 @@ fn bottleneck_count_json_of_a_partial_run() {
         c["at_infinity"].as_u64().unwrap() > 100,
         "most paths of the Bézout count go to infinity (341 906 of 345 600): {c}"
     );
-    let info = fivebar(&["--json", "info", design.to_str().unwrap()]);
+    let info = fivebar_json(&["--json", "info", design.to_str().unwrap()]);
     let dims: Vec<f64> = r["dimensions"].as_array().unwrap().iter().map(f).collect();
     let p = &info["params"];
     let from_file: Vec<f64> = ["a_x", "a_y", "b_x", "b_y", "l1", "l2", "l3", "l4", "p", "q"]
@@ -254,59 +244,8 @@ fn bottleneck_count_json_of_a_partial_run() {
 
 #[cfg(feature = "gui")]
 #[test]
-fn tour_json_names_a_picture_per_stage() {
-    let dir = tmp("cli-json-tour");
-    let (out, cache) = (dir.join("out"), dir.join("cache"));
-    let r = fivebar(&[
-        "--json",
-        "tour",
-        "case2",
-        "--out",
-        out.to_str().unwrap(),
-        "--eps",
-        "0.15",
-        "--width",
-        "320",
-        "--height",
-        "200",
-        "--seconds",
-        "0.5",
-        "--cache",
-        cache.to_str().unwrap(),
-    ]);
-    let stages: Vec<&str> = r["stages"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|s| s["stage"].as_str().unwrap())
-        .collect();
-    assert_eq!(
-        stages,
-        [
-            "sample",
-            "radius-graph",
-            "clearance",
-            "pruned-graph",
-            "input-modes",
-            "output-modes",
-            "io-modes",
-            "path"
-        ]
-    );
-    for s in r["stages"].as_array().unwrap() {
-        assert!(!s["caption"].as_str().unwrap().is_empty());
-        let img = image::open(s["png"].as_str().unwrap()).unwrap().to_rgba8();
-        assert_eq!(img.dimensions(), (320, 200));
-        let first = img.get_pixel(0, 0);
-        assert!(img.pixels().any(|p| p != first), "{} is blank", s["stage"]);
-    }
-    assert!(std::fs::metadata(r["gif"].as_str().unwrap()).unwrap().len() > 1000);
-}
-
-#[cfg(feature = "gui")]
-#[test]
 fn bench_render_quick_json_has_its_sizes_and_times() {
-    let r = fivebar(&["--json", "bench", "render", "--quick"]);
+    let r = fivebar_json(&["--json", "bench", "render", "--quick"]);
     assert_eq!(r["quick"], true);
     assert_eq!(r["splats"].as_u64(), Some(10_000));
     assert_eq!(

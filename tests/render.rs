@@ -147,20 +147,23 @@ fn bad_frame_sizes_are_errors() {
 fn tour_writes_every_stage_and_a_gif() {
     let dir = std::env::temp_dir().join(format!("fivebar-tour-{}", std::process::id()));
     let cache = dir.join("cache");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_fivebar"))
-        .args(["tour", "case2", "--eps", "0.45", "--threshold", "0.2"])
-        .args(["--width", "640", "--height", "400", "--json", "--out"])
-        .arg(&dir)
-        .arg("--cache")
-        .arg(&cache)
-        .output()
-        .expect("run fivebar");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let v = common::cli::fivebar_json(&[
+        "tour",
+        "case2",
+        "--eps",
+        "0.45",
+        "--threshold",
+        "0.2",
+        "--width",
+        "640",
+        "--height",
+        "400",
+        "--json",
+        "--out",
+        dir.to_str().unwrap(),
+        "--cache",
+        cache.to_str().unwrap(),
+    ]);
     let stages = v["stages"].as_array().unwrap();
     assert_eq!(stages.len(), fivebar::render::stages::Stage::ALL.len());
     for (k, s) in stages.iter().enumerate() {

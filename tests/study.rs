@@ -2,8 +2,11 @@
 //! threads, resumed after an interruption, a damaged file computed again), a design that does
 //! not assemble recorded and the study going on, status and collect, and the shipped examples.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
+use common::cli::fivebar;
 use fivebar::progress::Control;
 use fivebar::study::runner::{collect, prepare_folder, result_path, run_designs, status};
 use fivebar::study::{Study, StudyError};
@@ -284,17 +287,6 @@ fn the_study_commands_print_their_json() {
     )
     .unwrap();
     let out = dir.join("out");
-    let fivebar = |args: &[&str]| {
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_fivebar"))
-            .args(args)
-            .output()
-            .unwrap();
-        (
-            o.status.success(),
-            String::from_utf8_lossy(&o.stdout).into_owned(),
-            String::from_utf8_lossy(&o.stderr).into_owned(),
-        )
-    };
     let (f, o) = (file.to_str().unwrap(), out.to_str().unwrap());
     let json = |s: &str| serde_json::from_str::<serde_json::Value>(s).unwrap();
     let (ok, stdout, stderr) = fivebar(&["--json", "study", "run", f, "--out", o]);

@@ -1,5 +1,6 @@
 //! Shared helpers for the integration tests: a seeded RNG, random valid designs, and
-//! constructions of configurations on the singular curves.
+//! constructions of configurations on the singular curves; running the binary (`cli`);
+//! image snapshots (`snapshot`).
 #![allow(dead_code)]
 
 use fivebar::model::{Config, Design, DesignParams};
@@ -203,4 +204,5 @@ pub fn nearest(candidates: &[Config], to: &Config) -> Config {
         .min_by(|a, b| a.distance(to).total_cmp(&b.distance(to)))
         .expect("no candidates")
 }
+pub mod cli;
 pub mod snapshot;
