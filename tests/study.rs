@@ -199,6 +199,33 @@ fn runs_are_identical_on_any_thread_count_resume_and_record_failures() {
             assert!(f[col("io_modes_exact")].parse::<usize>().unwrap() >= 2);
         }
     }
+
+    // The plot (`fivebar study plot` and the app's window): the two designs without nodes
+    // are left out, and each point names its row of the results; an unknown column is named.
+    #[cfg(feature = "gui")]
+    {
+        let base = *s.base.params();
+        let (plot, rows) =
+            fivebar::render::views::study_plot_of(&c, &base, ["l1", "nodes", "io_modes"], Some(3))
+                .unwrap();
+        assert_eq!(rows.len(), 2, "{rows:?}");
+        assert_eq!(plot.points.len(), 2);
+        for (point, &row) in plot.points.iter().zip(&rows) {
+            let r = &c.results[row].1;
+            assert_eq!(
+                point.0,
+                [r.column("l1").unwrap(), r.column("nodes").unwrap()]
+            );
+        }
+        assert_eq!(plot.selected, rows.iter().position(|&r| r == 3));
+        let err =
+            fivebar::render::views::study_plot_of(&c, &base, ["l1", "nodez", "io_modes"], None)
+                .unwrap_err();
+        assert!(
+            err.to_string().starts_with("y `nodez` is not a column"),
+            "{err}"
+        );
+    }
 }
 
 /// The workspace area per working mode against an independent count: IK at the cell

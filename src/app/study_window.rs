@@ -6,7 +6,7 @@
 
 use crate::model::{Design, PARAM_NAMES};
 use crate::render::Ortho2d;
-use crate::render::views::{StudyPlot, pick_design, study_plot_canvas};
+use crate::render::views::{StudyPlot, pick_design, study_plot_canvas, study_plot_of};
 use crate::study::measures::COLUMNS;
 use crate::study::runner::{Collected, collect, load_folder};
 
@@ -35,40 +35,17 @@ pub struct OpenedStudy {
 }
 
 impl OpenedStudy {
-    /// The plot of the current choice of columns.
-    pub fn plot(&self) -> StudyPlot {
-        let value = |r: &crate::study::DesignResult, n: &str| r.column(n);
-        let base_of = |n: &str| {
-            PARAM_NAMES
-                .iter()
-                .position(|p| *p == n)
-                .map_or(0.0, |k| self.base.to_array()[k])
-        };
-        StudyPlot {
-            title: format!(
-                "{}: {} of {} designs, colour {}",
-                self.name, self.collected.status.done, self.collected.status.designs, self.color
-            ),
-            x_name: self.x.clone(),
-            y_name: self.y.clone(),
-            color_name: self.color.clone(),
-            points: self
-                .collected
-                .results
-                .iter()
-                .map(|(_, r)| {
-                    (
-                        [
-                            value(r, &self.x).unwrap_or(f64::NAN),
-                            value(r, &self.y).unwrap_or(f64::NAN),
-                        ],
-                        value(r, &self.color),
-                    )
-                })
-                .collect(),
-            base: [base_of(&self.x), base_of(&self.y)],
-            selected: self.selected,
-        }
+    /// The plot of the current choice of columns, and for each point its row in
+    /// `collected.results` ([`study_plot_of`]; the columns are the window's own choices,
+    /// so always columns of the table).
+    pub fn plot(&self) -> (StudyPlot, Vec<usize>) {
+        study_plot_of(
+            &self.collected,
+            &self.base,
+            [&self.x, &self.y, &self.color],
+            self.selected,
+        )
+        .expect("the window offers only the table's columns")
     }
 }
 
@@ -81,8 +58,9 @@ pub struct StudyWindow {
     /// The opened study.
     pub opened: Option<OpenedStudy>,
     texture: Option<CanvasTexture>,
-    /// What the texture shows (the plot it was drawn from) and the plot's camera.
-    shown: Option<(StudyPlot, Ortho2d)>,
+    /// What the texture shows (the plot it was drawn from, its points' rows in the results)
+    /// and the plot's camera.
+    shown: Option<(StudyPlot, Vec<usize>, Ortho2d)>,
     /// Where the plot was on screen in the last frame.
     plot_rect: Option<egui::Rect>,
 }
@@ -140,9 +118,10 @@ impl StudyWindow {
     /// Where design `k` (index into the opened study's results) was drawn on screen in the
     /// last frame (tests, scripted use).
     pub fn screen_pos_of(&self, k: usize) -> Option<egui::Pos2> {
-        let (plot, cam) = self.shown.as_ref()?;
+        let (plot, rows, cam) = self.shown.as_ref()?;
         let rect = self.plot_rect?;
-        let px = cam.to_px(plot.points.get(k)?.0);
+        let point = rows.iter().position(|&row| row == k)?;
+        let px = cam.to_px(plot.points[point].0);
         let scale = rect.width() / PLOT_SIZE[0] as f32;
         Some(egui::pos2(
             rect.min.x + px[0] * scale,
@@ -220,25 +199,25 @@ impl StudyWindow {
                             });
                     }
                 });
-                let plot = o.plot();
+                let (plot, rows) = o.plot();
                 let Some(rs) = render_state else {
                     ui.label("no GPU device: the plot needs eframe's wgpu renderer");
                     return;
                 };
                 let texture = self.texture.get_or_insert_with(|| CanvasTexture::new(rs));
-                let stale = self.shown.as_ref().is_none_or(|(p, _)| *p != plot);
+                let stale = self.shown.as_ref().is_none_or(|(p, _, _)| *p != plot);
                 if stale {
                     let (canvas, cam) =
                         study_plot_canvas(&plot, PLOT_SIZE[0], PLOT_SIZE[1], texture.atlas());
                     match texture.draw(&canvas, None, PLOT_SIZE) {
-                        Ok(_) => self.shown = Some((plot.clone(), cam)),
+                        Ok(_) => self.shown = Some((plot.clone(), rows.clone(), cam)),
                         Err(e) => {
                             ui.label(format!("plot: {e}"));
                             return;
                         }
                     }
                 }
-                let (Some(id), Some((_, cam))) = (texture.id(), &self.shown) else {
+                let (Some(id), Some((_, _, cam))) = (texture.id(), &self.shown) else {
                     return;
                 };
                 let size = egui::vec2(PLOT_SIZE[0] as f32, PLOT_SIZE[1] as f32);
@@ -257,7 +236,7 @@ impl StudyWindow {
                         (pos.y - response.rect.min.y) * scale,
                     ];
                     // Generous: a heat map's cells are wider than a dot.
-                    clicked = pick_design(&plot, cam, px, 120.0);
+                    clicked = pick_design(&plot, cam, px, 120.0).map(|point| rows[point]);
                 }
                 if let Some(k) = o.selected
                     && let Some((index, r)) = o.collected.results.get(k)

@@ -6,12 +6,10 @@ use anyhow::{Result, bail};
 use clap::Args;
 use serde::Serialize;
 
-use fivebar::model::PARAM_NAMES;
 use fivebar::render::export::save_png;
-use fivebar::render::views::{StudyPlot, study_plot_canvas};
+use fivebar::render::views::{study_plot_canvas, study_plot_of};
 use fivebar::render::{AdapterChoice, Gpu, Renderer};
-use fivebar::study::measures::COLUMNS;
-use fivebar::study::runner::{Collected, collect, load_folder};
+use fivebar::study::runner::{collect, load_folder};
 
 use crate::print_json;
 
@@ -50,49 +48,6 @@ struct PlotReport {
     color: String,
 }
 
-/// The plot of a collected study: `x` and `y` by column name, coloured by `color`.
-pub fn study_plot(
-    c: &Collected,
-    base: &fivebar::model::DesignParams,
-    x: &str,
-    y: &str,
-    color: &str,
-) -> Result<StudyPlot> {
-    let known = |n: &str| PARAM_NAMES.contains(&n) || COLUMNS.contains(&n);
-    for (what, n) in [("--x", x), ("--y", y), ("--color", color)] {
-        if !known(n) {
-            bail!(
-                "{what} `{n}` is not a column: dimensions {}; measures {}",
-                PARAM_NAMES.join(", "),
-                COLUMNS.join(", ")
-            );
-        }
-    }
-    let base_value = |n: &str| {
-        PARAM_NAMES
-            .iter()
-            .position(|p| *p == n)
-            .map_or(0.0, |k| base.to_array()[k])
-    };
-    let points = c
-        .results
-        .iter()
-        .filter_map(|(_, r)| Some(([r.column(x)?, r.column(y)?], r.column(color))))
-        .collect::<Vec<_>>();
-    Ok(StudyPlot {
-        title: format!(
-            "{}: {} of {} designs, colour {color}",
-            c.status.study, c.status.done, c.status.designs
-        ),
-        x_name: x.to_owned(),
-        y_name: y.to_owned(),
-        color_name: color.to_owned(),
-        points,
-        base: [base_value(x), base_value(y)],
-        selected: None,
-    })
-}
-
 /// Runs the command.
 pub fn run(a: &PlotArgs, json: bool) -> Result<()> {
     let study = load_folder(&a.dir)?;
@@ -108,7 +63,7 @@ pub fn run(a: &PlotArgs, json: bool) -> Result<()> {
     let y =
         a.y.clone()
             .unwrap_or_else(|| dims.get(1).cloned().unwrap_or_else(|| a.color.clone()));
-    let plot = study_plot(&c, study.base.params(), &x, &y, &a.color)?;
+    let (plot, _) = study_plot_of(&c, study.base.params(), [&x, &y, &a.color], None)?;
     let gpu = Gpu::headless(AdapterChoice::from_env())?;
     let mut renderer = Renderer::new(gpu);
     let (canvas, _) = study_plot_canvas(&plot, a.width, a.height, renderer.atlas());

@@ -66,4 +66,21 @@ pub enum StudyError {
     /// The scheduler refused or is not there.
     #[error("{0}")]
     Scheduler(String),
+    /// A plot's axis or colour names no column of the study's table.
+    #[error(
+        "{axis} `{name}` is not a column: dimensions {}; measures {}",
+        crate::model::PARAM_NAMES.join(", "),
+        measures::COLUMNS.join(", ")
+    )]
+    UnknownColumn {
+        /// `x`, `y` or `colour`.
+        axis: &'static str,
+        /// The name given.
+        name: String,
+    },
+}
+
+/// Whether `name` is a column of a study's table: a dimension or a measure.
+pub fn is_column(name: &str) -> bool {
+    crate::model::PARAM_NAMES.contains(&name) || measures::COLUMNS.contains(&name)
 }

@@ -29,7 +29,7 @@ pub use legend::{draw_legend, legend_entries, legend_rows_needed};
 pub use manifold::draw_manifold;
 pub use mechanism::draw_mechanism;
 pub use scene::{Scene, SceneEdges, ScenePath};
-pub use study_plot::{StudyPlot, draw_study_plot, pick_design, study_plot_canvas};
+pub use study_plot::{StudyPlot, draw_study_plot, pick_design, study_plot_canvas, study_plot_of};
 pub use workspace::draw_workspace;
 
 use super::camera::Ortho2d;

@@ -2,13 +2,65 @@
 //! fill a grid of those two dimensions, a cell: a heat map) coloured by one measure through
 //! viridis with its colour bar; designs without a value of the measure (a failed stage, an
 //! empty cell) hollow grey; the base design marked with a ring. World coordinates: the two
-//! dimensions' values.
+//! dimensions' values. [`study_plot_of`] makes it from a collected study, for
+//! `fivebar study plot` and the app's study window alike.
 
 use super::super::camera::Ortho2d;
 use super::super::canvas::{Canvas, Layer, Rect};
 use super::super::font::{Align, FontAtlas};
 use super::super::palette;
 use super::axes::{axes_2d, chrome, fmt_tick, ticks};
+use crate::model::{DesignParams, PARAM_NAMES};
+use crate::study::StudyError;
+use crate::study::runner::Collected;
+
+/// The plot of `collected` with `x`, `y` and `color` columns of its table (dimensions or
+/// measures, [`crate::study::is_column`]): the designs that have both coordinates, in study
+/// order, and for each point its row in `collected.results` (a design whose measure on an axis
+/// is missing, a failed stage, is left out; its colour may be missing: hollow grey). `base`
+/// marks the base design; `selected` is a row of `collected.results`.
+pub fn study_plot_of(
+    collected: &Collected,
+    base: &DesignParams,
+    [x, y, color]: [&str; 3],
+    selected: Option<usize>,
+) -> Result<(StudyPlot, Vec<usize>), StudyError> {
+    for (axis, name) in [("x", x), ("y", y), ("colour", color)] {
+        if !crate::study::is_column(name) {
+            return Err(StudyError::UnknownColumn {
+                axis,
+                name: name.to_owned(),
+            });
+        }
+    }
+    let base_value = |n: &str| {
+        PARAM_NAMES
+            .iter()
+            .position(|p| *p == n)
+            .map_or(0.0, |k| base.to_array()[k])
+    };
+    let (mut points, mut rows) = (Vec::new(), Vec::new());
+    for (row, (_, r)) in collected.results.iter().enumerate() {
+        if let (Some(vx), Some(vy)) = (r.column(x), r.column(y)) {
+            points.push(([vx, vy], r.column(color)));
+            rows.push(row);
+        }
+    }
+    let status = &collected.status;
+    let plot = StudyPlot {
+        title: format!(
+            "{}: {} of {} designs, colour {color}",
+            status.study, status.done, status.designs
+        ),
+        x_name: x.to_owned(),
+        y_name: y.to_owned(),
+        color_name: color.to_owned(),
+        selected: selected.and_then(|row| rows.iter().position(|&r| r == row)),
+        points,
+        base: [base_value(x), base_value(y)],
+    };
+    Ok((plot, rows))
+}
 
 /// What the plot shows.
 #[derive(Clone, Debug, PartialEq)]
