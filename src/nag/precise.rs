@@ -273,6 +273,19 @@ struct PreciseTracker {
 }
 
 impl PreciseTracker {
+    /// The tracker of `h`, with its evaluation buffers.
+    fn new(h: PreciseHomotopy) -> Self {
+        let n = h.n;
+        Self {
+            eval: Evaluation {
+                values: vec![Cdd::ZERO; n],
+                jac: vec![Cdd::ZERO; n * n],
+                dt: vec![Cdd::ZERO; n],
+            },
+            h,
+        }
+    }
+
     /// −J⁻¹·v at (x, t) into `out`, v = H (the Newton update) or ∂H/∂t (the velocity ẋ);
     /// None where J is singular or the result is not finite.
     fn solve_at(&mut self, x: &[Cdd], t: Dd, rhs: Rhs, out: &mut [Cdd]) -> Option<()> {
@@ -326,16 +339,8 @@ pub fn track_precisely(
     start: &[C64],
     options: &PreciseOptions,
 ) -> Result<PreciseEnd, PreciseFailure> {
-    let h = PreciseHomotopy::new(system, p_start, p_target);
-    let n = h.n;
-    let mut tracker = PreciseTracker {
-        eval: Evaluation {
-            values: vec![Cdd::ZERO; n],
-            jac: vec![Cdd::ZERO; n * n],
-            dt: vec![Cdd::ZERO; n],
-        },
-        h,
-    };
+    let mut tracker = PreciseTracker::new(PreciseHomotopy::new(system, p_start, p_target));
+    let n = tracker.h.n;
     let mut x: Vec<Cdd> = start.iter().map(|&v| Cdd::from_c64(v)).collect();
     // The start is known to double precision: refine it first.
     tracker
@@ -440,17 +445,8 @@ pub fn polish_precisely(
     x: &[C64],
     options: &PreciseOptions,
 ) -> Result<PreciseEnd, PreciseFailure> {
-    let h = PreciseHomotopy::new(system, p_target, p_target);
-    let n = h.n;
-    assert_eq!(x.len(), n, "a point of the system");
-    let mut tracker = PreciseTracker {
-        eval: Evaluation {
-            values: vec![Cdd::ZERO; n],
-            jac: vec![Cdd::ZERO; n * n],
-            dt: vec![Cdd::ZERO; n],
-        },
-        h,
-    };
+    let mut tracker = PreciseTracker::new(PreciseHomotopy::new(system, p_target, p_target));
+    assert_eq!(x.len(), tracker.h.n, "a point of the system");
     let mut xd: Vec<Cdd> = x.iter().map(|&v| Cdd::from_c64(v)).collect();
     tracker.refine_at_target(&mut xd, 6, Some(0.25), options.accept_tol)?;
     Ok(tracker.end(&xd, 0, 0))

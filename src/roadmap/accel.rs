@@ -364,7 +364,7 @@ mod tests {
                 .fold(f64::INFINITY, f64::min);
             let (near, _) = accel.nearest_sample(&a).unwrap();
             assert_eq!(near, brute);
-            let (lo, _) = accel.segment_bounds(&a, &b);
+            let (lo, hi) = accel.segment_bounds(&a, &b);
             for t in [
                 lo,
                 lo * (1.0 - 1e-12),
@@ -376,7 +376,6 @@ mod tests {
                     assert_eq!(accel.segment_keeps(&a, &b, t), lo >= t, "lo {lo}, t {t}");
                 }
             }
-            let (_, hi) = accel.segment_bounds(&a, &b);
             for t in [
                 hi,
                 hi * (1.0 - 1e-12),

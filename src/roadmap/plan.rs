@@ -149,11 +149,17 @@ pub struct Planner {
     all: Vec<bool>,
     /// Components of the whole radius graph (made on the first plan without avoidance).
     all_components: std::sync::OnceLock<Components>,
-    /// Landmark bounds over `pruned` and over `all` ([`Planner::prepare_for_queries`]).
-    landmarks: std::sync::OnceLock<[Landmarks; 2]>,
-    /// A KD-tree of the nodes for snapping ([`Planner::prepare_for_queries`]; without it a
-    /// snap scans every node).
-    node_tree: std::sync::OnceLock<KdTree<6>>,
+    /// What [`Planner::prepare_for_queries`] made (until then A* uses the Euclidean bound
+    /// alone and a snap scans every node).
+    prepared: std::sync::OnceLock<Prepared>,
+}
+
+/// A planner's preparation for many queries.
+struct Prepared {
+    /// Landmark bounds over the pruned mask and over every edge.
+    landmarks: [Landmarks; 2],
+    /// A KD-tree of the nodes, for snapping.
+    node_tree: KdTree<6>,
 }
 
 impl Planner {
@@ -169,8 +175,7 @@ impl Planner {
             pruned,
             all: vec![true; graph.neighbors.len()],
             all_components: std::sync::OnceLock::new(),
-            landmarks: std::sync::OnceLock::new(),
-            node_tree: std::sync::OnceLock::new(),
+            prepared: std::sync::OnceLock::new(),
             roadmap,
         }
     }
@@ -181,7 +186,7 @@ impl Planner {
     /// The three run in parallel (16 Dijkstra searches in all). Returns the milliseconds
     /// spent (0 when already prepared).
     pub fn prepare_for_queries(&self) -> f64 {
-        if self.landmarks.get().is_some() {
+        if self.prepared.get().is_some() {
             return 0.0;
         }
         let t = Instant::now();
@@ -189,7 +194,7 @@ impl Planner {
         let select = |mask: &[bool], labels: &[Option<u32>]| {
             Landmarks::select(graph, mask, |i| labels[i].is_some(), DEFAULT_LANDMARKS)
         };
-        let ((avoiding, free), tree) = rayon::join(
+        let ((avoiding, free), node_tree) = rayon::join(
             || {
                 rayon::join(
                     || select(&self.pruned, &self.input_modes().labels),
@@ -198,8 +203,10 @@ impl Planner {
             },
             || KdTree::new(&graph.nodes),
         );
-        let _ = self.node_tree.set(tree);
-        let _ = self.landmarks.set([avoiding, free]);
+        let _ = self.prepared.set(Prepared {
+            landmarks: [avoiding, free],
+            node_tree,
+        });
         t.elapsed().as_secs_f64() * 1e3
     }
 
@@ -255,9 +262,9 @@ impl Planner {
         // With the node tree, the usable nodes within the radius (the nearest of them, ties
         // to the lower index, as the scan decides); the scan where there is no tree or none
         // is that near (then only to say how far the nearest is).
-        let near = self.node_tree.get().and_then(|tree| {
+        let near = self.prepared.get().and_then(|prepared| {
             let mut within = Vec::new();
-            tree.within(&c.z, radius, &mut within);
+            prepared.node_tree.within(&c.z, radius, &mut within);
             within
                 .into_iter()
                 .filter(|&i| usable(i))
@@ -362,7 +369,10 @@ impl Planner {
         let mask = if avoid { &self.pruned } else { &self.all };
         let t = Instant::now();
         let graph = self.graph();
-        let landmarks = self.landmarks.get().map(|l| &l[usize::from(!avoid)]);
+        let landmarks = self
+            .prepared
+            .get()
+            .map(|p| &p.landmarks[usize::from(!avoid)]);
         let (nodes, len) = astar(graph, mask, s, g, landmarks).ok_or(PlanError::NoPath)?;
         let query_ms = t.elapsed().as_secs_f64() * 1e3;
         let mut coarse = vec![start.z];

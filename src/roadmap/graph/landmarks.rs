@@ -13,63 +13,32 @@
 //! Dijkstra search per landmark over the same directed keep mask the queries walk. Distances
 //! are stored node-major (a node's bounds are one cache line for 8 landmarks).
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
-
 use super::RadiusGraph;
+use super::open_set::OpenSet;
 
 /// Landmarks a planner prepares per keep mask.
 pub const DEFAULT_LANDMARKS: usize = 8;
-
-#[derive(Copy, Clone, PartialEq)]
-struct Open {
-    d: f64,
-    node: u32,
-}
-
-impl Eq for Open {}
-
-impl Ord for Open {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.d.total_cmp(&self.d).then(other.node.cmp(&self.node))
-    }
-}
-
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
 
 /// Graph distances from `source` over the directed edges `directed_keep` (∞ where
 /// unreachable), summed in the order A* sums them (f64 of the f32 lengths).
 pub fn dijkstra(graph: &RadiusGraph, directed_keep: &[bool], source: usize) -> Vec<f64> {
     let n = graph.nodes.len();
     let mut d = vec![f64::INFINITY; n];
-    let mut heap = BinaryHeap::new();
+    let mut open = OpenSet::new(n);
     d[source] = 0.0;
-    heap.push(Open {
-        d: 0.0,
-        node: source as u32,
-    });
-    while let Some(Open { d: du, node }) = heap.pop() {
+    open.push_or_lower(source as u32, 0.0);
+    while let Some(node) = open.pop() {
         let u = node as usize;
-        if du > d[u] {
-            continue;
-        }
         let (a, b) = (graph.offsets[u] as usize, graph.offsets[u + 1] as usize);
         for k in a..b {
             if !directed_keep[k] {
                 continue;
             }
             let v = graph.neighbors[k] as usize;
-            let cand = du + f64::from(graph.lengths[k]);
+            let cand = d[u] + f64::from(graph.lengths[k]);
             if cand < d[v] {
                 d[v] = cand;
-                heap.push(Open {
-                    d: cand,
-                    node: v as u32,
-                });
+                open.push_or_lower(v as u32, cand);
             }
         }
     }

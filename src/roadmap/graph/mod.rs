@@ -1,6 +1,7 @@
 //! The radius graph on a sample as a symmetric CSR (this file), with [`components`]
-//! (union–find components and the crate's one labelling rule), [`astar`] (A* on the CSR) and
-//! [`landmarks`] (its landmark lower bounds).
+//! (union–find components and the crate's one labelling rule), [`astar`] (A* on the CSR),
+//! [`landmarks`] (its landmark lower bounds and Dijkstra's search) and `open_set` (the
+//! decrease-key heap both searches use).
 //!
 //! Conventions: nodes are base-frame configurations; edge weights are Euclidean lengths in
 //! ℝ⁶; the graph is stored as a symmetric CSR (each undirected edge twice).
@@ -14,6 +15,7 @@
 pub mod astar;
 pub mod components;
 pub mod landmarks;
+mod open_set;
 
 use rayon::prelude::*;
 
