@@ -8,6 +8,8 @@
 //!   ellipses).
 //! - [`nag`]: homotopy continuation (general: polynomial systems, not five-bars).
 //! - [`manifold`]: weak-feature-size estimate and ε-sample of C.
+//! - [`dynamics`]: mass model and motor limits, inverse dynamics and statics in the inputs,
+//!   time-optimal parametrization of an input path (TOPP-RA), forward simulation.
 //! - [`roadmap`]: the [`roadmap::Roadmap`] (radius graph, clearance to I, modes), its build
 //!   and cache, planning and path shortening.
 //! - [`cases`]: the paper's case-study questions about one design (Case 1's ellipse pair,
@@ -24,6 +26,7 @@
 pub mod app;
 
 pub mod cases;
+pub mod dynamics;
 pub mod manifold;
 pub mod model;
 pub mod nag;

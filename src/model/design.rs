@@ -73,6 +73,11 @@ impl DesignParams {
 /// Optional descriptive fields a design file may carry.
 const TEXT_FIELDS: [&str; 2] = ["name", "description"];
 
+/// The optional table of the mass model and motor limits. The model layer keeps it as written;
+/// `crate::dynamics::MassModel::of_design` reads and validates it, since only the layers that
+/// time motions need it.
+pub const DYNAMICS_TABLE: &str = "dynamics";
+
 /// Designs shipped with the program, by name (the paper's two case studies).
 pub const BUILTIN_DESIGNS: [(&str, &str); 2] = [
     ("case1", include_str!("../../assets/designs/case1.toml")),
@@ -205,6 +210,8 @@ pub struct Design {
     name: String,
     params: DesignParams,
     frame: CanonicalFrame,
+    /// The file's `[dynamics]` table, unread here (see [`DYNAMICS_TABLE`]).
+    dynamics: Option<toml::Table>,
 }
 
 impl Design {
@@ -260,6 +267,7 @@ impl Design {
             name: name.into(),
             params,
             frame,
+            dynamics: None,
         })
     }
 
@@ -271,7 +279,12 @@ impl Design {
                     origin: origin.to_owned(),
                     message: e.message().to_owned(),
                 })?;
-        let known: BTreeSet<&str> = PARAM_NAMES.iter().chain(&TEXT_FIELDS).copied().collect();
+        let known: BTreeSet<&str> = PARAM_NAMES
+            .iter()
+            .chain(&TEXT_FIELDS)
+            .chain(&[DYNAMICS_TABLE])
+            .copied()
+            .collect();
         if let Some(field) = table.keys().find(|k| !known.contains(k.as_str())) {
             return Err(DesignError::UnknownField {
                 origin: origin.to_owned(),
@@ -279,6 +292,7 @@ impl Design {
                 expected: PARAM_NAMES
                     .iter()
                     .chain(&TEXT_FIELDS)
+                    .chain(&[DYNAMICS_TABLE])
                     .map(|n| format!("`{n}`"))
                     .collect::<Vec<_>>()
                     .join(", "),
@@ -317,7 +331,32 @@ impl Design {
                 }
             }
         }
-        Self::new(name, DesignParams::from_array(values))
+        let dynamics = match table.get(DYNAMICS_TABLE) {
+            None => None,
+            Some(toml::Value::Table(t)) => Some(t.clone()),
+            Some(other) => {
+                return Err(DesignError::WrongType {
+                    origin: origin.to_owned(),
+                    field: DYNAMICS_TABLE.to_owned(),
+                    expected: "a table ([dynamics])",
+                    found: other.type_str(),
+                });
+            }
+        };
+        let mut design = Self::new(name, DesignParams::from_array(values))?;
+        design.dynamics = dynamics;
+        Ok(design)
+    }
+
+    /// The same design with another `[dynamics]` table (or none).
+    pub fn with_dynamics_table(mut self, table: Option<toml::Table>) -> Self {
+        self.dynamics = table;
+        self
+    }
+
+    /// The file's `[dynamics]` table as written, if it had one.
+    pub fn dynamics_table(&self) -> Option<&toml::Table> {
+        self.dynamics.as_ref()
     }
 
     /// Reads and validates a design file.
@@ -364,6 +403,12 @@ impl Design {
         for (field, value) in PARAM_NAMES.iter().zip(p.to_array()) {
             // `{:?}` prints the shortest representation that parses back exactly.
             s.push_str(&format!("{field} = {value:?}\n"));
+        }
+        if let Some(table) = &self.dynamics {
+            let mut outer = toml::Table::new();
+            outer.insert(DYNAMICS_TABLE.to_owned(), toml::Value::Table(table.clone()));
+            s.push('\n');
+            s.push_str(&toml::to_string(&outer).unwrap_or_default());
         }
         s
     }

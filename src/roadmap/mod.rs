@@ -7,7 +7,8 @@
 //! input/output modes ([`modes`]) checked against the exact topology ([`topology`],
 //! [`mode_check`]), planning ([`plan`]; what a plan costs, [`plan_bench`]), output singularities crossed along a path
 //! ([`crossings`]), joint trajectories along it ([`trajectory`]), path shortening on C
-//! ([`shorten`]) and path length against resolution ([`convergence`]). The case studies that
+//! ([`shorten`]), smoothing and timing a path under motor limits ([`timing`], on the
+//! [`crate::dynamics`] layer) and path length against resolution ([`convergence`]). The case studies that
 //! use a roadmap are the layer above, [`crate::cases`].
 
 pub mod accel;
@@ -28,6 +29,7 @@ pub mod prune;
 #[allow(clippy::module_inception)]
 pub mod roadmap;
 pub mod shorten;
+pub mod timing;
 pub mod topology;
 pub mod trajectory;
 

@@ -412,6 +412,22 @@ impl Shortener {
         Some((value, failed, interiors))
     }
 
+    /// The certified clearance of every segment of `path` (any polyline, a smoothed one for
+    /// instance) by the same exact check the shortener applies to its own results, on the
+    /// shortener's pool: (per-segment clearances, failed paths, interiors solved). `None`
+    /// when this shortener has no exact solvers (T = 0 or the check disabled).
+    pub fn certified_segment_clearances(
+        &self,
+        path: &[[f64; 6]],
+    ) -> Option<(Vec<f64>, usize, usize)> {
+        if path.len() < 2 {
+            return None;
+        }
+        self.options
+            .parallelism
+            .install(|| self.exact_segment_clearances(path))
+    }
+
     /// Shortens `path` (a densified graph path on C, start first), reporting progress per
     /// stage through `control` and stopping with [`ShortenError::Cancelled`] when asked.
     pub fn shorten(
