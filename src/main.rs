@@ -49,6 +49,9 @@ enum Command {
     Build(cli::build::BuildArgs),
     /// Plan a motion between two configurations on the (cached) roadmap.
     Plan(cli::plan::PlanArgs),
+    /// Plan, smooth to C² and time the motion under the motors' limits (TOPP-RA): the switch
+    /// time, peak torques and the trajectory at the control rate.
+    Time(cli::time::TimeArgs),
     /// Path length against ε at a fixed T: case-study and random pairs, avoiding or not,
     /// graph path and shortened path (a Markdown table).
     Converge(cli::converge::ConvergeArgs),
@@ -146,6 +149,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Sample(args) => cli::sample::run(&args, json),
         Command::Build(args) => cli::build::run(&args, json),
         Command::Plan(args) => cli::plan::run(&args, json),
+        Command::Time(args) => cli::time::run(&args, json),
         Command::Converge(args) => cli::converge::run(&args, json),
         Command::Curves(args) => cli::curves::run(&args, json),
         #[cfg(feature = "gui")]

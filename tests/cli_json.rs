@@ -70,6 +70,96 @@ fn demo_json_is_the_report_it_writes() {
         r["images"].as_array().unwrap().is_empty(),
         "--no-images wrote images"
     );
+    // Both switches timed under the default motors, and no faster than a motor allows: the
+    // inputs' net turn |Δq| at most accelerating and braking at a_max takes ≥ 2√(|Δq|/a_max).
+    assert_eq!(
+        r["timing_errors"].as_array().unwrap().len(),
+        0,
+        "{}",
+        r["timing_errors"]
+    );
+    let (start, goal) = (&r["start"], &r["goal"]);
+    let angle = |z: &Value, k: usize| f(&z[k + 1]).atan2(f(&z[k]));
+    let turn = |k: usize| {
+        let d = angle(goal, k) - angle(start, k);
+        (d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round()).abs()
+    };
+    let timing = &r["timing_avoiding"];
+    let a_max = f(&timing["model"]["limits"]["max_acceleration"][0]);
+    assert_eq!(a_max, 200.0, "the documented default");
+    let lower = [2, 4]
+        .map(|k| 2.0 * (turn(k) / a_max).sqrt())
+        .into_iter()
+        .fold(0.0, f64::max);
+    for which in ["avoiding", "not_avoiding"] {
+        let t = f(&r[format!("switch_time_{which}_s")]);
+        assert!(t >= lower, "{which}: {t} s < {lower} s");
+        let peaks = &r[format!("peak_torque_{which}")];
+        assert!(f(&peaks[0]).max(f(&peaks[1])) <= 1.0 + 1e-9, "{peaks}");
+    }
+    assert!(
+        f(&timing["smoothing"]["min_clearance"]) >= 0.3,
+        "{}",
+        timing["smoothing"]
+    );
+    assert!(f(&timing["smoothing"]["length_change"]).abs() < 0.01);
+
+    // `fivebar time` between the same ends on the same cache: the same switch, and its CSV
+    // starts at the start and ends at the goal.
+    let csv = dir.join("switch.csv");
+    let zs = |z: &Value| {
+        (0..6)
+            .map(|k| f(&z[k]).to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let t = fivebar_json(&[
+        "--json",
+        "time",
+        "case2",
+        "--start",
+        &zs(start),
+        "--goal",
+        &zs(goal),
+        "--eps",
+        "0.15",
+        "--out",
+        csv.to_str().unwrap(),
+        "--cache",
+        cache.to_str().unwrap(),
+    ]);
+    assert_eq!(t["duration_s"], r["switch_time_avoiding_s"]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len() as u64, t["samples"].as_u64().unwrap());
+    let num = |row: &[&str], k: usize| row[k].parse::<f64>().unwrap();
+    let (first, last) = (&rows[0], &rows[rows.len() - 1]);
+    assert_eq!(num(first, 0), 0.0);
+    assert!((num(last, 0) - f(&t["duration_s"])).abs() < 1e-6);
+    for (row, z) in [(first, start), (last, goal)] {
+        assert!((num(row, 9) - f(&z[0])).abs() < 1e-6 && (num(row, 10) - f(&z[1])).abs() < 1e-6);
+        for (col, k) in [(1, 2), (2, 4)] {
+            let d = num(row, col) - angle(z, k);
+            assert!((d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round()).abs() < 1e-6);
+        }
+        // at rest at both ends
+        assert!(
+            num(row, 3).abs() < 1e-9 && num(row, 4).abs() < 1e-9,
+            "{row:?}"
+        );
+    }
+    let ratio = f(&t["peak_torque_ratio_sampled"]);
+    assert!(
+        ratio < 1.02,
+        "torque between grid points at {ratio} of the limit"
+    );
+    for row in &rows {
+        assert!(num(row, 7).abs().max(num(row, 8).abs()) <= ratio + 1e-6);
+    }
 }
 
 #[test]

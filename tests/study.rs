@@ -295,6 +295,15 @@ fn the_shipped_studies_are_valid_and_their_first_design_runs() {
         "{plan:?}"
     );
     assert_eq!(plan.failed_paths_avoiding, Some(0));
+    // The switch is timed under the default motors, at most at the torque limit.
+    assert!(plan.timing_errors.is_empty(), "{:?}", plan.timing_errors);
+    let t = plan.switch_time_avoiding.unwrap();
+    assert!(t > 0.0 && t.is_finite(), "{t}");
+    assert!(
+        plan.peak_torque_avoiding.unwrap()
+            <= fivebar::dynamics::mass_model::DEFAULT_MAX_TORQUE * (1.0 + 1e-9)
+    );
+    assert!(plan.switch_time_free.is_some());
     let tests_study = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/studies/slurm-small.toml");
     assert_eq!(Study::load(&tests_study).unwrap().len(), 6);
 }

@@ -71,6 +71,18 @@ pub struct DemoReport {
     pub component_sizes: serde_json::Value,
     pub roadmap: String,
     pub query_ms_avoiding: Option<f64>,
+    /// Switch times under the default motors (the design's `[dynamics]` or the documented
+    /// defaults), rest to rest, of the smoothed paths; `None` where timing failed.
+    pub switch_time_avoiding_s: Option<f64>,
+    pub switch_time_not_avoiding_s: Option<f64>,
+    /// Peak |τ_φ|, |τ_ψ| of those switches, N·m.
+    pub peak_torque_avoiding: Option<[f64; 2]>,
+    pub peak_torque_not_avoiding: Option<[f64; 2]>,
+    /// The whole timing of each path (model, limits, smoothing, peaks).
+    pub timing_avoiding: Option<fivebar::roadmap::timing::TimedPlan>,
+    pub timing_not_avoiding: Option<fivebar::roadmap::timing::TimedPlan>,
+    /// Why timing a path failed, when it did.
+    pub timing_errors: Vec<String>,
     pub images: Vec<String>,
 }
 
@@ -216,6 +228,26 @@ pub fn demo(a: &DemoArgs) -> Result<DemoReport> {
         (Some(p), None) => clearance_along(&design, &p.path, 24, opts.seed)?,
         (None, _) => (Vec::new(), 0),
     };
+    // Both paths timed under the default motors; the avoiding one's smoothed curve re-checked
+    // against T by the avoiding shortener's exact check.
+    let mut timing_errors = Vec::new();
+    let mut time = |plan: Option<&PlanResult>, checker: Option<&Shortener>, label: &str| {
+        let p = plan?;
+        match super::time::time_plan(
+            &design,
+            &p.path,
+            checker,
+            &super::time::MotorArgs::defaults(),
+        ) {
+            Ok(t) => Some(t),
+            Err(e) => {
+                timing_errors.push(format!("{label}: {e:#}"));
+                None
+            }
+        }
+    };
+    let timing_avoiding = time(avoiding.as_ref(), Some(&avoiding_sh), "avoiding");
+    let timing_not_avoiding = time(not_avoiding.as_ref(), None, "not avoiding");
     let n = r.graph().nodes.len();
     let min_mode_size = min_mode_size(opts.min_mode_fraction, n);
     let modes = r.modes();
@@ -264,6 +296,13 @@ pub fn demo(a: &DemoArgs) -> Result<DemoReport> {
         }),
         roadmap,
         query_ms_avoiding: avoiding.as_ref().map(|p| p.query_ms),
+        switch_time_avoiding_s: timing_avoiding.as_ref().map(|t| t.duration_s),
+        switch_time_not_avoiding_s: timing_not_avoiding.as_ref().map(|t| t.duration_s),
+        peak_torque_avoiding: timing_avoiding.as_ref().map(|t| t.peak_torque),
+        peak_torque_not_avoiding: timing_not_avoiding.as_ref().map(|t| t.peak_torque),
+        timing_avoiding,
+        timing_not_avoiding,
+        timing_errors,
         images: Vec::new(),
     };
     std::fs::create_dir_all(a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
@@ -286,6 +325,20 @@ pub fn demo(a: &DemoArgs) -> Result<DemoReport> {
     );
     if let Some(w) = &report.kerf_warning {
         eprintln!("demo: warning: {w}");
+    }
+    for (label, t) in [
+        ("avoiding", &report.timing_avoiding),
+        ("not avoiding", &report.timing_not_avoiding),
+    ] {
+        if let Some(t) = t {
+            eprintln!(
+                "demo: {label}: switch time {:.4} s, peak torques {:.3} / {:.3} N·m",
+                t.duration_s, t.peak_torque[0], t.peak_torque[1]
+            );
+        }
+    }
+    for e in &report.timing_errors {
+        eprintln!("demo: timing failed: {e}");
     }
     if a.images {
         report.images = images(

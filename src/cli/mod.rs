@@ -28,6 +28,7 @@ pub mod study;
 pub mod study_plot;
 pub mod study_slurm;
 pub mod study_status;
+pub mod time;
 pub mod topology;
 #[cfg(feature = "gui")]
 pub mod tour;

@@ -30,6 +30,12 @@ pub struct PlanArgs {
     /// (s,t,phi_rad,psi_rad,x,y,working_mode; angles unwrapped).
     #[arg(long, value_name = "FILE.csv")]
     pub trajectory: Option<std::path::PathBuf>,
+    /// Also smooth the path to C², time it under the motors' limits (TOPP-RA) and report the
+    /// switch time and peak torques (`fivebar time` writes the timed trajectory).
+    #[arg(long)]
+    pub timed: bool,
+    #[command(flatten)]
+    pub motors: super::time::MotorArgs,
     #[command(flatten)]
     pub roadmap: super::args::RoadmapArgs,
 }
@@ -45,10 +51,49 @@ struct PlanOut<'a> {
     clearance_path_failures: usize,
     /// Set when the path comes closer to I than T, with the reason.
     kerf_warning: Option<String>,
+    /// With `--timed`: the smoothed, timed path (switch time, peak torques, model).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    timing: Option<&'a fivebar::roadmap::timing::TimedPlan>,
+}
+
+/// What a plan computed, before it is printed.
+pub struct Planned {
+    /// The plan.
+    pub result: PlanResult,
+    /// Clearance at 24 points, the failed paths.
+    pub clearance: (Vec<f64>, usize),
+    /// The kerf warning, if any.
+    pub warning: Option<String>,
+    /// With `--timed` (or `fivebar time`): the timed path.
+    pub timing: Option<fivebar::roadmap::timing::TimedPlan>,
 }
 
 /// Runs `fivebar plan`.
 pub fn run(a: &PlanArgs, json: bool) -> Result<()> {
+    let planned = compute(a)?;
+    let (result, (clearance, failures), warning) =
+        (&planned.result, &planned.clearance, &planned.warning);
+    let min_clearance = clearance.iter().copied().fold(f64::INFINITY, f64::min);
+    if json {
+        return crate::print_json(&PlanOut {
+            plan: result,
+            clearance_along_path: clearance,
+            clearance_along_path_min: min_clearance,
+            clearance_path_failures: *failures,
+            kerf_warning: warning.clone(),
+            timing: planned.timing.as_ref(),
+        });
+    }
+    print_plan(result, min_clearance, *failures);
+    if let Some(t) = &planned.timing {
+        super::time::print_timing(t);
+    }
+    Ok(())
+}
+
+/// Plans (and, with `--timed`, times) as `fivebar plan` does; prints only progress and
+/// warnings, on stderr.
+pub fn compute(a: &PlanArgs) -> Result<Planned> {
     let design = crate::load_design(&a.design)?;
     let (s, g) = a.endpoints.configs(&design)?;
     let avoid = !a.no_avoid;
@@ -100,15 +145,29 @@ pub fn run(a: &PlanArgs, json: bool) -> Result<()> {
             tr.crossings.len()
         );
     }
-    if json {
-        return crate::print_json(&PlanOut {
-            plan: &result,
-            clearance_along_path: &clearance,
-            clearance_along_path_min: min_clearance,
-            clearance_path_failures: failures,
-            kerf_warning: warning,
-        });
-    }
+    let timing = if a.timed {
+        // The avoiding path's smoothed curve is re-checked against T by the same exact check.
+        let checker = if avoid { shortener.as_ref() } else { None };
+        Some(super::time::time_plan(
+            &design,
+            &result.path,
+            checker,
+            &a.motors,
+        )?)
+    } else {
+        None
+    };
+    let _ = min_clearance;
+    Ok(Planned {
+        result,
+        clearance: (clearance, failures),
+        warning,
+        timing,
+    })
+}
+
+fn print_plan(result: &PlanResult, min_clearance: f64, failures: usize) {
+    let avoid = result.avoid;
     println!(
         "{} path: ambient distance {:.6}, path length {:.6} (graph path {:.6}, node chords {:.6}), \
          {} nodes, A* {:.2} ms",
@@ -157,5 +216,4 @@ pub fn run(a: &PlanArgs, json: bool) -> Result<()> {
         "smallest node clearance {:.4}, smallest clearance at 24 points of the path {:.4} ({} failed paths)",
         result.min_node_clearance, min_clearance, failures
     );
-    Ok(())
 }

@@ -429,6 +429,7 @@ pub fn parametrize(
         .collect();
     // Each stage's LP: its own point's limits and, with interpolation, the next point's at
     // x_{i+1} = x + 2Δu: a'u + b'(x + 2Δu) = (a' + 2Δb')u + b'x, and x + 2Δu ≤ x'_max.
+    let point_limits_copy = point_limits.clone();
     let stage_limits: Vec<StageLimits> = match options.discretization {
         Discretization::Collocation => point_limits,
         Discretization::Interpolation => (0..n)
@@ -469,6 +470,26 @@ pub fn parametrize(
         let delta = points[i + 1].s - points[i].s;
         sets[i] = stage_x_range(&stage_limits[i], delta, sets[i + 1]).ok_or_else(|| {
             let alone = stage_x_range(&stage_limits[i], delta, (0.0, UNBOUNDED));
+            // Holding still (u = x = 0) needs 0 ∈ [lo, hi] of every row: name the one that
+            // refuses it (gravity against a torque limit).
+            let at_rest = [i, i + 1].into_iter().find_map(|k| {
+                point_limits_copy[k]
+                    .rows
+                    .iter()
+                    .find(|r| r.lo > 0.0 || r.hi < 0.0)
+                    .map(|r| (k, r))
+            });
+            if let Some((k, r)) = at_rest {
+                return infeasible(
+                    k,
+                    format!(
+                        "holding still here already breaks the {} limit (the load at rest \
+                         needs {:.4} beyond it)",
+                        constraints[r.source].name(),
+                        if r.lo > 0.0 { r.lo } else { -r.hi }
+                    ),
+                );
+            }
             infeasible(
                 i,
                 if alone.is_none() {

@@ -15,12 +15,15 @@ use serde::{Deserialize, Serialize};
 
 use crate::cases::ceiling_floor::ceiling_over_floor;
 use crate::cases::ellipse_pair::ellipse_candidates;
+use crate::dynamics::topp::TimingOptions;
+use crate::dynamics::{Dynamics, MassModel};
 use crate::model::{Design, DesignParams, PARAM_NAMES, WorkingMode};
 use crate::progress::Control;
 use crate::roadmap::build::{BuildOptions, build_roadmap_from, estimate_design_wfs};
 use crate::roadmap::options::ThresholdRule;
 use crate::roadmap::plan::Planner;
 use crate::roadmap::shorten::Shortener;
+use crate::roadmap::timing::time_path;
 use crate::roadmap::topology::grid_topology;
 
 use super::spec::{Measure, Study, TaskPoint};
@@ -118,6 +121,19 @@ pub struct PlanMeasure {
     pub output_crossings_free: Option<usize>,
     /// Why there is no such path.
     pub error_free: Option<String>,
+    /// Switch time of the avoiding path, smoothed and timed under the base design's motors
+    /// (`roadmap::timing`), s.
+    #[serde(default)]
+    pub switch_time_avoiding: Option<f64>,
+    /// Its larger peak motor torque, N·m.
+    #[serde(default)]
+    pub peak_torque_avoiding: Option<f64>,
+    /// Switch time of the free path (when it stays on one sheet of C ∖ I), s.
+    #[serde(default)]
+    pub switch_time_free: Option<f64>,
+    /// Why a path could not be timed.
+    #[serde(default)]
+    pub timing_errors: Vec<String>,
 }
 
 /// A stage that failed.
@@ -215,6 +231,9 @@ impl DesignResult {
             "plan_clearance" => pl.and_then(|p| p.min_clearance_avoiding),
             "plan_crossings" => pl.and_then(|p| p.output_crossings_avoiding.map(|c| c as f64)),
             "plan_length_free" => pl.and_then(|p| p.length_free),
+            "switch_time" => pl.and_then(|p| p.switch_time_avoiding),
+            "peak_torque" => pl.and_then(|p| p.peak_torque_avoiding),
+            "switch_time_free" => pl.and_then(|p| p.switch_time_free),
             "errors" => Some(self.errors.len() as f64),
             _ => None,
         }
@@ -222,7 +241,7 @@ impl DesignResult {
 }
 
 /// The measure columns of the collected table, after the ten dimensions.
-pub const COLUMNS: [&str; 25] = [
+pub const COLUMNS: [&str; 28] = [
     "assemblable",
     "w",
     "epsilon",
@@ -247,6 +266,9 @@ pub const COLUMNS: [&str; 25] = [
     "plan_clearance",
     "plan_crossings",
     "plan_length_free",
+    "switch_time",
+    "peak_torque",
+    "switch_time_free",
     "errors",
 ];
 
@@ -306,7 +328,7 @@ pub fn measure_design(
         });
     };
     let design = match Design::new(study.name.clone(), *params) {
-        Ok(d) => d,
+        Ok(d) => d.with_dynamics_table(study.base.dynamics_table().cloned()),
         Err(e) => {
             fail(&mut result, "design", &e);
             times.total_ms = ms(start);
@@ -486,6 +508,18 @@ fn plan_measure(
         length_free: None,
         output_crossings_free: None,
         error_free: None,
+        switch_time_avoiding: None,
+        peak_torque_avoiding: None,
+        switch_time_free: None,
+        timing_errors: Vec::new(),
+    };
+    // Timed under the design's motors ([dynamics] of the base design, else the defaults).
+    let dynamics = MassModel::of_design(design)
+        .map(|m| Dynamics::new(design, m))
+        .map_err(|e| e.to_string())?;
+    let limits = dynamics.model().limits;
+    let time = |path: &[[f64; 6]], checker: Option<&Shortener>| {
+        time_path(&dynamics, path, &limits, &TimingOptions::default(), checker)
     };
     match planner.plan_shortened(&start, &goal, true, &avoiding, control) {
         Ok(p) => {
@@ -495,6 +529,13 @@ fn plan_measure(
                 m.min_clearance_avoiding = s.min_clearance;
                 m.failed_paths_avoiding = Some(s.failed_paths);
             }
+            match time(&p.path, Some(&avoiding)) {
+                Ok(t) => {
+                    m.switch_time_avoiding = Some(t.duration_s);
+                    m.peak_torque_avoiding = Some(t.peak_torque[0].max(t.peak_torque[1]));
+                }
+                Err(e) => m.timing_errors.push(format!("avoiding: {e}")),
+            }
         }
         Err(e) => m.error_avoiding = Some(e.to_string()),
     }
@@ -502,6 +543,10 @@ fn plan_measure(
         Ok(p) => {
             m.length_free = Some(p.path_length);
             m.output_crossings_free = Some(p.output_crossings.total);
+            match time(&p.path, None) {
+                Ok(t) => m.switch_time_free = Some(t.duration_s),
+                Err(e) => m.timing_errors.push(format!("free: {e}")),
+            }
         }
         Err(e) => m.error_free = Some(e.to_string()),
     }

@@ -22,7 +22,7 @@ pub use spec::{Measure, Study, StudyDesign};
 /// Version of the result files and of the measures behind them (part of every result key):
 /// bump it when a measure would compute differently for the same design and settings, so
 /// that a resumed study never mixes old and new results.
-pub const RESULT_VERSION: u32 = 1;
+pub const RESULT_VERSION: u32 = 2;
 
 /// Why a study cannot run or be read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -372,6 +372,16 @@ impl Study {
                 numbers.extend([p.x, p.y, f64::from(a), f64::from(b)]);
             }
         }
+        // The mass model and motor limits time the plan: a base design's [dynamics] table
+        // is part of the key (its text's hash), absent tables add nothing.
+        if let Some(t) = self.base.dynamics_table() {
+            let text = t.to_string();
+            let h = crate::store::key_of(
+                &text.bytes().map(f64::from).collect::<Vec<_>>(),
+                super::RESULT_VERSION,
+            );
+            numbers.push((h >> 11) as f64);
+        }
         crate::store::key_of(&numbers, super::RESULT_VERSION)
     }
 }
