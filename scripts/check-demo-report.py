@@ -2,7 +2,8 @@
 """Checks what the README's first command wrote (`fivebar demo CASE --out DIR`): DIR/report.json
 has both plans, ε = W/4 with W the documented bottleneck estimate (docs/manifold.md: Case 1
 0.24713, Case 2 0.23840, to five digits), its mode counts equal the exact topology's (`fivebar --json topology CASE
---n 800`, run here), no kerf warning and no failed clearance path, and every image it lists
+--n 800`, run here), no kerf warning and no failed clearance path, both switches timed within the torque limits
+(the smoothed avoiding path keeping T), and every image it lists
 exists, decodes as a PNG or GIF and is not blank. Exits non-zero with the reason otherwise.
 
 usage: check-demo-report.py DIR CASE FIVEBAR_BINARY
@@ -59,6 +60,21 @@ def main():
         fail(f"plan errors: {report['plan_errors']}")
     if report["kerf_warning"]:
         fail(f"kerf warning at the defaults: {report['kerf_warning']}")
+    # Both switches timed under the default motors: finite times, torques within the limit,
+    # the avoiding one's smoothed curve re-checked at T.
+    if report.get("timing_errors"):
+        fail(f"timing errors: {report['timing_errors']}")
+    for side in ("avoiding", "not_avoiding"):
+        t = report.get(f"switch_time_{side}_s")
+        if not (isinstance(t, float) and 0.0 < t < 1e3):
+            fail(f"switch time {side}: {t}")
+        limit = report[f"timing_{side}"]["model"]["limits"]["max_torque"]
+        peak = report[f"peak_torque_{side}"]
+        if any(p > l * (1 + 1e-9) for p, l in zip(peak, limit)):
+            fail(f"peak torques {peak} above the limits {limit}")
+    smooth = report["timing_avoiding"]["smoothing"]
+    if smooth["min_clearance"] is None or smooth["min_clearance"] < report["threshold"]:
+        fail(f"smoothed avoiding path's clearance {smooth['min_clearance']} < T")
     if report["clearance_path_failures"]:
         fail(f"{report['clearance_path_failures']} clearance paths failed")
     if not report["clearance_along_path_min"] >= report["threshold"]:

@@ -91,7 +91,8 @@ fn regular_poses(dynamics: &Dynamics) -> Vec<(Pose, i8)> {
     let mut out = Vec::new();
     for i in 0..12 {
         for k in 0..12 {
-            let q = [i as f64 * 0.5236 + 0.1, k as f64 * 0.5236 + 0.2];
+            let step = std::f64::consts::FRAC_PI_6;
+            let q = [i as f64 * step + 0.1, k as f64 * step + 0.2];
             for branch in [1, -1] {
                 if let Ok(p) = dynamics.pose_at(q, branch)
                     && p.sine.abs() > 0.2

@@ -242,6 +242,8 @@ pub enum BenchWhat {
     Render,
     /// Planning on a built roadmap: load, planner, queries and exact checks.
     Plan,
+    /// Smoothing and timing a demo's paths under the motors (`--report DIR/report.json`).
+    Time,
 }
 
 /// Arguments of `fivebar bench`.
@@ -272,6 +274,12 @@ pub struct BenchArgs {
     /// the node tree for snapping): what a one-off `fivebar plan` does.
     #[arg(long)]
     pub unprepared: bool,
+    /// `bench time`: a demo's report.json, whose paths are timed.
+    #[arg(long, value_name = "REPORT.json")]
+    pub report: Option<std::path::PathBuf>,
+    /// `bench time`: write the grid and the limits' rows as JSON (for scripts/bench-vs-toppra.sh).
+    #[arg(long, value_name = "FILE.json")]
+    pub export: Option<std::path::PathBuf>,
 }
 
 /// Runs `fivebar bench`.
@@ -279,6 +287,9 @@ pub fn run_cmd(a: &BenchArgs, json: bool) -> anyhow::Result<()> {
     let (quick, compare) = (a.quick, a.compare);
     if a.what == BenchWhat::Plan {
         return super::bench_plan::run(a, json);
+    }
+    if a.what == BenchWhat::Time {
+        return super::bench_time::run(a, json);
     }
     if a.what == BenchWhat::Render {
         #[cfg(feature = "gui")]

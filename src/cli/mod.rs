@@ -8,6 +8,7 @@ pub mod bench;
 pub mod bench_plan;
 #[cfg(feature = "gui")]
 pub mod bench_render;
+pub mod bench_time;
 pub mod bottleneck_count;
 pub mod build;
 pub mod converge;

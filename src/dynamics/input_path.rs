@@ -86,8 +86,9 @@ impl InputPath {
                 let lower = h[i];
                 let w = lower / diag[i - 1];
                 diag[i] -= w * upper[i - 1];
-                for c in 0..2 {
-                    rhs[i][c] -= w * rhs[i - 1][c];
+                let before = rhs[i - 1];
+                for (r, b) in rhs[i].iter_mut().zip(before) {
+                    *r -= w * b;
                 }
             }
             for i in (0..inner).rev() {

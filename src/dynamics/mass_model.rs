@@ -520,7 +520,8 @@ mod tests {
     #[test]
     fn every_bad_field_has_its_own_error() {
         use DynamicsConfigError as E;
-        let cases: [(&str, fn(&E) -> bool); 9] = [
+        type Check = fn(&E) -> bool;
+        let cases: [(&str, Check); 9] = [
             (
                 "payload_mass = -1.0",
                 |e| matches!(e, E::NegativeMass { key, .. } if key == "payload_mass"),

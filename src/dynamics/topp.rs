@@ -380,21 +380,18 @@ pub struct PeakRatios {
     pub torque: f64,
 }
 
-/// Times `path` under `limits` (rest to rest).
-pub fn parametrize(
+/// The grid points (uniform in s), their poses and every constraint's rows there (before
+/// the discretization scheme combines neighbours): what the solver sees, also exported for
+/// the side-by-side run with toppra (`fivebar bench time --export`).
+#[allow(clippy::type_complexity)]
+pub fn grid_limits(
     dynamics: &Dynamics,
     path: &InputPath,
-    limits: &MotorLimits,
-    options: &TimingOptions,
-) -> Result<TimedPath, TimingError> {
-    options.validate()?;
-    limits
-        .validate()
-        .map_err(|e| TimingError::BadOption(e.to_string()))?;
-    let constraints = constraints_of(limits);
+    constraints: &[Box<dyn PathConstraint>],
+    n: usize,
+) -> Result<(Vec<PathPoint>, Vec<Pose>, Vec<StageLimits>), TimingError> {
     let (s0, s1) = path.range();
     let length = s1 - s0;
-    let n = options.grid_points;
     let s_of = |i: usize| s0 + length * i as f64 / (n - 1) as f64;
     let mut points = Vec::with_capacity(n);
     let mut poses = Vec::with_capacity(n);
@@ -410,7 +407,7 @@ pub fn parametrize(
         points.push(point);
         poses.push(pose);
     }
-    let point_limits: Vec<StageLimits> = (0..n)
+    let limits = (0..n)
         .map(|i| {
             let stage = Stage {
                 point: points[i],
@@ -427,6 +424,24 @@ pub fn parametrize(
             out
         })
         .collect();
+    Ok((points, poses, limits))
+}
+
+/// Times `path` under `limits` (rest to rest).
+pub fn parametrize(
+    dynamics: &Dynamics,
+    path: &InputPath,
+    limits: &MotorLimits,
+    options: &TimingOptions,
+) -> Result<TimedPath, TimingError> {
+    options.validate()?;
+    limits
+        .validate()
+        .map_err(|e| TimingError::BadOption(e.to_string()))?;
+    let constraints = constraints_of(limits);
+    let length = path.range().1 - path.range().0;
+    let n = options.grid_points;
+    let (points, poses, point_limits) = grid_limits(dynamics, path, &constraints, n)?;
     // Each stage's LP: its own point's limits and, with interpolation, the next point's at
     // x_{i+1} = x + 2Δu: a'u + b'(x + 2Δu) = (a' + 2Δb')u + b'x, and x + 2Δu ≤ x'_max.
     let point_limits_copy = point_limits.clone();
