@@ -8,10 +8,10 @@
 //!   ellipses).
 //! - [`nag`]: homotopy continuation (general: polynomial systems, not five-bars).
 //! - [`manifold`]: weak-feature-size estimate and ε-sample of C.
-//! - [`dynamics`]: mass model and motor limits, inverse dynamics and statics in the inputs,
+//! - [`dynamics`] (beside `manifold`, above `model`): mass model and motor limits, inverse dynamics and statics in the inputs,
 //!   time-optimal parametrization of an input path (TOPP-RA), forward simulation.
 //! - [`roadmap`]: the [`roadmap::Roadmap`] (radius graph, clearance to I, modes), its build
-//!   and cache, planning and path shortening.
+//!   and cache, planning, path shortening, smoothing and timing.
 //! - [`cases`]: the paper's case-study questions about one design (Case 1's ellipse pair,
 //!   Case 2's ceiling over floor).
 //! - [`study`]: design studies (many designs, their measures, the local runner, Slurm job
