@@ -178,7 +178,7 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
 
     // The joint-trajectory window: its data follow the plan's path (every path point is a
     // sample, in order; the crossings are the plan's count) and the CSV export is that data.
-    h.get_by_label("joint trajectories").click();
+    click_in_panel(&mut h, "joint trajectories");
     h.run_steps(2);
     let tr = h.state().trajectory().expect("a trajectory").clone();
     let plan = avoid.as_ref().expect("planned with avoidance");
@@ -199,7 +199,7 @@ fn pick_start_and_goal_by_clicks_plan_and_snapshot() {
     // names it is in the snapshot.
     let stem = std::path::PathBuf::from("target/test-cache/app-trajectory");
     h.state_mut().shared.export_stem = stem.to_str().unwrap().to_string();
-    h.get_by_label("path CSV/JSON").click();
+    click_in_panel(&mut h, "path CSV/JSON");
     h.run_steps(1);
     let csv = std::fs::read_to_string(format!("{}.csv", stem.display())).unwrap();
     assert_eq!(csv, tr.to_csv());
@@ -409,6 +409,37 @@ fn turning_the_view_writes_cameras_only_and_the_png_export_matches_the_screen() 
     assert!(h.state().picture_is_current());
 }
 
+/// Scroll the side panel to the widget labelled `label`, then click it.
+fn click_in_panel(h: &mut Harness<'_, FivebarApp>, label: &str) {
+    h.get_by_label(label).scroll_to_me();
+    h.run_steps(6);
+    h.get_by_label(label).click();
+}
+
+/// Two nodes of the largest input mode, well clear of the kerf (3T) and farthest apart.
+fn clear_far_nodes(
+    roadmap: &fivebar::roadmap::Roadmap,
+    threshold: f64,
+) -> (fivebar::model::Config, fivebar::model::Config) {
+    let labels = &roadmap.modes().input.labels;
+    let nodes = &roadmap.graph().nodes;
+    let clear: Vec<usize> = (0..nodes.len())
+        .filter(|&i| labels[i] == Some(0) && roadmap.node_clearance().lo[i] > 3.0 * threshold)
+        .collect();
+    let (i, j) = clear
+        .iter()
+        .flat_map(|&a| clear.iter().map(move |&b| (a, b)))
+        .max_by(|x, y| {
+            let d = |p: (usize, usize)| fivebar::model::config::distance(&nodes[p.0], &nodes[p.1]);
+            d(*x).total_cmp(&d(*y))
+        })
+        .expect("clear nodes");
+    (
+        fivebar::model::Config { z: nodes[i] },
+        fivebar::model::Config { z: nodes[j] },
+    )
+}
+
 /// Live re-planning: with a roadmap at T > 0 and a certified plan, dragging the goal's
 /// marker re-plans at every step from the held planner (the path ends where the marker is),
 /// drawn uncertified; letting go runs the exact check, after which the plans are certified
@@ -450,23 +481,7 @@ fn dragging_the_goal_replans_live_and_certifies_after_the_check() {
         &Default::default(),
     )
     .unwrap();
-    let labels = &roadmap.modes().input.labels;
-    let nodes = &roadmap.graph().nodes;
-    let clear: Vec<usize> = (0..nodes.len())
-        .filter(|&i| labels[i] == Some(0) && roadmap.node_clearance().lo[i] > 3.0 * threshold)
-        .collect();
-    let (i, j) = clear
-        .iter()
-        .flat_map(|&a| clear.iter().map(move |&b| (a, b)))
-        .max_by(|x, y| {
-            let d = |p: (usize, usize)| fivebar::model::config::distance(&nodes[p.0], &nodes[p.1]);
-            d(*x).total_cmp(&d(*y))
-        })
-        .expect("clear nodes");
-    let (start, goal) = (
-        fivebar::model::Config { z: nodes[i] },
-        fivebar::model::Config { z: nodes[j] },
-    );
+    let (start, goal) = clear_far_nodes(&roadmap, threshold);
     h.state_mut().shared.start = Some(start);
     h.state_mut().shared.goal = Some(goal);
     h.run_steps(1);
@@ -520,6 +535,20 @@ fn dragging_the_goal_replans_live_and_certifies_after_the_check() {
             "the goal moved"
         );
         assert!(ends_at(h.state(), &g), "the path ends at the dragged goal");
+        // Re-timed with every live plan: the timed switch ends at the dragged goal, at rest.
+        let timed = h
+            .state()
+            .timed()
+            .shown()
+            .expect("the live plan is timed")
+            .clone();
+        let last = timed.samples.last().unwrap();
+        assert!(
+            (last.p[0] - g.z[0]).hypot(last.p[1] - g.z[1]) < 1e-9,
+            "{:?}",
+            last.p
+        );
+        assert!(last.qd[0].abs() + last.qd[1].abs() < 1e-9);
         assert!(
             !h.state().plans_certified(),
             "a live plan is not certified before its check"
@@ -738,4 +767,157 @@ fn a_start_inside_the_kerf_is_named_and_moved_out_on_request() {
         last_avoiding.contains("different input modes"),
         "{last_avoiding}\n{status}"
     );
+}
+
+/// The plans are timed under the motors panel's motors: the switch times are shown, no
+/// faster than the acceleration limit allows; a weaker torque limit applied in the panel
+/// re-times them slower and within it; a bad value is named and changes nothing; the
+/// animation plays the timed switch in real time; the timed-switch window (q, q̇, τ with their
+/// limits) and the force ellipse beside the velocity ellipse (snapshot, looked at).
+#[test]
+fn plans_are_timed_under_the_motors_panel_and_play_in_real_time() {
+    let threshold = 0.1;
+    let mut app = FivebarApp::new("case2").unwrap();
+    app.panels.roadmap.eps_text = "0.45".into();
+    app.panels.roadmap.threshold_text = threshold.to_string();
+    let cache =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-cache/app-timing");
+    let _ = std::fs::remove_dir_all(&cache);
+    app.shared.cache_dir = cache.clone();
+    let design = app.design().clone();
+    let mut h = harness(app);
+    show_picture(&mut h);
+    h.get_by_label("Build roadmap").click();
+    h.run_steps(2);
+    h.state_mut().wait_for_jobs(Duration::from_secs(600));
+    let options = fivebar::roadmap::build::BuildOptions {
+        epsilon: Some(0.45),
+        threshold: Some(threshold),
+        ..Default::default()
+    };
+    let (roadmap, _) = fivebar::roadmap::cache::load_or_build(
+        &design,
+        &options,
+        &cache,
+        &mut |_| {},
+        &Default::default(),
+    )
+    .unwrap();
+    let (start, goal) = clear_far_nodes(&roadmap, threshold);
+    h.state_mut().shared.start = Some(start);
+    h.state_mut().shared.goal = Some(goal);
+    h.run_steps(1);
+    h.get_by_label("Plan").click();
+    h.run_steps(2);
+    h.state_mut().wait_for_jobs(Duration::from_secs(300));
+    h.run_steps(1);
+    let first = h
+        .state()
+        .timed()
+        .avoiding
+        .clone()
+        .expect("an avoiding plan");
+    let sh = h
+        .state()
+        .shared
+        .plans
+        .clone()
+        .unwrap()
+        .0
+        .unwrap()
+        .shortening
+        .unwrap();
+    let first = first.unwrap_or_else(|e| panic!("timing: {e}; {sh:?}"));
+    // No faster than accelerating and braking at the limit over the inputs' net turn.
+    let turn = |k: usize| {
+        let (a, b) = (first.samples[0].q[k], first.samples.last().unwrap().q[k]);
+        (b - a).abs()
+    };
+    let a_max = first.model.limits.max_acceleration[0];
+    let lower = 2.0 * (turn(0).max(turn(1)) / a_max).sqrt();
+    assert!(first.duration_s >= lower, "{} < {lower}", first.duration_s);
+    assert!(
+        first.peak_torque[0].max(first.peak_torque[1])
+            <= first.model.limits.max_torque[0] * (1.0 + 1e-9)
+    );
+    // The certified plan's smoothed curve was checked exactly against T: it keeps T where
+    // the shortened path did; where that was below T already (at this coarse ε the graph
+    // path dips between edges), the curve is no closer to I than the path less its largest
+    // deviation from it (distance to I is 1-Lipschitz).
+    let smoothed = first.smoothing.min_clearance.expect("re-checked");
+    let shortened = sh.min_clearance.expect("checked");
+    if shortened >= threshold {
+        assert!(smoothed >= threshold, "{:?}", first.smoothing);
+        assert_eq!(first.smoothing.keeps_threshold, Some(true));
+    } else {
+        assert_eq!(first.smoothing.keeps_threshold, Some(smoothed >= threshold));
+        assert!(
+            smoothed >= shortened - first.smoothing.max_deviation,
+            "{:?}",
+            first.smoothing
+        );
+    }
+    let line = format!("switch avoiding: {:.3} s", first.duration_s);
+    h.get_by_label_contains(&line);
+
+    // A bad torque limit is named, nothing changes.
+    h.state_mut().panels.motors.fields[2] = "-1".into();
+    click_in_panel(&mut h, "Apply motors");
+    h.run_steps(2);
+    assert!(
+        h.state()
+            .panels
+            .motors
+            .error
+            .as_deref()
+            .is_some_and(|e| e.contains("max_torque")),
+        "{:?}",
+        h.state().panels.motors.error
+    );
+    h.get_by_label_contains("max_torque");
+    assert!(std::sync::Arc::ptr_eq(
+        h.state().timed().shown().unwrap(),
+        &first
+    ));
+    // A weaker motor: re-timed on a worker, slower, and within the new limit.
+    h.state_mut().panels.motors.fields[2] = "0.4".into();
+    click_in_panel(&mut h, "Apply motors");
+    h.run_steps(2);
+    h.state_mut().wait_for_jobs(Duration::from_secs(120));
+    h.run_steps(1);
+    let weak = h.state().timed().shown().expect("re-timed").clone();
+    assert_eq!(weak.model.limits.max_torque, [0.4, 0.4]);
+    assert!(
+        weak.duration_s > first.duration_s,
+        "{} vs {}",
+        weak.duration_s,
+        first.duration_s
+    );
+    assert!(weak.peak_torque[0].max(weak.peak_torque[1]) <= 0.4 * (1.0 + 1e-9));
+
+    // Real time: the clock runs in seconds × the speed factor, the frame follows s(t).
+    click_in_panel(&mut h, "real time (the timed switch)");
+    h.run_steps(1);
+    click_in_panel(&mut h, "Play");
+    h.run_steps(3);
+    let (t, clock) = h.state().animation_state().unwrap();
+    let clock = clock.expect("timed");
+    assert!(clock > 0.0 && clock < weak.duration_s, "{clock}");
+    let (s, _, _) = weak.timed.s_at(clock);
+    let (s0, s1) = weak.smoothed.input_path.range();
+    assert!((t - (s - s0) / (s1 - s0)).abs() < 1e-9, "{t} vs s(t)");
+    click_in_panel(&mut h, "Pause");
+    h.run_steps(1);
+
+    // The timed-switch window and the force ellipse (the animation's linkage).
+    click_in_panel(&mut h, "timed switch");
+    h.run_steps(2);
+    show_picture(&mut h);
+    let img = h.render().expect("render the window");
+    if let Err(e) = common::snapshot::check_snapshot("app_timed_switch", "kittest-wgpu", &img) {
+        panic!("{e}");
+    }
+    let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-out");
+    let _ = std::fs::create_dir_all(&out);
+    img.save(out.join("app-timed-switch.png")).unwrap();
 }

@@ -18,6 +18,7 @@ use std::time::Duration;
 use super::animation::Animation;
 use super::shared::Shared;
 use super::worker::Job;
+use crate::dynamics::Dynamics;
 use crate::model::{Config, Design};
 use crate::progress::Control;
 use crate::render::coloring::Coloring;
@@ -63,7 +64,12 @@ pub type PlanOutcome = (
 );
 /// A plan job's result: the plans, the planning kit they used (kept for the next plan), and
 /// the generation of the end points they were planned for.
-pub(super) type PlanJobOutcome = (PlanOutcome, Option<Arc<PlanningKit>>, u64);
+pub(super) type PlanJobOutcome = (
+    PlanOutcome,
+    Option<Arc<PlanningKit>>,
+    u64,
+    super::timing::TimedOutcome,
+);
 pub(super) type PrepareOutcome = Result<Arc<PlanningKit>, Arc<JobError>>;
 
 /// The planner and the shorteners of one roadmap (keeping T when avoiding, with and without
@@ -116,6 +122,11 @@ impl PlanningKit {
         Arc::ptr_eq(self.planner.roadmap(), roadmap)
     }
 
+    /// The shortener that keeps T with the exact check (what re-checks a smoothed path).
+    pub fn avoiding_shortener(&self) -> &Shortener {
+        &self.avoiding
+    }
+
     /// Both plans from `start` to `goal`, each shortened on C.
     pub fn plan_both(&self, start: &Config, goal: &Config, control: &Control) -> PlanOutcome {
         let run = |avoid: bool| {
@@ -152,6 +163,8 @@ pub(super) struct Jobs {
     pub(super) plan: Option<(Job<PlanJobOutcome>, Arc<Control>)>,
     pub(super) threshold: Option<(Job<ThresholdOutcome>, Arc<Control>)>,
     pub(super) prepare: Option<Job<PrepareOutcome>>,
+    /// Timing the shown plans again under new motors (the dynamics they were asked with).
+    pub(super) retime: Option<Job<(super::timing::TimedOutcome, Arc<Dynamics>, u64)>>,
 }
 
 impl Jobs {
@@ -161,6 +174,7 @@ impl Jobs {
             || self.plan.is_some()
             || self.threshold.is_some()
             || self.prepare.is_some()
+            || self.retime.is_some()
     }
 }
 
@@ -200,6 +214,7 @@ impl Shared {
         let generation = self.endpoints_generation;
         let held = self.planning.clone().filter(|k| k.serves(&r));
         let design = self.design.clone();
+        let dynamics = self.dynamics.clone();
         let control = Arc::new(Control::default());
         let c = control.clone();
         let label = if held.is_some() {
@@ -214,13 +229,62 @@ impl Shared {
                     Ok(k) => Arc::new(k),
                     Err(e) => {
                         let e = Arc::new(JobError::from(e));
-                        return ((Err(e.clone()), Err(e)), None, generation);
+                        return (
+                            (Err(e.clone()), Err(e)),
+                            None,
+                            generation,
+                            Default::default(),
+                        );
                     }
                 },
             };
-            (kit.plan_both(&s, &g, &c), Some(kit), generation)
+            let plans = kit.plan_both(&s, &g, &c);
+            // Smoothed and timed here, the avoiding curve re-checked by the exact check.
+            let timed =
+                super::timing::time_plans(&plans, &dynamics, Some(kit.avoiding_shortener()));
+            (plans, Some(kit), generation, timed)
         });
         self.jobs.plan = Some((job, control));
+    }
+
+    /// Time the shown plans again under the current motors, on a worker (the avoiding path's
+    /// smoothed curve re-checked when the plans are certified).
+    pub(super) fn start_retime(&mut self) {
+        let Some(plans) = self.plans.clone() else {
+            return;
+        };
+        let dynamics = self.dynamics.clone();
+        let checker = self.planning.clone().filter(|_| self.plans_certified);
+        let generation = self.endpoints_generation;
+        self.jobs.retime = Some(Job::spawn("retime", "timing the plans", move || {
+            let timed = super::timing::time_plans(
+                &plans,
+                &dynamics,
+                checker.as_ref().map(|k| k.avoiding_shortener()),
+            );
+            (timed, dynamics, generation)
+        }));
+    }
+
+    fn finish_retime(
+        &mut self,
+        (timed, dynamics, generation): (super::timing::TimedOutcome, Arc<Dynamics>, u64),
+    ) {
+        self.jobs.retime = None;
+        if generation != self.endpoints_generation || !Arc::ptr_eq(&dynamics, &self.dynamics) {
+            return;
+        }
+        if let Some(t) = timed.shown() {
+            self.say(format!(
+                "re-timed under the new motors: {:.4} s, peak torques {:.3} / {:.3} N·m",
+                t.duration_s, t.peak_torque[0], t.peak_torque[1]
+            ));
+        }
+        if let Some(a) = &mut self.anim {
+            a.timing = timed.shown().cloned();
+            a.clock_s = a.clock_at_fraction().unwrap_or(0.0);
+        }
+        self.timed = timed;
     }
 
     /// Block until the running build or plan is done (for tests and scripted use).
@@ -244,6 +308,11 @@ impl Shared {
             && let Some(r) = job.wait(timeout)
         {
             self.finish_prepare(r);
+        }
+        if let Some(job) = &self.jobs.retime
+            && let Some(r) = job.wait(timeout)
+        {
+            self.finish_retime(r);
         }
     }
 
@@ -308,7 +377,14 @@ impl Shared {
             return;
         }
         self.live_ms = Some(r.elapsed_ms);
-        self.install_plans(r.plans, false);
+        // Timed on the live worker for the motors it was asked with; older motors' times are
+        // not shown.
+        let timed = if Arc::ptr_eq(&r.dynamics, &self.dynamics) {
+            r.timed
+        } else {
+            Default::default()
+        };
+        self.install_plans(r.plans, false, timed);
     }
 
     fn finish_build(&mut self, r: BuildOutcome) {
@@ -335,7 +411,7 @@ impl Shared {
         }
     }
 
-    fn finish_plan(&mut self, (r, kit, generation): PlanJobOutcome) {
+    fn finish_plan(&mut self, (r, kit, generation, timed): PlanJobOutcome) {
         self.jobs.plan = None;
         if let Some(kit) = kit {
             self.hold_kit(kit);
@@ -366,18 +442,37 @@ impl Shared {
             };
             self.say(line);
         }
+        for (t, name) in [(&timed.avoiding, "with"), (&timed.free, "without")] {
+            match t {
+                Some(Ok(t)) => self.say(format!(
+                    "switch {name} avoidance: {:.4} s, peak torques {:.3} / {:.3} N·m",
+                    t.duration_s, t.peak_torque[0], t.peak_torque[1]
+                )),
+                Some(Err(e)) => self.say(format!("timing {name} avoidance: {e}")),
+                None => {}
+            }
+        }
         // A start or goal inside the kerf: the plan panel offers to move it out.
         self.kerf_offer = match r.0.as_ref().err().map(|e| &**e) {
             Some(JobError::Plan(PlanError::InsideKerf { which, .. })) => Some(which),
             _ => None,
         };
-        self.install_plans(r, true);
+        self.install_plans(r, true, timed);
     }
 
     /// Make `r` the shown plans (`certified`: from the checked plan job), with the animation
     /// and the trajectory along the first that succeeded.
-    fn install_plans(&mut self, r: PlanOutcome, certified: bool) {
+    pub(super) fn install_plans(
+        &mut self,
+        r: PlanOutcome,
+        certified: bool,
+        timed: super::timing::TimedOutcome,
+    ) {
         let path = r.0.as_ref().or(r.1.as_ref()).ok().map(|p| p.path.clone());
+        let (real_time, speed) = self
+            .anim
+            .as_ref()
+            .map_or((false, 0.2), |a| (a.real_time, a.speed));
         self.anim = path.map(|p| Animation {
             frames: resample_by_arc_length(
                 &p.iter().map(|z| Config { z: *z }).collect::<Vec<_>>(),
@@ -385,8 +480,12 @@ impl Shared {
             ),
             t: 0.0,
             playing: false,
-            speed: 0.2,
+            speed,
+            real_time,
+            clock_s: 0.0,
+            timing: timed.shown().cloned(),
         });
+        self.timed = timed;
         self.trajectory = r.0.as_ref().or(r.1.as_ref()).ok().map(|p| {
             crate::roadmap::trajectory::trajectory(
                 &self.design,
@@ -472,6 +571,9 @@ impl Shared {
         }
         if let Some(r) = self.jobs.prepare.as_ref().and_then(|j| j.try_take()) {
             self.finish_prepare(r);
+        }
+        if let Some(r) = self.jobs.retime.as_ref().and_then(|j| j.try_take()) {
+            self.finish_retime(r);
         }
         if let Some(r) = self.live.as_ref().and_then(|l| l.take()) {
             self.show_live(r);

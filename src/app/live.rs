@@ -1,7 +1,8 @@
 //! Live re-planning while start or goal is dragged: one named worker thread that holds the
 //! planning kit of the current roadmap and plans, for the latest end points it was given,
 //! both paths (with and without avoidance) shortened on C *without* the exact clearance
-//! check — what the user sees follow the marker, drawn as uncertified. Requests and results
+//! check, and times them under the motors it is given — what the user sees follow the
+//! marker, drawn as uncertified. Requests and results
 //! are single slots (the newest replaces an older one not yet taken), so the worker never
 //! queues stale work and the UI thread never waits on it. The exact check is the ordinary plan
 //! job ([`super::jobs`]), started when the drag pauses or ends. The kit's planner is prepared
@@ -12,6 +13,7 @@ use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
 use super::jobs::{PlanOutcome, PlanningKit};
+use crate::dynamics::Dynamics;
 use crate::model::Config;
 
 /// One live plan: for which end points (their generation) and how long it took.
@@ -22,11 +24,15 @@ pub(super) struct LiveResult {
     pub(super) plans: PlanOutcome,
     /// Wall time of both plans, milliseconds.
     pub(super) elapsed_ms: f64,
+    /// Both paths smoothed and timed (unchecked) under `dynamics`.
+    pub(super) timed: super::timing::TimedOutcome,
+    /// The motors it was timed with.
+    pub(super) dynamics: Arc<Dynamics>,
 }
 
 #[derive(Default)]
 struct Slots {
-    request: Option<(Config, Config, u64)>,
+    request: Option<(Config, Config, u64, Arc<Dynamics>)>,
     result: Option<LiveResult>,
     stop: bool,
 }
@@ -55,7 +61,7 @@ impl LivePlanner {
             .spawn(move || {
                 let (lock, wake) = &*worker_slots;
                 loop {
-                    let (start, goal, generation) = {
+                    let (start, goal, generation, dynamics) = {
                         let mut s = lock.lock().expect("live slots");
                         while s.request.is_none() && !s.stop {
                             s = wake.wait(s).expect("live slots");
@@ -67,12 +73,16 @@ impl LivePlanner {
                     };
                     let t = Instant::now();
                     let plans = worker_kit.plan_unchecked(&start, &goal);
+                    // Re-timed with every live plan (a few ms: docs/benchmarks.md).
+                    let timed = super::timing::time_plans(&plans, &dynamics, None);
                     let elapsed_ms = t.elapsed().as_secs_f64() * 1e3;
                     let mut s = lock.lock().expect("live slots");
                     s.result = Some(LiveResult {
                         generation,
                         plans,
                         elapsed_ms,
+                        timed,
+                        dynamics,
                     });
                     wake.notify_all();
                     drop(s);
@@ -96,9 +106,15 @@ impl LivePlanner {
 
     /// Plan from `start` to `goal` for end-point generation `generation` (replacing a request
     /// not yet started).
-    pub(super) fn request(&self, start: Config, goal: Config, generation: u64) {
+    pub(super) fn request(
+        &self,
+        start: Config,
+        goal: Config,
+        generation: u64,
+        dynamics: Arc<Dynamics>,
+    ) {
         let (lock, wake) = &*self.slots;
-        lock.lock().expect("live slots").request = Some((start, goal, generation));
+        lock.lock().expect("live slots").request = Some((start, goal, generation, dynamics));
         wake.notify_all();
     }
 

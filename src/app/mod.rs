@@ -35,6 +35,8 @@ pub mod picture;
 mod probe;
 pub mod shared;
 pub mod study_window;
+mod time_plot;
+pub mod timing;
 mod trajectory_plot;
 pub mod worker;
 
@@ -174,7 +176,18 @@ impl FivebarApp {
         self.shared.wait_for_live_plan(timeout)
     }
 
-    /// Whether the shown plans passed the exact clearance check for the current end points.
+    /// The shown plans smoothed and timed under the motors panel's motors.
+    pub fn timed(&self) -> &timing::TimedOutcome {
+        self.shared.timed()
+    }
+
+    /// The animation's path fraction and, along a timed switch, its clock in seconds (tests).
+    pub fn animation_state(&self) -> Option<(f64, Option<f64>)> {
+        let a = self.shared.anim.as_ref()?;
+        Some((a.t, a.timing.as_ref().map(|_| a.clock_s)))
+    }
+
+    /// Whether the shown plans passed the exact clearance check for their end points.
     pub fn plans_certified(&self) -> bool {
         self.shared.plans_certified()
     }

@@ -1,7 +1,10 @@
 //! What egui paints over the rendered picture, through the same cameras ([`Layout`]): the
 //! markers of a configuration in every view and the linkage with its velocity ellipse in the
 //! mechanism view (the shapes come from [`crate::render::linkage`], shared with the
-//! offscreen renderer).
+//! offscreen renderer), and beside it the force ellipse {f : |J_Pᵀf| ≤ 1 N·m} of the motors'
+//! dynamics ([`crate::dynamics::Dynamics::force_ellipse`], orange, drawn at the velocity
+//! ellipse's size: its major axis lies along the velocity ellipse's minor one; unbounded at
+//! an output singularity, drawn there as a line along the direction the leg holds by itself).
 
 use egui::{Color32, Pos2, Stroke};
 
@@ -95,4 +98,37 @@ pub(super) fn paint_linkage(
             Stroke::new(2.0, shade(palette::ELLIPSE)),
         ));
     }
+    if let Ok(pose) = shared.dynamics().pose(c) {
+        let fe = shared.dynamics().force_ellipse(&pose);
+        let size = 0.08 * extent;
+        let color = if ghost {
+            FORCE_ELLIPSE.gamma_multiply(0.35)
+        } else {
+            FORCE_ELLIPSE
+        };
+        let stroke = Stroke::new(1.6, color);
+        match fe.semi_major {
+            Some(major) if major.is_finite() && major > 0.0 => {
+                let pts: Vec<Pos2> = crate::render::linkage::ellipse_polyline(
+                    shapes.p,
+                    size,
+                    size * fe.semi_minor / major,
+                    fe.major_axis_angle_rad,
+                    48,
+                )
+                .into_iter()
+                .map(p)
+                .collect();
+                painter.add(egui::Shape::dashed_line(&pts, stroke, 5.0, 3.0));
+            }
+            _ => {
+                let (c, s) = (fe.major_axis_angle_rad.cos(), fe.major_axis_angle_rad.sin());
+                let end = |k: f64| [shapes.p[0] + k * size * c, shapes.p[1] + k * size * s];
+                painter.line_segment([p(end(-1.5)), p(end(1.5))], stroke);
+            }
+        }
+    }
 }
+
+/// The force ellipse's colour (the velocity ellipse's is the renderer's).
+pub(super) const FORCE_ELLIPSE: Color32 = Color32::from_rgb(225, 120, 10);

@@ -112,6 +112,16 @@ impl Picture {
                     e.major_axis_angle_rad.to_degrees()
                 );
             }
+            if let Ok(pose) = shared.dynamics().pose(c) {
+                let f = shared.dynamics().force_ellipse(&pose);
+                text += &format!(
+                    "\nforce per N·m: {} along {:.1}°, {:.2} N across",
+                    f.semi_major
+                        .map_or("unbounded".to_string(), |m| format!("{m:.2} N")),
+                    f.major_axis_angle_rad.to_degrees(),
+                    f.semi_minor
+                );
+            }
             if let Some(r) = &shared.roadmap {
                 let m = r.modes();
                 let (k, d) = r

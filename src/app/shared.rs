@@ -10,7 +10,9 @@ use std::sync::Arc;
 use super::animation::Animation;
 use super::jobs::{JobError, Jobs, PlanOutcome, PlanningKit};
 use super::live::LivePlanner;
+use super::timing::TimedOutcome;
 use super::worker::RenderWorker;
+use crate::dynamics::{Dynamics, MassModel};
 use crate::model::{Config, Design};
 use crate::render::coloring::{Coloring, scene_points};
 use crate::render::stages::{Stage, stage_scene};
@@ -70,6 +72,10 @@ pub struct Shared {
     pub(super) picks: Vec<Config>,
     /// Last plans (avoiding, not avoiding).
     pub plans: Option<PlanOutcome>,
+    /// The design's dynamics under the motors panel's limits: what plans are timed with.
+    pub(super) dynamics: Arc<Dynamics>,
+    /// The last plans smoothed and timed (empty when none are).
+    pub(super) timed: TimedOutcome,
     pub(super) anim: Option<Animation>,
     pub(super) trajectory: Option<Trajectory>,
     /// Status line (errors and results), newest last.
@@ -97,6 +103,8 @@ impl Shared {
     /// The state for `design`, with nothing built or picked.
     pub(super) fn new(design: Design) -> Self {
         let mut shared = Self {
+            dynamics: Arc::new(dynamics_of(&design)),
+            timed: TimedOutcome::default(),
             scene: Arc::new(Scene::new(&design)),
             status: vec![format!("design `{}` loaded", design.name())],
             design,
@@ -155,6 +163,7 @@ impl Shared {
     /// Replace the design: everything built, picked or planned for the old one goes.
     pub(super) fn set_design(&mut self, design: Design) {
         self.view.stage = None;
+        self.dynamics = Arc::new(dynamics_of(&design));
         self.design = design;
         self.roadmap = None;
         self.planning = None;
@@ -175,6 +184,7 @@ impl Shared {
     /// check running for them is cancelled.
     pub(super) fn drop_plans(&mut self) {
         self.plans = None;
+        self.timed = TimedOutcome::default();
         self.plans_certified = false;
         self.anim = None;
         self.trajectory = None;
@@ -283,7 +293,7 @@ impl Shared {
         self.endpoints_generation += 1;
         self.cancel_check();
         if let (Some(live), Some(s), Some(g)) = (&self.live, self.start, self.goal) {
-            live.request(s, g, self.endpoints_generation);
+            live.request(s, g, self.endpoints_generation, self.dynamics.clone());
             self.check_due = Some(std::time::Instant::now() + CHECK_AFTER_REST);
             if self.plans_certified {
                 self.plans_certified = false;
@@ -294,6 +304,22 @@ impl Shared {
             self.rebuild_scene();
             self.say("plan dropped: its end points moved (Plan again)");
         }
+    }
+
+    /// The dynamics plans are timed with (the design's mass model, the motors panel's limits).
+    pub fn dynamics(&self) -> &Arc<Dynamics> {
+        &self.dynamics
+    }
+
+    /// The timings of the shown plans.
+    pub fn timed(&self) -> &TimedOutcome {
+        &self.timed
+    }
+
+    /// New motors (mass model and limits): the shown plans are timed again on a worker.
+    pub(super) fn set_motors(&mut self, model: MassModel) {
+        self.dynamics = Arc::new(Dynamics::new(&self.design, model));
+        self.start_retime();
     }
 
     /// The configuration the animation shows now.
@@ -366,4 +392,13 @@ impl Shared {
         self.scene = Arc::new(s);
         self.scene_version += 1;
     }
+}
+
+/// The design's mass model ([dynamics] of its file, else the defaults; a bad table falls back
+/// to the defaults, and the motors panel says why).
+fn dynamics_of(design: &Design) -> Dynamics {
+    Dynamics::new(
+        design,
+        MassModel::of_design(design).unwrap_or_else(|_| MassModel::defaults(design)),
+    )
 }

@@ -9,8 +9,11 @@
 //! ([`TimePlanError::CrossesInputSingularity`]). The spline passes through every point of the
 //! polyline, so its length stays within a small fraction of it (reported); between points it
 //! can bend towards I, so the smoothed curve, sampled [`SAMPLES_PER_SPAN`] times per span,
-//! is checked exactly again, segment by segment, by the shortener's own exact check, and a
-//! clearance below T is an error, never passed on.
+//! is checked exactly again, segment by segment, by the shortener's own exact check. A
+//! clearance below T is an error when the shortened path kept T (smoothing lost it); when the
+//! shortened path was below T already (a coarse graph path between edges, an end point in the
+//! kerf: the plan's kerf warning says so), the curve is kept and both minima are reported
+//! (`keeps_threshold: false`), with the curve's largest deviation from the polyline.
 
 use std::time::Instant;
 
@@ -86,6 +89,15 @@ pub struct SmoothReport {
     pub segments_checked: usize,
     /// Failed homotopy paths in that check (each counted as clearance 0).
     pub failed_paths: usize,
+    /// Whether the smoothed curve keeps T (`None`: not checked).
+    pub keeps_threshold: Option<bool>,
+    /// Where it does not: the shortened path's own certified least clearance, which was
+    /// below T already (a graph path below T between edges at a coarse ε, or an end point
+    /// inside the kerf: the plan's kerf warning); the smoothed curve is then kept.
+    pub min_clearance_shortened: Option<f64>,
+    /// Largest distance of the curve's samples from the shortened polyline, ℝ⁶ (distance to
+    /// I is 1-Lipschitz: the curve's clearance is at least the polyline's less this).
+    pub max_deviation: f64,
     /// Milliseconds to spline and sample the curve.
     pub smooth_ms: f64,
     /// Milliseconds of the exact check.
@@ -169,6 +181,21 @@ pub fn smooth_path(
         length_shortened,
     )?);
     let length_smoothed = polyline_length(&curve);
+    // Every SAMPLES_PER_SPAN-th sample is a knot (an input point); the others lie between.
+    let knot_points: Vec<[f64; 6]> = curve.iter().step_by(SAMPLES_PER_SPAN).copied().collect();
+    let max_deviation = curve
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| k % SAMPLES_PER_SPAN != 0)
+        .map(|(k, z)| {
+            let span = k / SAMPLES_PER_SPAN;
+            crate::roadmap::accel::point_segment_distance(
+                z,
+                &knot_points[span],
+                &knot_points[span + 1],
+            )
+        })
+        .fold(0.0, f64::max);
     let smooth_ms = started.elapsed().as_secs_f64() * 1e3;
     let mut report = SmoothReport {
         length_shortened,
@@ -179,6 +206,9 @@ pub fn smooth_path(
         min_clearance: None,
         segments_checked: 0,
         failed_paths: 0,
+        keeps_threshold: None,
+        min_clearance_shortened: None,
+        max_deviation,
         smooth_ms,
         check_ms: 0.0,
     };
@@ -197,15 +227,24 @@ pub fn smooth_path(
             report.min_clearance = Some(least);
             report.segments_checked = values.len();
             report.failed_paths = failed;
-            report.check_ms = started.elapsed().as_secs_f64() * 1e3;
             let threshold = sh.options().threshold;
+            report.keeps_threshold = Some(least >= threshold);
             if least < threshold {
-                return Err(TimePlanError::ClearanceLost {
-                    clearance: least,
-                    threshold,
-                    s: polyline_length(&curve[..=k]),
-                });
+                // Below T: an error if the shortened path kept T (smoothing lost it), else the
+                // curve is kept with both minima reported.
+                let before = sh
+                    .certified_segment_clearances(path)
+                    .map(|(v, _, _)| v.into_iter().fold(f64::INFINITY, f64::min));
+                report.min_clearance_shortened = before;
+                if before.is_none_or(|b| b >= threshold) {
+                    return Err(TimePlanError::ClearanceLost {
+                        clearance: least,
+                        threshold,
+                        s: polyline_length(&curve[..=k]),
+                    });
+                }
             }
+            report.check_ms = started.elapsed().as_secs_f64() * 1e3;
         }
     }
     Ok(SmoothedPath {

@@ -1,12 +1,13 @@
 //! The left-hand control panels, one file each, each a struct that owns its state and draws
 //! from it with the [`Shared`] state handed down (egui's demo-app shape): [`design`],
-//! [`roadmap`], [`plan`], [`animation`], [`export`], and the design-study entry (whose
+//! [`roadmap`], [`plan`], [`animation`], [`motors`], [`export`], and the design-study entry (whose
 //! window is [`super::study_window`]); [`Panels`] stacks them, then the picture's readout of
 //! what lies under the pointer.
 
 pub mod animation;
 pub mod design;
 pub mod export;
+pub mod motors;
 pub mod plan;
 pub mod roadmap;
 
@@ -23,6 +24,8 @@ pub struct Panels {
     pub plan: plan::PlanPanel,
     /// Playing the path, the trajectory window.
     pub animation: animation::AnimationPanel,
+    /// The motors plans are timed under.
+    pub motors: motors::MotorsPanel,
     /// Exports.
     pub export: export::ExportPanel,
     /// The design-study folder and its window.
@@ -37,6 +40,7 @@ impl Panels {
             roadmap: roadmap::RoadmapPanel::default(),
             plan: plan::PlanPanel,
             animation: animation::AnimationPanel::default(),
+            motors: motors::MotorsPanel::default(),
             export: export::ExportPanel,
             study: super::study_window::StudyWindow::default(),
         }
@@ -50,6 +54,8 @@ impl Panels {
         ui.separator();
         self.plan.ui(ui, shared);
         self.animation.ui(ui, shared);
+        ui.separator();
+        self.motors.ui(ui, shared);
         ui.separator();
         self.export.ui(ui, shared);
         ui.separator();

@@ -64,6 +64,23 @@ impl PlanPanel {
                 }
             ));
         }
+        if shared.plans.is_some() {
+            let timed = shared.timed();
+            for (t, name) in [(&timed.avoiding, "avoiding"), (&timed.free, "free")] {
+                match t {
+                    Some(Ok(t)) => {
+                        ui.label(format!(
+                            "switch {name}: {:.3} s, peak τ {:.2} / {:.2} N·m",
+                            t.duration_s, t.peak_torque[0], t.peak_torque[1]
+                        ));
+                    }
+                    Some(Err(e)) => {
+                        ui.colored_label(egui::Color32::DARK_RED, format!("switch {name}: {e}"));
+                    }
+                    None => {}
+                }
+            }
+        }
         if let Some(which) = shared.kerf_offer {
             ui.label(format!(
                 "The {which} lies inside the kerf around I (closer than T): it has no input mode."
