@@ -42,6 +42,7 @@ fn small_scene() -> Scene {
         color: palette::PATH,
         label: "test chord".into(),
         ellipses: true,
+        point_colors: Vec::new(),
     });
     scene
 }

@@ -285,6 +285,7 @@ impl Shared {
             a.clock_s = a.clock_at_fraction().unwrap_or(0.0);
         }
         self.timed = timed;
+        self.rebuild_scene();
     }
 
     /// Block until the running build or plan is done (for tests and scripted use).

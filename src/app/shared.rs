@@ -376,15 +376,28 @@ impl Shared {
                 (a, palette::PATH, "with"),
             ] {
                 if let Ok(p) = r {
+                    let timed = if label == "with" {
+                        &self.timed.avoiding
+                    } else {
+                        &self.timed.free
+                    };
+                    let speed = match timed {
+                        Some(Ok(t)) => speed_colors(&p.path, t),
+                        _ => None,
+                    };
                     s.paths.push(ScenePath {
                         configs: p.path.iter().map(|z| Config { z: *z }).collect(),
                         color: if certified { color } else { grey(color) },
                         label: format!(
-                            "path {label} avoidance ({:.3}){}",
+                            "path {label} avoidance ({:.3}){}{}",
                             p.path_length,
-                            if certified { "" } else { ", uncertified" }
+                            if certified { "" } else { ", uncertified" },
+                            speed.as_ref().map_or(String::new(), |(_, max)| format!(
+                                "; in the workspace coloured by the speed of P, 0–{max:.2} m/s"
+                            ))
                         ),
                         ellipses: label == "with",
+                        point_colors: speed.map(|(c, _)| c).unwrap_or_default(),
                     });
                 }
             }
@@ -392,6 +405,42 @@ impl Shared {
         self.scene = Arc::new(s);
         self.scene_version += 1;
     }
+}
+
+/// A colour per point of `path` by the end-effector speed |Ṗ| of its timed switch there
+/// (viridis from 0 to the 95th percentile, so that a short burst does not flatten the
+/// rest), and that speed, m/s.
+fn speed_colors(
+    path: &[[f64; 6]],
+    timed: &crate::roadmap::timing::TimedPlan,
+) -> Option<(Vec<crate::render::Rgba>, f64)> {
+    let samples = &timed.samples;
+    if samples.len() < 2 {
+        return None;
+    }
+    // |Ṗ| between consecutive samples at the control rate.
+    let speeds: Vec<f64> = samples
+        .windows(2)
+        .map(|w| {
+            let dt = (w[1].t - w[0].t).max(f64::MIN_POSITIVE);
+            (w[1].p[0] - w[0].p[0]).hypot(w[1].p[1] - w[0].p[1]) / dt
+        })
+        .collect();
+    let mut sorted = speeds.clone();
+    sorted.sort_by(f64::total_cmp);
+    let max = sorted[(sorted.len() - 1) * 95 / 100];
+    let mut s = 0.0;
+    let mut out = Vec::with_capacity(path.len());
+    for (k, z) in path.iter().enumerate() {
+        if k > 0 {
+            s += crate::model::config::distance(&path[k - 1], z);
+        }
+        let i = samples.partition_point(|p| p.s < s).min(speeds.len() - 1);
+        out.push(palette::viridis(
+            (speeds[i] / max.max(f64::MIN_POSITIVE)).min(1.0),
+        ));
+    }
+    Some((out, max))
 }
 
 /// The design's mass model ([dynamics] of its file, else the defaults; a bad table falls back

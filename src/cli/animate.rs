@@ -89,6 +89,7 @@ pub fn animate_cmd(
             plan.path_length
         ),
         ellipses: true,
+        point_colors: Vec::new(),
     });
     let mut renderer = renderer()?;
     let report = animate(

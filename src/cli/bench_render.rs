@@ -82,6 +82,7 @@ pub fn bench_render(quick: bool, json: bool) -> Result<()> {
         color: palette::PATH,
         label: "chord".into(),
         ellipses: true,
+        point_colors: Vec::new(),
     });
     let gif = std::env::temp_dir().join(format!("fivebar-bench-{}.gif", std::process::id()));
     let t = std::time::Instant::now();

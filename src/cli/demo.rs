@@ -384,6 +384,7 @@ fn images(
                 color: palette::PATH_NO_AVOID,
                 label: format!("path without avoidance ({:.3})", p.path_length),
                 ellipses: false,
+                point_colors: Vec::new(),
             });
         }
         if let Some(p) = avoiding {
@@ -392,6 +393,7 @@ fn images(
                 color: palette::PATH,
                 label: format!("path with avoidance ({:.3})", p.path_length),
                 ellipses: true,
+                point_colors: Vec::new(),
             });
         }
         s.marker = Some(*start);

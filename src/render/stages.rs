@@ -183,6 +183,7 @@ pub fn stage_scene(
                     color: palette::PATH,
                     label: format!("path ({length:.3})"),
                     ellipses: true,
+                    point_colors: Vec::new(),
                 });
                 format!("path avoiding I: length {length:.4}")
             }

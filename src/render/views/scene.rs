@@ -18,6 +18,10 @@ pub struct ScenePath {
     pub label: String,
     /// Draw velocity ellipses along it in the workspace view.
     pub ellipses: bool,
+    /// A colour per configuration (segment k takes point k's), drawn in the workspace view
+    /// instead of `color`: the app's path coloured by the timed switch's end-effector speed.
+    /// Empty: `color` throughout.
+    pub point_colors: Vec<Rgba>,
 }
 
 /// A set of graph edges to draw (chords between configurations), one colour.

@@ -48,7 +48,13 @@ pub fn draw_workspace(
     let extent = cam.x_range[1] - cam.x_range[0];
     for path in &scene.paths {
         let pts: Vec<Vec3> = path.configs.iter().map(|c| xy(&c.z)).collect();
-        panel.lines(polyline_segments(&pts, 4.0 * s, path.color));
+        let mut segs = polyline_segments(&pts, 4.0 * s, path.color);
+        if path.point_colors.len() == path.configs.len() {
+            for (seg, color) in segs.iter_mut().zip(&path.point_colors) {
+                seg.color = *color;
+            }
+        }
+        panel.lines(segs);
         if path.ellipses && path.configs.len() >= 2 {
             let every = (path.configs.len() / 8).max(1);
             let picked: Vec<Config> = path.configs.iter().step_by(every).copied().collect();
