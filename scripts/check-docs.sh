@@ -46,6 +46,15 @@ for case, avoid_decimals in (("case1", 4), ("case2", 4)):
         "least clearance": f"≥ {math.floor(r['clearance_along_path_min'] * 10**avoid_decimals) / 10**avoid_decimals:.{avoid_decimals}f}",
         "T": f"{r['threshold']:.4f}",
     }
+    if case == "case1":
+        figures["switch times"] = (
+            f"{r['switch_time_avoiding_s']:.3f} s avoiding I, {r['switch_time_not_avoiding_s']:.3f} s not"
+        )
+    dynamics_doc = Path("docs/dynamics.md").read_text()
+    for side in ("avoiding", "not_avoiding"):
+        t = f"{r[f'switch_time_{side}_s']:.4f} s"
+        if t not in dynamics_doc:
+            fail(f"docs/dynamics.md: {case} switch time {side} `{t}` (screenshots/{case}/report.json) is not quoted")
     for what, text in figures.items():
         if text not in readme:
             fail(f"README: {case} {what} `{text}` (from screenshots/{case}/report.json) is not quoted")

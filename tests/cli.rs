@@ -120,6 +120,62 @@ fn design_files_load_and_errors_are_plain() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `time` refuses a bad `[dynamics]` table or motor limit by name, before any roadmap is
+/// built (the cache folder stays empty).
+#[test]
+fn time_refuses_bad_dynamics_and_limits_at_once() {
+    let dir = std::env::temp_dir().join(format!("fivebar-cli-time-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cache = dir.join("cache");
+    let base =
+        "a_x = 0\na_y = 0\nb_x = 1\nb_y = 0\nl1 = 1\nl2 = 1\nl3 = 1\nl4 = 1\np = 0.5\nq = 0.2\n";
+    let ends = ["--start-fk", "0.3,0.2,+", "--goal-fk", "0.5,0.1,+"];
+    for (table, names) in [
+        ("[dynamics]\npayload_mass = -1.0\n", "payload_mass"),
+        ("[dynamics]\nmass = 1.0\n", "unknown key `mass`"),
+        ("[dynamics.motors]\nmax_torque = 0\n", "max_torque"),
+        ("[dynamics.link_cf]\ninertia = nan\n", "not a finite number"),
+        ("dynamics = 3\n", "a table"),
+    ] {
+        let file = dir.join("design.toml");
+        std::fs::write(&file, format!("{base}{table}")).unwrap();
+        let mut args = vec![
+            "time",
+            file.to_str().unwrap(),
+            "--cache",
+            cache.to_str().unwrap(),
+        ];
+        args.extend(ends);
+        let (ok, _, err) = fivebar(&args);
+        assert!(!ok && err.contains(names), "{table}: {err}");
+    }
+    let file = dir.join("design.toml");
+    std::fs::write(&file, base).unwrap();
+    for (flag, value, names) in [
+        ("--max-torque", "-1", "max_torque: must be positive"),
+        ("--max-speed", "inf", "max_speed: not a finite number"),
+        ("--grid", "2", "at least 3 points"),
+        ("--rate", "0", "positive number of Hz"),
+    ] {
+        let mut args = vec![
+            "time",
+            file.to_str().unwrap(),
+            "--cache",
+            cache.to_str().unwrap(),
+            flag,
+            value,
+        ];
+        args.extend(ends);
+        let (ok, _, err) = fivebar(&args);
+        assert!(!ok && err.contains(names), "{flag} {value}: {err}");
+    }
+    assert!(
+        !cache.exists() || std::fs::read_dir(&cache).unwrap().next().is_none(),
+        "a roadmap was built"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// `bottleneck-count` (a 40-minute homotopy) refuses bad input before it starts: no design,
 /// two designs, an unknown one, an unwritable design file.
 #[test]

@@ -96,6 +96,10 @@ pub fn run(a: &PlanArgs, json: bool) -> Result<()> {
 pub fn compute(a: &PlanArgs) -> Result<Planned> {
     let design = crate::load_design(&a.design)?;
     let (s, g) = a.endpoints.configs(&design)?;
+    if a.timed {
+        // A bad [dynamics] table or limit is refused before any roadmap is built.
+        a.motors.resolve(&design)?;
+    }
     let avoid = !a.no_avoid;
     let opts = a.roadmap.build_options();
     let (roadmap, provenance) =
