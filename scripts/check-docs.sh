@@ -10,16 +10,21 @@
 #   (`fivebar build --help`), the study size limit (2000) and the example studies' design
 #   counts in docs/studies.md (`fivebar study slurm`, which counts them without running).
 #
-#   scripts/check-docs.sh [path/to/fivebar]     (default target/release/fivebar)
+#   With FRESH_DIR (a `fivebar demo case2` output CI just computed), the committed
+#   screenshots/case2/report.json must agree with it on every figure checked here, so the
+#   README cannot drift from the code.
+#
+#   scripts/check-docs.sh [path/to/fivebar [FRESH_DIR]]     (default target/release/fivebar)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=$(realpath "${1:-target/release/fivebar}")
 [ -x "$bin" ] || { echo "check-docs: no fivebar binary at $bin" >&2; exit 1; }
-python3 - "$bin" <<'PY'
+python3 - "$bin" "${2:-}" <<'PY'
 import json, math, re, subprocess, sys, tempfile
 from pathlib import Path
 
 binary = sys.argv[1]
+fresh_dir = sys.argv[2] if len(sys.argv) > 2 and sys.argv[2] else None
 failures = []
 
 def fail(why):
@@ -39,6 +44,19 @@ def group(n):  # 32388 -> "32 388", as the docs write counts
 # 1. Demo figures against the reports in screenshots/.
 for case, avoid_decimals in (("case1", 4), ("case2", 4)):
     r = json.loads(Path(f"screenshots/{case}/report.json").read_text())
+    if fresh_dir and case == "case2":
+        # The report CI just computed, figure for figure against the committed one.
+        fresh = json.loads(Path(fresh_dir, "report.json").read_text())
+        for key, digits in (("path_length_graph_avoiding", 3), ("path_length_avoiding", 3),
+                            ("threshold", 4), ("epsilon", 4), ("nodes", 0), ("ambient_distance", 3),
+                            ("switch_time_avoiding_s", 4), ("switch_time_not_avoiding_s", 4)):
+            a, b = round(r[key], digits), round(fresh[key], digits)
+            if a != b:
+                failures.append(f"screenshots/case2/report.json {key} = {a}, the fresh demo gives {b}: re-render")
+        a = math.floor(r["clearance_along_path_min"] * 1e4)
+        b = math.floor(fresh["clearance_along_path_min"] * 1e4)
+        if a != b:
+            failures.append(f"screenshots/case2/report.json clearance {a}e-4, the fresh demo gives {b}e-4: re-render")
     graph, short = r["path_length_graph_avoiding"], r["path_length_avoiding"]
     figures = {
         "avoiding graph → shortened": f"{graph:.3f} → {short:.3f}",

@@ -562,9 +562,17 @@ fn plan_accepts_ik_and_fk_forms_of_start_and_goal() {
         assert!((f(&w[1], 2) - f(&w[0], 2)).abs() < 0.5, "φ continuous");
         assert!(f(&w[1], 0) >= f(&w[0], 0));
     }
-    let changes = rows.windows(2).filter(|w| w[0][6] != w[1][6]).count();
+    // Each sign change of ACP or of BDF in the CSV's mode column is one crossing counted by
+    // the plan (both densify the path at the same spacing): the counts are equal.
+    let changes: usize = rows
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (w[0][6].as_bytes(), w[1][6].as_bytes());
+            usize::from(a[0] != b[0]) + usize::from(a[1] != b[1])
+        })
+        .sum();
     let crossed = by_forms["output_crossings"]["total"].as_u64().unwrap() as usize;
-    assert!(changes <= crossed && (changes == 0) == (crossed == 0));
+    assert_eq!(changes, crossed);
     assert!(by_numbers["path_length"].as_f64().unwrap() > 0.0);
     assert!(by_numbers["path"].as_array().unwrap().len() > 2);
     assert_eq!(by_numbers["path_length"], by_forms["path_length"]);

@@ -53,18 +53,21 @@ fn demo_json_is_the_report_it_writes() {
         assert!(f(&w[0]["gap_mean_abs"]) <= f(&w[1]["gap_mean_abs"]));
     }
     let ambient = f(&r["ambient_distance"]);
+    // Both plans exist (the case pair is in one input mode, clear of the kerf at T = 0.3).
+    assert_eq!(
+        r["plan_errors"].as_array().unwrap().len(),
+        0,
+        "{}",
+        r["plan_errors"]
+    );
     for which in ["avoiding", "not_avoiding"] {
-        match r[format!("path_length_{which}")].as_f64() {
-            Some(len) => {
-                assert!(len >= ambient - 1e-9, "{which}: {len} < {ambient}");
-                let c = &r[format!("output_crossings_{which}")];
-                assert_eq!(
-                    c["total"].as_u64(),
-                    Some(c["acp"].as_u64().unwrap() + c["bdf"].as_u64().unwrap())
-                );
-            }
-            None => assert!(!r["plan_errors"].as_array().unwrap().is_empty()),
-        }
+        let len = f(&r[format!("path_length_{which}")]);
+        assert!(len >= ambient - 1e-9, "{which}: {len} < {ambient}");
+        let c = &r[format!("output_crossings_{which}")];
+        assert_eq!(
+            c["total"].as_u64(),
+            Some(c["acp"].as_u64().unwrap() + c["bdf"].as_u64().unwrap())
+        );
     }
     assert!(
         r["images"].as_array().unwrap().is_empty(),
@@ -193,12 +196,11 @@ fn converge_json_has_a_cell_per_epsilon_and_pair() {
             "finer ε, more nodes"
         );
         for c in cells {
-            if let Some(len) = c["path_length"].as_f64() {
-                // Shortening never lengthens (the shortener's guard).
-                assert!(len <= f(&c["path_length_graph"]) + 1e-9);
-            } else {
-                assert!(c["error"].is_string());
-            }
+            // Both plans exist at these ε (the case pair keeps T = 0.1 on both roadmaps), and
+            // shortening never lengthens (the shortener's guard).
+            assert!(c["error"].is_null(), "{}", c["error"]);
+            let len = f(&c["path_length"]);
+            assert!(len <= f(&c["path_length_graph"]) + 1e-9);
         }
     }
 }

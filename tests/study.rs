@@ -65,11 +65,16 @@ fn run_on(threads: usize, s: &Study, dir: &Path) -> fivebar::study::RunSummary {
 
 #[test]
 fn bad_study_files_get_specific_errors() {
-    let cases: [(&str, &str, &str); 9] = [
+    let cases: [(&str, &str, &str); 10] = [
         (
             "l1 = [0.4, 0.5]",
             "l9 = [0.4, 0.5]",
             "unknown dimension `l9`",
+        ),
+        (
+            "l1 = [0.4, 0.5]",
+            "l1 = [-0.5, 0.4]",
+            "l1 = [-0.5, 0.4]: the lower bound -0.5 is not a length",
         ),
         ("l1 = [0.4, 0.5]", "l1 = [0.5, 0.5]", "is empty"),
         ("l1 = [0.4, 0.5]", "l1 = [0.4]", "range [lo, hi]"),

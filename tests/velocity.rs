@@ -201,27 +201,53 @@ fn the_ellipse_is_the_image_of_the_unit_circle() {
 
 #[test]
 fn jacobian_is_refused_exactly_on_i() {
-    let d = test_designs(1, 0).remove(0);
+    // A design whose joints lie on the x axis at φ = ψ = 0 in exact arithmetic: A = 0,
+    // C = (1, 0), F = (2, 0), D = (4, 0), B = (3, 0), so C, F, D are collinear exactly and g,
+    // a polynomial in these small binary fractions, is exactly 0.
+    let d = fivebar::model::Design::new(
+        "collinear",
+        fivebar::model::DesignParams {
+            a_x: 0.0,
+            a_y: 0.0,
+            b_x: 3.0,
+            b_y: 0.0,
+            l1: 1.0,
+            l2: 1.0,
+            l3: 1.0,
+            l4: 2.0,
+            p: 0.5,
+            q: 0.25,
+        },
+    )
+    .unwrap();
     let sys = d.system();
-    // Far from I the Jacobian exists; its failure mode is a typed error, never NaN.
-    let c = d.forward_kinematics(1.0, 2.0).unwrap()[0].config;
-    assert!(d.jacobian(&sys, &c).is_ok());
-    let mut rng = Rng::new(9);
-    let design = random_design(&mut rng);
-    let on_i = common::config_on_input_singularity(&design, 0.0)
-        .expect("the random design has a configuration on I");
-    // The construction is on I: g vanishes to rounding, against its scale 4(p² + q²) l2 l4.
-    let p = design.params();
-    let g_scale = 4.0 * (p.p * p.p + p.q * p.q) * p.l2 * p.l4;
-    let g = design.g(&design.system(), &on_i);
-    assert!(g.abs() <= 1e-12 * g_scale, "g = {g:e} (scale {g_scale:e})");
-    match design.jacobian(&design.system(), &on_i) {
-        Ok(j) => {
-            // Rounding leaves g ≈ 1e-17 instead of 0: the Jacobian is then huge, never NaN.
-            assert!(j.iter().flatten().all(|v| v.is_finite()));
-            let norm = j.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
-            assert!(norm > 1e6, "|J| = {norm:e} at an input singularity");
-        }
-        Err(e) => assert!(e.to_string().contains("input-singular"), "{e}"),
-    }
+    let on_i = fivebar::model::Config {
+        z: [1.5, 0.25, 1.0, 0.0, 1.0, 0.0],
+    };
+    assert_eq!(
+        d.relative_residual(&sys, &on_i),
+        0.0,
+        "the configuration is on C"
+    );
+    assert_eq!(d.g(&sys, &on_i), 0.0);
+    assert_eq!(
+        d.jacobian(&sys, &on_i),
+        Err(fivebar::model::VelocityError::InputSingular { g: 0.0 })
+    );
+    // Near I, |J| grows as 1/g: |J|·|g| tends to a constant as ψ → 0 on a branch (g ~ √ψ).
+    let size = |psi: f64| {
+        let c = d.fk_on_branch(0.0, psi, 1).unwrap();
+        let g = d.g(&sys, &c);
+        let j = d.jacobian(&sys, &c).unwrap();
+        let norm = j.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+        (g.abs(), norm)
+    };
+    let (g1, j1) = size(1e-4);
+    let (g2, j2) = size(1e-6);
+    assert!(g2 < 0.2 * g1, "g shrinks towards I: {g1:e} → {g2:e}");
+    let (k1, k2) = (j1 * g1, j2 * g2);
+    assert!(
+        (k1 / k2 - 1.0).abs() < 0.05,
+        "|J|·|g| = {k1:e} and {k2:e}: not ~ 1/g"
+    );
 }

@@ -238,6 +238,22 @@ fn sub_scaled(x: &mut [C64], m: C64, u: &[C64]) {
         target_feature = "avx2",
         target_feature = "fma"
     )))]
+    sub_scaled_portable(x, m, u)
+}
+
+/// The portable row update (what builds without AVX2 + FMA run); compiled and tested in
+/// every build, so the path CI's x86-64-v3 build does not take is still checked.
+#[inline(always)]
+#[cfg_attr(
+    all(
+        target_arch = "x86_64",
+        target_feature = "avx2",
+        target_feature = "fma",
+        not(test)
+    ),
+    allow(dead_code)
+)]
+fn sub_scaled_portable(x: &mut [C64], m: C64, u: &[C64]) {
     for (x, u) in x.iter_mut().zip(u) {
         *x -= m * u;
     }
@@ -383,16 +399,27 @@ mod tests {
             let a: Vec<C64> = (0..n).map(|_| rng.complex_normal()).collect();
             let b: Vec<C64> = (0..n).map(|_| rng.complex_normal()).collect();
             let m = rng.complex_normal();
-            let mut x = a.clone();
-            sub_scaled(&mut x, m, &b);
-            for j in 0..n {
-                let want = a[j] - m * b[j];
-                let size = abs(&a[j]) + abs(&m) * abs(&b[j]);
-                // each side within a few units of rounding (ε/2) of the exact value
-                assert!(
-                    abs(&(x[j] - want)) <= 4.0 * f64::EPSILON * size,
-                    "n = {n}, j = {j}"
-                );
+            // Both the dispatched update (AVX2 + FMA on x86-64-v3) and the portable one,
+            // against the product written out in real arithmetic.
+            let updates: [(&str, fn(&mut [C64], C64, &[C64])); 2] = [
+                ("dispatched", sub_scaled),
+                ("portable", sub_scaled_portable),
+            ];
+            for (name, update) in updates {
+                let mut x = a.clone();
+                update(&mut x, m, &b);
+                for j in 0..n {
+                    let want = C64::new(
+                        a[j].re - (m.re * b[j].re - m.im * b[j].im),
+                        a[j].im - (m.re * b[j].im + m.im * b[j].re),
+                    );
+                    let size = abs(&a[j]) + abs(&m) * abs(&b[j]);
+                    // within a few units of rounding (ε/2) of the exact value
+                    assert!(
+                        abs(&(x[j] - want)) <= 4.0 * f64::EPSILON * size,
+                        "{name}: n = {n}, j = {j}"
+                    );
+                }
             }
         }
     }

@@ -252,6 +252,14 @@ impl Study {
                     "[vary] {key} = [{lo}, {hi}] is empty: the range needs finite lo < hi"
                 )));
             }
+            // A link length must be positive for every design of the range: a range that
+            // reaches 0 makes part of the study impossible, which is an error of the file.
+            if key.starts_with('l') && lo <= 0.0 {
+                return Err(StudyError::Invalid(format!(
+                    "[vary] {key} = [{lo}, {hi}]: the lower bound {lo} is not a length; link \
+                     lengths must be positive over the whole range"
+                )));
+            }
             dimensions.push(Dimension {
                 name: key.clone(),
                 index,
