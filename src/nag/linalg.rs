@@ -401,7 +401,8 @@ mod tests {
             let m = rng.complex_normal();
             // Both the dispatched update (AVX2 + FMA on x86-64-v3) and the portable one,
             // against the product written out in real arithmetic.
-            let updates: [(&str, fn(&mut [C64], C64, &[C64])); 2] = [
+            type Update = fn(&mut [C64], C64, &[C64]);
+            let updates: [(&str, Update); 2] = [
                 ("dispatched", sub_scaled),
                 ("portable", sub_scaled_portable),
             ];
