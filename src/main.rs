@@ -166,6 +166,45 @@ fn run(cli: Cli) -> Result<()> {
     }
 }
 
+#[cfg(not(unix))]
+fn private_runtime_dir() {}
+
+/// libwayland and Mesa print `error: XDG_RUNTIME_DIR is invalid or not set` when the GPU is
+/// opened on a machine without a session (a server, CI, a container): harmless, but it reads
+/// as a failure. Without a usable one, point it at a private 0700 folder of our own before
+/// any thread or GPU exists.
+#[cfg(unix)]
+fn private_runtime_dir() {
+    use std::os::unix::fs::PermissionsExt;
+    let usable = std::env::var_os("XDG_RUNTIME_DIR")
+        .map(std::path::PathBuf::from)
+        .and_then(|p| std::fs::metadata(p).ok())
+        .is_some_and(|m| m.is_dir() && m.permissions().mode() & 0o077 == 0);
+    if usable {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("fivebar-runtime-{}", user_id()));
+    let made = std::fs::create_dir_all(&dir)
+        .and_then(|()| std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700)));
+    if made.is_ok() {
+        // SAFETY: called at the start of main, before any other thread exists.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
+    }
+}
+
+/// The real user id, from /proc (no libc dependency): one runtime folder per user.
+#[cfg(unix)]
+fn user_id() -> String {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("Uid:"))
+                .and_then(|l| l.split_whitespace().nth(1).map(str::to_owned))
+        })
+        .unwrap_or_else(|| "user".into())
+}
+
 fn main() -> ExitCode {
     // `fivebar … | head` closes stdout early: println! then panics with "failed printing to
     // stdout". End quietly with the shell's status for SIGPIPE instead of a backtrace.
@@ -183,6 +222,7 @@ fn main() -> ExitCode {
         default_hook(info);
     }));
     let cli = Cli::parse();
+    private_runtime_dir();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

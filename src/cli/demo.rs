@@ -116,8 +116,48 @@ pub fn run(a: &DemoCmdArgs, json: bool) -> Result<()> {
         frames: a.frames,
     })?;
     if json {
-        crate::print_json(&report)?;
+        return crate::print_json(&report);
     }
+    // The result on stdout (progress and stage lines went to stderr).
+    let fmt =
+        |v: Option<f64>, digits: usize| v.map_or("—".to_string(), |x| format!("{x:.digits$}"));
+    println!(
+        "{}: ε = {:.4}, T = {:.4}, {} nodes; {} input, {} output, {} input/output modes",
+        report.case,
+        report.epsilon,
+        report.threshold,
+        report.nodes,
+        report.input_modes,
+        report.output_modes,
+        report.io_modes
+    );
+    println!(
+        "path avoiding I: length {} (graph {}), clearance ≥ {}, switch {} s; not avoiding: \
+         length {}, switch {} s",
+        fmt(report.path_length_avoiding, 4),
+        fmt(report.path_length_graph_avoiding, 4),
+        // a lower bound, rounded down
+        fmt(
+            report
+                .clearance_along_path_min
+                .map(|c| (c * 1e4).floor() / 1e4),
+            4
+        ),
+        fmt(report.switch_time_avoiding_s, 4),
+        fmt(report.path_length_not_avoiding, 4),
+        fmt(report.switch_time_not_avoiding_s, 4)
+    );
+    for e in report.plan_errors.iter().chain(&report.timing_errors) {
+        println!("failed: {e}");
+    }
+    if let Some(w) = &report.kerf_warning {
+        println!("warning: {w}");
+    }
+    println!(
+        "wrote {} and {} pictures",
+        a.out.join("report.json").display(),
+        report.images.len()
+    );
     Ok(())
 }
 
