@@ -603,7 +603,9 @@ fn dragging_the_goal_replans_live_and_certifies_after_the_check() {
 fn a_study_folder_opens_in_its_window_and_a_click_loads_the_design() {
     use fivebar::study::Study;
     use fivebar::study::runner::{prepare_folder, run_designs};
-    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("app-study");
+    // A relative folder (cargo runs tests from the crate root), so that the picture, which
+    // shows the folder's field, is the same on every machine.
+    let dir = std::path::PathBuf::from("target/test-cache/app-study");
     std::fs::remove_dir_all(&dir).ok();
     let study = Study::from_toml_str(
         r#"
@@ -659,10 +661,13 @@ compute = ["workspace_area"]
     assert!(h.state().shared.design().name().contains("app-study #"));
     let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-out");
     std::fs::create_dir_all(&out).unwrap();
-    h.render()
-        .unwrap()
-        .save(out.join("app-study-window.png"))
-        .unwrap();
+    let img = h.render().unwrap();
+    img.save(out.join("app-study-window.png")).unwrap();
+    // The picture itself, under the shared tolerance: the plot, the selected cell, the
+    // loaded design behind.
+    if let Err(e) = common::snapshot::check_snapshot("app_study_window", "kittest-wgpu", &img) {
+        panic!("{e}");
+    }
 }
 
 /// A start inside the kerf is named as such, and the plan panel's offer moves it out by
