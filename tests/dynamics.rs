@@ -619,3 +619,41 @@ fn a_path_across_i_or_on_it_gets_the_named_error() {
     );
     assert!(e.to_string().contains("s = "), "{e}");
 }
+
+#[test]
+fn an_end_effector_speed_limit_slows_the_switch_and_holds() {
+    let (design, path, _) = demo_paths("case1");
+    let dynamics = Dynamics::new(&design, MassModel::defaults(&design));
+    let free = timed(&dynamics, &path, 1000, Discretization::Interpolation);
+    // The unlimited switch's top speed of P, from the sampled positions (central differences).
+    let top_speed = |plan: &TimedPlan| {
+        plan.samples
+            .windows(3)
+            .map(|w| {
+                let dt = w[2].t - w[0].t;
+                (w[2].p[0] - w[0].p[0]).hypot(w[2].p[1] - w[0].p[1]) / dt
+            })
+            .fold(0.0, f64::max)
+    };
+    let v_free = top_speed(&free);
+    let limit = 0.5 * v_free;
+    let limits = MotorLimits {
+        max_end_effector_speed: Some(limit),
+        ..dynamics.model().limits
+    };
+    let options = TimingOptions::default();
+    let slow = time_path(&dynamics, &path, &limits, &options, None).unwrap();
+    assert!(
+        slow.duration_s > free.duration_s,
+        "{} vs {}",
+        slow.duration_s,
+        free.duration_s
+    );
+    // P never exceeds the limit (1 % for the differences and between grid points).
+    let v = top_speed(&slow);
+    assert!(v <= 1.01 * limit, "P at {v} m/s, limit {limit}");
+    assert!(
+        v >= 0.95 * limit,
+        "the limit binds: top speed {v} of {limit}"
+    );
+}

@@ -41,7 +41,7 @@ fn modes_equal_the_exact_topology_and_no_edge_joins_the_branches() {
     // ε near W/2 (the paper's resolution, the coarsest the method allows) and a thin kerf.
     for (name, eps, exact) in [("case1", 0.12, (2, 4, 8)), ("case2", 0.2, (2, 6, 9))] {
         let r = build(name, eps, Some(0.05), true);
-        let s = r.shortcut_edges_removed.expect("tube test on by default");
+        let s = r.off_c_chords_removed.expect("tube test on by default");
         println!(
             "{name}: {} nodes, {} of {} edges follow C; {s:?}; modes {}/{}/{}",
             r.nodes, r.edges, r.radius_graph_edges, r.input_modes, r.output_modes, r.io_modes
@@ -93,10 +93,10 @@ fn the_papers_plain_radius_graph_joins_the_branches() {
     // Without the tube and sign tests, chords between the two sheets survive pruning at the
     // paper's T = r(ε) and merge what should be two input modes (or at least join them).
     let r = build("case1", 0.12, None, false);
-    assert!(r.shortcut_edges_removed.is_none());
+    assert!(r.off_c_chords_removed.is_none());
     assert!(
         r.kept_edges_joining_branches > 0,
-        "expected shortcuts between the sheets: {:?}",
+        "expected off-C chords between the sheets: {:?}",
         r.input_mode_branches
     );
 }

@@ -29,7 +29,7 @@ pub struct BuildArgs {
     /// Sample with the general coordinate-slice sampler instead of the closed-form charts.
     #[arg(long)]
     pub general_sampler: bool,
-    /// The paper's plain radius graph: keep the chords that leave C (shortcuts through
+    /// The paper's plain radius graph: keep the chords that leave C (off-C chords through
     /// ambient space between sheets of C), for comparison (docs/roadmap.md).
     #[arg(long)]
     pub paper_edges: bool,
@@ -122,7 +122,7 @@ fn build(
         report.mean_degree,
         report.edges_pruned
     );
-    if let Some(s) = &report.shortcut_edges_removed {
+    if let Some(s) = &report.off_c_chords_removed {
         println!(
             "chords removed: {} outside the tube (δ = {:.4}), {} failed projections; {} cross I \
              ({} with ends on opposite branches); kept edges joining branches: {}",

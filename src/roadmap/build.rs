@@ -63,7 +63,7 @@ pub struct StageTimes {
     /// Radius graph.
     pub graph_ms: f64,
     /// Tube and sign tests of the chords.
-    pub shortcut_ms: f64,
+    pub chord_filter_ms: f64,
     /// Generic solves of the clearance homotopies.
     pub clearance_setup_ms: f64,
     /// Node clearances.
@@ -103,7 +103,7 @@ pub struct BuildReport {
     /// Edges of the plain radius graph, before the chords that do not follow C were removed.
     pub radius_graph_edges: usize,
     /// The tube and sign tests ([`super::chord_filter`]); `None` when switched off.
-    pub shortcut_edges_removed: Option<ChordStats>,
+    pub off_c_chords_removed: Option<ChordStats>,
     /// Bracket width δ of the accelerated clearance (0 when off). δ comes from the chords and
     /// turning of the sampled curve of I with the turning doubled: a heuristic bound, checked
     /// against the exact homotopies in tests, not a proof.
@@ -284,7 +284,7 @@ fn build_stages(
         "radius graph: {radius_graph_edges} edges (r = {radius:.6})"
     ));
     let t = Instant::now();
-    let (graph, flags, shortcuts) = if options.follow_c {
+    let (graph, flags, off_c_chords) = if options.follow_c {
         let test = ChordTest::for_epsilon(epsilon);
         let (g, f, s) = remove_off_c_chords(design, graph, &test, control);
         progress(&format!(
@@ -304,7 +304,7 @@ fn build_stages(
         };
         (graph, flags, None)
     };
-    times.shortcut_ms = ms(t);
+    times.chord_filter_ms = ms(t);
     check()?;
     let t = Instant::now();
     let solvers = Solvers::new(design, options.seed)?;
@@ -404,7 +404,7 @@ fn build_stages(
         mean_degree: 2.0 * graph.n_edges() as f64 / n.max(1) as f64,
         edges_pruned: keep.iter().filter(|k| !**k).count(),
         radius_graph_edges,
-        shortcut_edges_removed: shortcuts,
+        off_c_chords_removed: off_c_chords,
         accel_delta: accel.as_ref().map_or(0.0, |a| a.delta),
         accel_delta_is_heuristic: accel.is_some(),
         isolated_nodes_removed: input.labels.iter().filter(|l| l.is_none()).count(),

@@ -1,5 +1,5 @@
 //! Edges that follow C: the radius graph's chords of ℝ⁶ that stand for paths on C, and the
-//! ones that do not (shortcuts through ambient space between parts of C that are close in ℝ⁶).
+//! ones that do not (off-C chords through ambient space between parts of C that are close in ℝ⁶).
 //!
 //! An edge of the radius graph is a chord c(t) = (1 − t) c0 + t c1 of ℝ⁶. The paper weighs it
 //! by the chord's distance to I, on the heuristic that the chord approximates the geodesic of
@@ -61,7 +61,7 @@ pub enum ChordVerdict {
     Follows,
     /// A path on C that crosses I (opposite signs of g at the ends, or along the projection).
     CrossesI,
-    /// A sampled chord point is farther than δ from C: a shortcut through ambient space.
+    /// A sampled chord point is farther than δ from C: an off-C chord through ambient space.
     OutsideTube,
     /// A projection did not converge (counted; the edge is removed, conservatively).
     ProjectionFailed,
