@@ -16,7 +16,7 @@ pub struct SampleArgs {
     /// Design file (TOML) or built-in name (case1, case2).
     pub design: String,
     /// ε: every configuration is within ε of a sample point. Default: ε = factor · W / 2
-    /// with W the weak-feature-size estimate from geometric 2-bottlenecks (slow: minutes).
+    /// with W the weak-feature-size estimate from geometric 2-bottlenecks (5–20 s here).
     #[arg(long, allow_hyphen_values = true)]
     pub eps: Option<f64>,
     /// Factor on ε = factor · W / 2 (1 is the paper's 2ε = W; the default 0.5 keeps r(ε) below
