@@ -6,15 +6,26 @@
 //! independent computation: cells of the (φ, ψ) torus by FK, glued along I, sized by area on C.
 
 use fivebar::model::Design;
-use fivebar::roadmap::build::{BuildOptions, BuildReport, build_roadmap};
+use fivebar::roadmap::build::{BuildOptions, BuildReport, ThresholdRule, build_roadmap};
 use fivebar::roadmap::mode_check::ModeCheck;
 
 fn build(name: &str, eps: f64, threshold: Option<f64>, follow_c: bool) -> BuildReport {
+    build_with_rule(name, eps, threshold, follow_c, ThresholdRule::default())
+}
+
+fn build_with_rule(
+    name: &str,
+    eps: f64,
+    threshold: Option<f64>,
+    follow_c: bool,
+    threshold_rule: ThresholdRule,
+) -> BuildReport {
     let design = Design::builtin(name).unwrap();
     let opts = BuildOptions {
         epsilon: Some(eps),
         threshold,
         follow_c,
+        threshold_rule,
         ..BuildOptions::default()
     };
     build_roadmap(&design, &opts, &mut |_| {}).unwrap().1
@@ -80,7 +91,13 @@ fn modes_equal_the_exact_topology_and_no_edge_joins_the_branches() {
 fn at_t_equal_r_input_and_output_modes_still_match() {
     // The paper's T = r(ε) at ε = 0.06 ≈ W/4 (Case 1): the kerf is 0.31 wide and still leaves
     // every mode, io included, one to one.
-    let r = build("case1", 0.06, None, true);
+    let r = build_with_rule("case1", 0.06, None, true, ThresholdRule::Radius);
+    assert_eq!(r.threshold, r.radius, "the rule this test names: T = r(ε)");
+    assert!(
+        (r.threshold - 0.31).abs() < 0.01,
+        "the kerf is {} wide",
+        r.threshold
+    );
     assert_eq!(r.kept_edges_joining_branches, 0);
     let t = &r.topology;
     assert_matches("case1", "input", &t.input, 0.0);
@@ -92,7 +109,8 @@ fn at_t_equal_r_input_and_output_modes_still_match() {
 fn the_papers_plain_radius_graph_joins_the_branches() {
     // Without the tube and sign tests, chords between the two sheets survive pruning at the
     // paper's T = r(ε) and merge what should be two input modes (or at least join them).
-    let r = build("case1", 0.12, None, false);
+    let r = build_with_rule("case1", 0.12, None, false, ThresholdRule::Radius);
+    assert_eq!(r.threshold, r.radius, "the rule this test names: T = r(ε)");
     assert!(r.off_c_chords_removed.is_none());
     assert!(
         r.kept_edges_joining_branches > 0,
