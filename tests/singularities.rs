@@ -26,17 +26,28 @@ proptest! {
     #[test]
     fn g_is_four_s_times_cdf_on_c(seed in any::<u64>()) {
         let mut rng = Rng::new(seed);
-        let design = random_design(&mut rng);
+        // Redraw until the design assembles on a usable interval of |CD| (a sliver would check
+        // nothing), then draw inputs until 20 configurations are checked.
+        let design = (0..100)
+            .map(|_| random_design(&mut rng))
+            .find(|d| common::assembly_width(d) >= 0.05)
+            .expect("a random design that assembles on a |CD| interval ≥ 0.05 wide");
         let sys = design.system();
-        for _ in 0..30 {
+        let mut checked = 0;
+        for _ in 0..4000 {
+            if checked >= 20 {
+                break;
+            }
             let (phi, psi) = (rng.uniform(-3.2, 3.2), rng.uniform(-3.2, 3.2));
             if let Ok(sols) = design.forward_kinematics(phi, psi) {
                 for s in sols {
                     let err = g_geometric_error(&design, &sys, &s.config);
                     prop_assert!(err < 1e-12, "relative error {:e}", err);
+                    checked += 1;
                 }
             }
         }
+        prop_assert!(checked >= 20, "only {} configurations checked", checked);
     }
 
     #[test]
