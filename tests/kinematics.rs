@@ -133,20 +133,7 @@ fn the_designs_that_failed_earlier_models_pass() {
     ] {
         let mut rng = Rng::new(seed);
         let design = random_design(&mut rng);
-        check_design(&design, &mut rng, 40);
-    }
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
-
-    /// Draws until 8 FK configurations and one IK point were checked (or 2000 of each); a design that
-    /// assembles on a |CD| interval ≥ 0.05 wide must have had some checked — an empty check
-    /// is allowed only for slivers, where random inputs miss C.
-    #[test]
-    fn random_designs_fk_ik_on_c_and_round_trips(seed in any::<u64>()) {
-        let mut rng = Rng::new(seed);
-        let design = random_design(&mut rng);
+        // The replay counts, to the property test's own target.
         let (mut n_fk, mut n_ik) = (0, 0);
         for _ in 0..50 {
             let (f, i) = check_design(&design, &mut rng, 40);
@@ -155,16 +142,45 @@ proptest! {
                 break;
             }
         }
-        if common::assembly_width(&design) >= 0.05 {
-            prop_assert!(n_fk > 0 && n_ik > 0, "seed {}: {} FK and {} IK checked", seed, n_fk, n_ik);
+        assert!(
+            n_fk >= 8 && n_ik >= 1,
+            "seed {seed}: {n_fk} FK and {n_ik} IK checked"
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// On a design redrawn until it assembles on a |CD| interval ≥ 0.05 wide, draws until 8 FK
+    /// configurations and one IK point were checked (or 2000 of each), and requires that target.
+    #[test]
+    fn random_designs_fk_ik_on_c_and_round_trips(seed in any::<u64>()) {
+        let mut rng = Rng::new(seed);
+        // Redraw until the design assembles on a usable interval (a sliver checks nothing).
+        let design = (0..100)
+            .map(|_| random_design(&mut rng))
+            .find(|d| common::assembly_width(d) >= 0.05)
+            .expect("a random design that assembles on a |CD| interval ≥ 0.05 wide");
+        let (mut n_fk, mut n_ik) = (0, 0);
+        for _ in 0..50 {
+            let (f, i) = check_design(&design, &mut rng, 40);
+            (n_fk, n_ik) = (n_fk + f, n_ik + i);
+            if n_fk >= 8 && n_ik >= 1 {
+                break;
+            }
         }
+        prop_assert!(n_fk >= 8 && n_ik >= 1, "seed {}: {} FK and {} IK checked", seed, n_fk, n_ik);
     }
 
     /// The same rule for the branch signs: regular configurations (|g| > 1e-9) checked.
     #[test]
     fn fk_branches_carry_the_sign_of_g(seed in any::<u64>()) {
         let mut rng = Rng::new(seed);
-        let design = random_design(&mut rng);
+        let design = (0..100)
+            .map(|_| random_design(&mut rng))
+            .find(|d| common::assembly_width(d) >= 0.05)
+            .expect("a random design that assembles on a |CD| interval ≥ 0.05 wide");
         let sys = design.system();
         let mut checked = 0;
         for _ in 0..2000 {
@@ -183,9 +199,7 @@ proptest! {
                 break;
             }
         }
-        if common::assembly_width(&design) >= 0.05 {
-            prop_assert!(checked > 0, "seed {}: no configuration checked", seed);
-        }
+        prop_assert!(checked >= 20, "seed {}: {} configurations checked", seed, checked);
     }
 }
 
