@@ -399,7 +399,19 @@ fn build_writes_the_cache_that_plan_reads() {
         let planned = b[side]["planned"].as_u64().unwrap();
         let failed = b[side]["failed"].as_array().unwrap().len() as u64;
         assert_eq!(planned + failed, 3, "{side}: {b}");
-        assert!(b[side]["query"]["median_ms"].as_f64().unwrap() >= 0.0);
+        // Order statistics of the same timings: median ≤ p95 ≤ max, and A* is part of the
+        // query (its median at most the query's max).
+        let q = &b[side]["query"];
+        let (median, p95, max) = (
+            q["median_ms"].as_f64().unwrap(),
+            q["p95_ms"].as_f64().unwrap(),
+            q["max_ms"].as_f64().unwrap(),
+        );
+        assert!(median <= p95 && p95 <= max, "{side}: {q}");
+        assert!(
+            b[side]["astar"]["median_ms"].as_f64().unwrap() <= max,
+            "{side}: {b}"
+        );
     }
     assert!(b["load_ms"].as_f64().unwrap() > 0.0 && b["file_bytes"].as_u64().unwrap() > 0);
     assert!(
