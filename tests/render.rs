@@ -182,6 +182,26 @@ fn tour_writes_every_stage_and_a_gif() {
             .unwrap()
             .contains("T = 0.2000")
     );
+    // What the pictures must show: the pruned stage adds the pruned edges (red) to the radius
+    // graph's picture, and the last stage adds the path (near-black ink) to the modes'.
+    let count = |k: usize, keep: &dyn Fn([u8; 3]) -> bool| {
+        let img = image::open(stages[k]["png"].as_str().unwrap())
+            .unwrap()
+            .to_rgb8();
+        img.pixels().filter(|p| keep([p[0], p[1], p[2]])).count()
+    };
+    let reddish = |[r, g, b]: [u8; 3]| r as i32 > g as i32 + 40 && r as i32 > b as i32 + 40;
+    let ink = |[r, g, b]: [u8; 3]| r < 50 && g < 50 && b < 50;
+    let (graph_red, pruned_red) = (count(1, &reddish), count(3, &reddish));
+    assert!(
+        pruned_red > graph_red + 500,
+        "pruned edges: {pruned_red} reddish pixels against the graph's {graph_red}"
+    );
+    let (modes_ink, path_ink) = (count(6, &ink), count(7, &ink));
+    assert!(
+        path_ink > modes_ink + 200,
+        "the path: {path_ink} ink pixels against the modes picture's {modes_ink}"
+    );
     let gif = std::fs::File::open(v["gif"].as_str().unwrap()).unwrap();
     use image::AnimationDecoder;
     let frames = image::codecs::gif::GifDecoder::new(std::io::BufReader::new(gif))
