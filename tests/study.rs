@@ -20,7 +20,7 @@ const SMALL: &str = r#"
 name = "small"
 base = "case1"
 [vary]
-l1 = [-0.1, 0.49]
+l1 = [0.49, 2.0]
 l2 = [0.33, 0.37]
 [sampling]
 plan = "grid"
@@ -147,7 +147,8 @@ fn runs_are_identical_on_any_thread_count_resume_and_record_failures() {
     let (one, two) = (out_dir("study-1-thread"), out_dir("study-2-threads"));
     let a = run_on(1, &s, &one);
     assert_eq!((a.designs, a.computed, a.already_done), (4, 4, 0));
-    // l1 = −0.1 is no design: recorded, and the study went on.
+    // l1 = 2.0 cannot assemble (|CD| ≥ l1 − l3 − |AB| = 1.55 > l2 + l4 ≈ 0.76): recorded,
+    // and the study went on.
     assert_eq!(a.failed, 2);
     run_on(2, &s, &two);
     assert_eq!(
@@ -190,7 +191,7 @@ fn runs_are_identical_on_any_thread_count_resume_and_record_failures() {
     for row in &lines[1..] {
         let f: Vec<&str> = row.split(',').collect();
         let l1: f64 = f[col("l1")].parse().unwrap();
-        if l1 < 0.0 {
+        if l1 > 1.0 {
             assert_eq!(f[col("assemblable")], "0");
             assert!(row.contains("design: "), "{row}");
             assert_eq!(f[col("nodes")], "");
@@ -239,7 +240,7 @@ fn runs_are_identical_on_any_thread_count_resume_and_record_failures() {
 fn workspace_areas_agree_with_a_finer_grid() {
     let area = |grid: usize| {
         let text = SMALL
-            .replace("l1 = [-0.1, 0.49]", "l1 = [0.46, 0.47]")
+            .replace("l1 = [0.49, 2.0]", "l1 = [0.46, 0.47]")
             .replace("topology_grid = 100", &format!("topology_grid = {grid}"))
             .replace("[\"workspace_area\", \"roadmap\"]", "[\"workspace_area\"]");
         let s = study(&text).unwrap();
@@ -323,7 +324,7 @@ fn the_study_commands_print_their_json() {
     std::fs::write(
         &file,
         SMALL
-            .replace("l1 = [-0.1, 0.49]", "l1 = [0.45, 0.48]")
+            .replace("l1 = [0.49, 2.0]", "l1 = [0.45, 0.48]")
             .replace("[\"workspace_area\", \"roadmap\"]", "[\"workspace_area\"]"),
     )
     .unwrap();
