@@ -409,6 +409,58 @@ fn turning_the_view_writes_cameras_only_and_the_png_export_matches_the_screen() 
     assert!(h.state().picture_is_current());
 }
 
+/// Case 2 at ε = 0.45 and T = `threshold` (cached under target/test-cache/`cache`): the
+/// roadmap built through the panel, start and goal set to two far nodes clear of the kerf
+/// ([`clear_far_nodes`]), planned and checked; the harness and the goal.
+fn planned_between_far_nodes(
+    cache: &str,
+    threshold: f64,
+) -> (Harness<'static, FivebarApp>, fivebar::model::Config) {
+    let mut app = FivebarApp::new("case2").unwrap();
+    app.panels.roadmap.eps_text = "0.45".into();
+    app.panels.roadmap.threshold_text = threshold.to_string();
+    let cache = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("target/test-cache")
+        .join(cache);
+    let _ = std::fs::remove_dir_all(&cache);
+    app.shared.cache_dir = cache.clone();
+    let design = app.design().clone();
+    let mut h = harness(app);
+    show_picture(&mut h);
+    h.get_by_label("Build roadmap").click();
+    h.run_steps(2);
+    h.state_mut().wait_for_jobs(Duration::from_secs(600));
+    assert!(h.state().has_roadmap(), "{:?}", h.state().shared.status);
+    assert!(
+        h.state().has_planner(),
+        "the planner is made with the roadmap"
+    );
+    // Two nodes of the largest input mode, well clear of the kerf and far apart (from the
+    // same cached roadmap the app loaded).
+    let options = fivebar::roadmap::build::BuildOptions {
+        epsilon: Some(0.45),
+        threshold: Some(threshold),
+        ..Default::default()
+    };
+    let (roadmap, _) = fivebar::roadmap::cache::load_or_build(
+        &design,
+        &options,
+        &cache,
+        &mut |_| {},
+        &Default::default(),
+    )
+    .unwrap();
+    let (start, goal) = clear_far_nodes(&roadmap, threshold);
+    h.state_mut().shared.start = Some(start);
+    h.state_mut().shared.goal = Some(goal);
+    h.run_steps(1);
+    h.get_by_label("Plan").click();
+    h.run_steps(2);
+    h.state_mut().wait_for_jobs(Duration::from_secs(300));
+    h.run_steps(1);
+    (h, goal)
+}
+
 /// Scroll the side panel to the widget labelled `label`, then click it.
 fn click_in_panel(h: &mut Harness<'_, FivebarApp>, label: &str) {
     h.get_by_label(label).scroll_to_me();
@@ -448,46 +500,7 @@ fn clear_far_nodes(
 #[test]
 fn dragging_the_goal_replans_live_and_certifies_after_the_check() {
     let threshold = 0.1;
-    let mut app = FivebarApp::new("case2").unwrap();
-    app.panels.roadmap.eps_text = "0.45".into();
-    app.panels.roadmap.threshold_text = threshold.to_string();
-    let cache = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-cache/app-live");
-    let _ = std::fs::remove_dir_all(&cache);
-    app.shared.cache_dir = cache.clone();
-    let design = app.design().clone();
-    let mut h = harness(app);
-    show_picture(&mut h);
-    h.get_by_label("Build roadmap").click();
-    h.run_steps(2);
-    h.state_mut().wait_for_jobs(Duration::from_secs(600));
-    assert!(h.state().has_roadmap(), "{:?}", h.state().shared.status);
-    assert!(
-        h.state().has_planner(),
-        "the planner is made with the roadmap"
-    );
-
-    // Start and goal: two nodes of the largest input mode, well clear of the kerf and far
-    // apart (from the same cached roadmap the app loaded).
-    let options = fivebar::roadmap::build::BuildOptions {
-        epsilon: Some(0.45),
-        threshold: Some(threshold),
-        ..Default::default()
-    };
-    let (roadmap, _) = fivebar::roadmap::cache::load_or_build(
-        &design,
-        &options,
-        &cache,
-        &mut |_| {},
-        &Default::default(),
-    )
-    .unwrap();
-    let (start, goal) = clear_far_nodes(&roadmap, threshold);
-    h.state_mut().shared.start = Some(start);
-    h.state_mut().shared.goal = Some(goal);
-    h.run_steps(1);
-    h.get_by_label("Plan").click();
-    h.run_steps(2);
-    h.state_mut().wait_for_jobs(Duration::from_secs(300));
+    let (mut h, goal) = planned_between_far_nodes("app-live", threshold);
     assert!(h.state().plans_certified(), "{:?}", h.state().shared.status);
 
     let ends_at = |app: &FivebarApp, c: &fivebar::model::Config| {
@@ -782,40 +795,7 @@ fn a_start_inside_the_kerf_is_named_and_moved_out_on_request() {
 #[test]
 fn plans_are_timed_under_the_motors_panel_and_play_in_real_time() {
     let threshold = 0.1;
-    let mut app = FivebarApp::new("case2").unwrap();
-    app.panels.roadmap.eps_text = "0.45".into();
-    app.panels.roadmap.threshold_text = threshold.to_string();
-    let cache =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-cache/app-timing");
-    let _ = std::fs::remove_dir_all(&cache);
-    app.shared.cache_dir = cache.clone();
-    let design = app.design().clone();
-    let mut h = harness(app);
-    show_picture(&mut h);
-    h.get_by_label("Build roadmap").click();
-    h.run_steps(2);
-    h.state_mut().wait_for_jobs(Duration::from_secs(600));
-    let options = fivebar::roadmap::build::BuildOptions {
-        epsilon: Some(0.45),
-        threshold: Some(threshold),
-        ..Default::default()
-    };
-    let (roadmap, _) = fivebar::roadmap::cache::load_or_build(
-        &design,
-        &options,
-        &cache,
-        &mut |_| {},
-        &Default::default(),
-    )
-    .unwrap();
-    let (start, goal) = clear_far_nodes(&roadmap, threshold);
-    h.state_mut().shared.start = Some(start);
-    h.state_mut().shared.goal = Some(goal);
-    h.run_steps(1);
-    h.get_by_label("Plan").click();
-    h.run_steps(2);
-    h.state_mut().wait_for_jobs(Duration::from_secs(300));
-    h.run_steps(1);
+    let (mut h, _) = planned_between_far_nodes("app-timing", threshold);
     let first = h
         .state()
         .timed()

@@ -289,6 +289,26 @@ fn demo_paths(case: &str) -> (Design, Vec<[f64; 6]>, Vec<[f64; 6]>) {
     )
 }
 
+/// The plan's input rates and torques at time `t`: q̇ = q′ṡ, q̈ = q′s̈ + q″ṡ², τ by inverse
+/// dynamics (what the plan asks of the motors at any t, not only at its samples).
+fn planned_rates_and_torques(
+    dynamics: &Dynamics,
+    plan: &TimedPlan,
+    t: f64,
+) -> ([f64; 2], [f64; 2]) {
+    let (s, sd, sdd) = plan.timed.s_at(t);
+    let p = plan.smoothed.input_path.at(s);
+    let qd = [p.dq[0] * sd, p.dq[1] * sd];
+    let qdd = [
+        p.dq[0] * sdd + p.ddq[0] * sd * sd,
+        p.dq[1] * sdd + p.ddq[1] * sd * sd,
+    ];
+    let pose = dynamics
+        .pose_at(p.q, plan.smoothed.input_path.branch)
+        .unwrap();
+    (qd, dynamics.inverse_dynamics(&pose, qd, qdd))
+}
+
 fn timed(
     dynamics: &Dynamics,
     path: &[[f64; 6]],
@@ -334,15 +354,7 @@ fn power_balance_along_a_timed_switch_under_gravity() {
             let t = 0.5 * (w[0].t + w[1].t);
             let dt = stage * 1e-2;
             let de_dt = (energy(t + dt, dt) - energy(t - dt, dt)) / (2.0 * dt);
-            let (s, sd, sdd) = plan.timed.s_at(t);
-            let p = plan.smoothed.input_path.at(s);
-            let qd = [p.dq[0] * sd, p.dq[1] * sd];
-            let qdd = [
-                p.dq[0] * sdd + p.ddq[0] * sd * sd,
-                p.dq[1] * sdd + p.ddq[1] * sd * sd,
-            ];
-            let pose = dynamics.pose_at(p.q, branch).unwrap();
-            let tau = dynamics.inverse_dynamics(&pose, qd, qdd);
+            let (qd, tau) = planned_rates_and_torques(&dynamics, &plan, t);
             let power = tau[0] * qd[0] + tau[1] * qd[1];
             let scale = tau[0].abs() * qd[0].abs() + tau[1].abs() * qd[1].abs();
             if scale < 1e-3 {
@@ -456,19 +468,7 @@ fn simulating_the_computed_torques_reproduces_the_planned_switch() {
         };
         let fine = deviation(&run(2.5e-5));
         let coarse = deviation(&run(1e-4));
-        let exact_tau = |t: f64| {
-            let (s, sd, sdd) = plan.timed.s_at(t);
-            let p = plan.smoothed.input_path.at(s);
-            let qd = [p.dq[0] * sd, p.dq[1] * sd];
-            let qdd = [
-                p.dq[0] * sdd + p.ddq[0] * sd * sd,
-                p.dq[1] * sdd + p.ddq[1] * sd * sd,
-            ];
-            let pose = dynamics
-                .pose_at(p.q, plan.smoothed.input_path.branch)
-                .unwrap();
-            dynamics.inverse_dynamics(&pose, qd, qdd)
-        };
+        let exact_tau = |t: f64| planned_rates_and_torques(&dynamics, &plan, t).1;
         // Under the plan's own torque τ(t) (evaluated at any t) the simulation converges to
         // the plan as the step shrinks: the timed trajectory is a solution of the dynamics.
         let exact_dev = |dt: f64| {
@@ -560,25 +560,9 @@ fn a_path_across_i_or_on_it_gets_the_named_error() {
         matches!(e, TimePlanError::CrossesInputSingularity { .. }),
         "{e}"
     );
-    // A path that starts exactly on I (a design whose joints are collinear in exact
-    // arithmetic at φ = ψ = 0: A = 0, C = (1, 0), F = (2, 0), D = (4, 0), B = (3, 0)).
-    let collinear = Design::new(
-        "collinear",
-        fivebar::model::DesignParams {
-            a_x: 0.0,
-            a_y: 0.0,
-            b_x: 3.0,
-            b_y: 0.0,
-            l1: 1.0,
-            l2: 1.0,
-            l3: 1.0,
-            l4: 2.0,
-            p: 0.5,
-            q: 0.25,
-        },
-    )
-    .unwrap();
-    let on_i = [1.5, 0.25, 1.0, 0.0, 1.0, 0.0];
+    // A path that starts exactly on I.
+    let collinear = common::collinear_design();
+    let on_i = common::COLLINEAR_ON_I;
     let next = collinear.fk_on_branch(0.0, 0.01, 1).unwrap();
     let d = Dynamics::new(&collinear, MassModel::defaults(&collinear));
     let e = time_path(
@@ -656,4 +640,27 @@ fn an_end_effector_speed_limit_slows_the_switch_and_holds() {
         v >= 0.95 * limit,
         "the limit binds: top speed {v} of {limit}"
     );
+}
+
+#[test]
+fn a_configuration_exactly_on_i_is_refused_by_name_and_its_neighbours_carry_their_branch() {
+    let design = common::collinear_design();
+    let dynamics = Dynamics::new(&design, MassModel::defaults(&design));
+    let on_i = Config {
+        z: common::COLLINEAR_ON_I,
+    };
+    assert_eq!(
+        dynamics.pose(&on_i),
+        Err(fivebar::dynamics::DynamicsError::InputSingular { sine: 0.0 })
+    );
+    // Just off I along ψ: both branches assemble, each with a small sine of its own sign.
+    for sol in design.forward_kinematics(0.0, 1e-3).unwrap() {
+        let pose = dynamics.pose(&sol.config).unwrap();
+        assert!(
+            pose.sine.abs() > 0.0 && pose.sine.abs() < 0.1,
+            "{}",
+            pose.sine
+        );
+        assert_eq!(pose.sine.signum() as i8, sol.branch);
+    }
 }

@@ -121,6 +121,20 @@ fn paper_designs_fk_ik_on_c_and_round_trips() {
     }
 }
 
+/// Checks `design` in rounds of 40 draws until 8 FK configurations and one IK point were
+/// checked (or 50 rounds); the counts.
+fn check_to_target(design: &Design, rng: &mut Rng) -> (usize, usize) {
+    let (mut n_fk, mut n_ik) = (0, 0);
+    for _ in 0..50 {
+        let (f, i) = check_design(design, rng, 40);
+        (n_fk, n_ik) = (n_fk + f, n_ik + i);
+        if n_fk >= 8 && n_ik >= 1 {
+            break;
+        }
+    }
+    (n_fk, n_ik)
+}
+
 /// The random designs that failed earlier tolerance models, run every time (proptest's file
 /// persistence does not find this crate's source from `tests/`, so its pinned seeds are not
 /// replayed): the two of `kinematics.proptest-regressions` and the one with P almost on C.
@@ -134,14 +148,7 @@ fn the_designs_that_failed_earlier_models_pass() {
         let mut rng = Rng::new(seed);
         let design = random_design(&mut rng);
         // The replay counts, to the property test's own target.
-        let (mut n_fk, mut n_ik) = (0, 0);
-        for _ in 0..50 {
-            let (f, i) = check_design(&design, &mut rng, 40);
-            (n_fk, n_ik) = (n_fk + f, n_ik + i);
-            if n_fk >= 8 && n_ik >= 1 {
-                break;
-            }
-        }
+        let (n_fk, n_ik) = check_to_target(&design, &mut rng);
         assert!(
             n_fk >= 8 && n_ik >= 1,
             "seed {seed}: {n_fk} FK and {n_ik} IK checked"
@@ -162,14 +169,7 @@ proptest! {
             .map(|_| random_design(&mut rng))
             .find(|d| common::assembly_width(d) >= 0.05)
             .expect("a random design that assembles on a |CD| interval ≥ 0.05 wide");
-        let (mut n_fk, mut n_ik) = (0, 0);
-        for _ in 0..50 {
-            let (f, i) = check_design(&design, &mut rng, 40);
-            (n_fk, n_ik) = (n_fk + f, n_ik + i);
-            if n_fk >= 8 && n_ik >= 1 {
-                break;
-            }
-        }
+        let (n_fk, n_ik) = check_to_target(&design, &mut rng);
         prop_assert!(n_fk >= 8 && n_ik >= 1, "seed {}: {} FK and {} IK checked", seed, n_fk, n_ik);
     }
 

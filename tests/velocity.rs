@@ -201,28 +201,12 @@ fn the_ellipse_is_the_image_of_the_unit_circle() {
 
 #[test]
 fn jacobian_is_refused_exactly_on_i() {
-    // A design whose joints lie on the x axis at φ = ψ = 0 in exact arithmetic: A = 0,
-    // C = (1, 0), F = (2, 0), D = (4, 0), B = (3, 0), so C, F, D are collinear exactly and g,
-    // a polynomial in these small binary fractions, is exactly 0.
-    let d = fivebar::model::Design::new(
-        "collinear",
-        fivebar::model::DesignParams {
-            a_x: 0.0,
-            a_y: 0.0,
-            b_x: 3.0,
-            b_y: 0.0,
-            l1: 1.0,
-            l2: 1.0,
-            l3: 1.0,
-            l4: 2.0,
-            p: 0.5,
-            q: 0.25,
-        },
-    )
-    .unwrap();
+    // C, F, D collinear in exact arithmetic: g, a polynomial in small binary fractions, is
+    // exactly 0 there.
+    let d = common::collinear_design();
     let sys = d.system();
     let on_i = fivebar::model::Config {
-        z: [1.5, 0.25, 1.0, 0.0, 1.0, 0.0],
+        z: common::COLLINEAR_ON_I,
     };
     assert_eq!(
         d.relative_residual(&sys, &on_i),
@@ -234,16 +218,31 @@ fn jacobian_is_refused_exactly_on_i() {
         d.jacobian(&sys, &on_i),
         Err(fivebar::model::VelocityError::InputSingular { g: 0.0 })
     );
-    // Near I, |J| grows as 1/g: |J|·|g| tends to a constant as ψ → 0 on a branch (g ~ √ψ).
-    let size = |psi: f64| {
-        let c = d.fk_on_branch(0.0, psi, 1).unwrap();
-        let g = d.g(&sys, &c);
-        let j = d.jacobian(&sys, &c).unwrap();
+    // Near I at a generic point (Case 1's), |J| grows as 1/g: |J|·|g| tends to a constant as
+    // the inputs approach it (g ~ √δ). (At the collinear design's point above, where C and D
+    // both sit at tangency, |CD| is stationary in both inputs and |J| stays bounded: a
+    // degenerate point of I's image, not a generic one.)
+    let case1 = fivebar::model::Design::builtin("case1").unwrap();
+    let sys1 = case1.system();
+    let star = common::config_on_input_singularity(&case1, 0.3).expect("case 1 meets I");
+    let size = |delta: f64| {
+        let c = [1.0, -1.0]
+            .into_iter()
+            .flat_map(|side: f64| {
+                case1
+                    .forward_kinematics(star.phi_rad() + side * delta, star.psi_rad())
+                    .ok()
+            })
+            .next()
+            .expect("one side of I assembles")[0]
+            .config;
+        let g = case1.g(&sys1, &c);
+        let j = case1.jacobian(&sys1, &c).unwrap();
         let norm = j.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
         (g.abs(), norm)
     };
-    let (g1, j1) = size(1e-4);
-    let (g2, j2) = size(1e-6);
+    let (g1, j1) = size(1e-6);
+    let (g2, j2) = size(1e-8);
     assert!(g2 < 0.2 * g1, "g shrinks towards I: {g1:e} → {g2:e}");
     let (k1, k2) = (j1 * g1, j2 * g2);
     assert!(

@@ -6,12 +6,11 @@
 use egui::{Color32, Pos2, Rect, Stroke};
 
 use super::overlay::c32;
+use super::trajectory_plot::{FIRST, SECOND, plot_curves, plot_frame};
 use crate::dynamics::TimedSample;
 use crate::render::palette;
 use crate::roadmap::timing::TimedPlan;
 
-const FIRST: Color32 = Color32::from_rgb(200, 80, 20);
-const SECOND: Color32 = Color32::from_rgb(40, 90, 200);
 const LIMIT: Color32 = Color32::from_rgb(150, 20, 20);
 
 /// The window for `timed`, the cursor at `clock_s`; `open` is cleared when closed.
@@ -155,36 +154,9 @@ fn draw(
             }
         }
     }
-    for (i, color) in [FIRST, SECOND].into_iter().enumerate() {
-        let pts: Vec<Pos2> = s.iter().map(|p| at(p.t, get(p)[i])).collect();
-        painter.add(egui::Shape::line(pts, Stroke::new(1.6, color)));
-        painter.text(
-            inner.left_top() + egui::vec2(6.0 + 24.0 * i as f32, 2.0),
-            egui::Align2::LEFT_TOP,
-            names[i],
-            egui::FontId::proportional(12.0),
-            color,
-        );
-    }
-    if let Some(t) = cursor {
-        let x = at(t, lo).x;
-        painter.line_segment(
-            [Pos2::new(x, inner.top()), Pos2::new(x, inner.bottom())],
-            Stroke::new(1.0, Color32::BLACK),
-        );
-    }
-    for (v, anchor) in [
-        (hi, egui::Align2::RIGHT_TOP),
-        (lo, egui::Align2::RIGHT_BOTTOM),
-    ] {
-        painter.text(
-            Pos2::new(inner.left() - 4.0, at(0.0, v).y),
-            anchor,
-            format!("{v:.2}"),
-            egui::FontId::monospace(10.0),
-            Color32::DARK_GRAY,
-        );
-    }
+    let curves = [0, 1].map(|i| s.iter().map(|p| at(p.t, get(p)[i])).collect());
+    plot_curves(&painter, inner, curves, names, 1.6, 24.0);
+    let cursor_x = cursor.map(|t| at(t, lo).x);
     painter.text(
         inner.right_bottom(),
         egui::Align2::RIGHT_BOTTOM,
@@ -192,10 +164,11 @@ fn draw(
         egui::FontId::monospace(10.0),
         Color32::DARK_GRAY,
     );
-    painter.rect_stroke(
+    plot_frame(
+        &painter,
         rect,
-        2.0,
-        Stroke::new(1.0, Color32::GRAY),
-        egui::StrokeKind::Inside,
+        inner,
+        cursor_x,
+        [(lo, at(0.0, lo).y), (hi, at(0.0, hi).y)],
     );
 }

@@ -10,8 +10,8 @@ use crate::render::palette;
 use crate::roadmap::trajectory::{OutputSingularity, Trajectory};
 
 /// The colours of the two curves of each plot.
-const FIRST: Color32 = Color32::from_rgb(200, 80, 20);
-const SECOND: Color32 = Color32::from_rgb(40, 90, 200);
+pub(super) const FIRST: Color32 = Color32::from_rgb(200, 80, 20);
+pub(super) const SECOND: Color32 = Color32::from_rgb(40, 90, 200);
 
 /// The window for trajectory `tr` with the animation's time `cursor`; `open` is cleared when
 /// the user closes it.
@@ -95,30 +95,61 @@ fn draw_plot(
             Stroke::new(1.5, color),
         );
     }
-    for (i, color) in [FIRST, SECOND].into_iter().enumerate() {
-        let pts: Vec<Pos2> = (0..n).map(|k| at(tr.samples[k].t, get(k)[i])).collect();
-        painter.add(egui::Shape::line(pts, Stroke::new(1.8, color)));
+    let curves = [0, 1].map(|i| (0..n).map(|k| at(tr.samples[k].t, get(k)[i])).collect());
+    plot_curves(&painter, inner, curves, names, 1.8, 18.0);
+    let cursor_x = cursor.map(|t| at(t, lo).x);
+    plot_frame(
+        &painter,
+        rect,
+        inner,
+        cursor_x,
+        [(lo, at(0.0, lo).y), (hi, at(0.0, hi).y)],
+    );
+}
+
+/// The two curves of a plot, in [`FIRST`] and [`SECOND`], named at the top left (shared by
+/// the joint-trajectory and the timed-switch windows).
+pub(super) fn plot_curves(
+    painter: &egui::Painter,
+    inner: Rect,
+    curves: [Vec<Pos2>; 2],
+    names: [&str; 2],
+    width: f32,
+    name_spacing: f32,
+) {
+    for (i, (pts, color)) in curves.into_iter().zip([FIRST, SECOND]).enumerate() {
+        painter.add(egui::Shape::line(pts, Stroke::new(width, color)));
         painter.text(
-            inner.left_top() + egui::vec2(6.0 + 18.0 * i as f32, 2.0),
+            inner.left_top() + egui::vec2(6.0 + name_spacing * i as f32, 2.0),
             egui::Align2::LEFT_TOP,
             names[i],
             egui::FontId::proportional(12.0),
             color,
         );
     }
-    if let Some(t) = cursor {
-        let x = at(t, lo).x;
+}
+
+/// A plot's cursor (at screen x `cursor_x`), its two range labels (value, screen y) and its
+/// frame.
+pub(super) fn plot_frame(
+    painter: &egui::Painter,
+    rect: Rect,
+    inner: Rect,
+    cursor_x: Option<f32>,
+    range: [(f64, f32); 2],
+) {
+    if let Some(x) = cursor_x {
         painter.line_segment(
             [Pos2::new(x, inner.top()), Pos2::new(x, inner.bottom())],
             Stroke::new(1.0, Color32::BLACK),
         );
     }
-    for (v, anchor) in [
-        (hi, egui::Align2::RIGHT_TOP),
-        (lo, egui::Align2::RIGHT_BOTTOM),
-    ] {
+    for ((v, y), anchor) in range
+        .into_iter()
+        .zip([egui::Align2::RIGHT_BOTTOM, egui::Align2::RIGHT_TOP])
+    {
         painter.text(
-            Pos2::new(inner.left() - 4.0, at(0.0, v).y),
+            Pos2::new(inner.left() - 4.0, y),
             anchor,
             format!("{v:.2}"),
             egui::FontId::monospace(10.0),

@@ -206,3 +206,30 @@ pub fn nearest(candidates: &[Config], to: &Config) -> Config {
 }
 pub mod cli;
 pub mod snapshot;
+
+/// A design whose joints lie on the x axis at φ = ψ = 0 in exact arithmetic: A = 0,
+/// C = (1, 0), F = (2, 0), D = (4, 0), B = (3, 0); C, F, D are collinear exactly there, and
+/// [`COLLINEAR_ON_I`] is that configuration (P = C + p e₁ + q e₁⊥), on I with g = 0 exactly.
+#[allow(dead_code)]
+pub fn collinear_design() -> Design {
+    Design::new(
+        "collinear",
+        fivebar::model::DesignParams {
+            a_x: 0.0,
+            a_y: 0.0,
+            b_x: 3.0,
+            b_y: 0.0,
+            l1: 1.0,
+            l2: 1.0,
+            l3: 1.0,
+            l4: 2.0,
+            p: 0.5,
+            q: 0.25,
+        },
+    )
+    .unwrap()
+}
+
+/// The configuration of [`collinear_design`] on I.
+#[allow(dead_code)]
+pub const COLLINEAR_ON_I: [f64; 6] = [1.5, 0.25, 1.0, 0.0, 1.0, 0.0];
