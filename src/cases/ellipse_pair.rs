@@ -241,28 +241,71 @@ pub fn ellipse_candidates(
 mod tests {
     use super::*;
 
+    /// d(x, y)/d(φ, ψ) by central differences of closed-form FK on `branch` (not the
+    /// implicit-function Jacobian the search uses).
+    fn fd_jacobian(d: &Design, c: &Config, branch: i8) -> [[f64; 2]; 2] {
+        let h = 1e-6;
+        let p = |phi: f64, psi: f64| d.fk_on_branch(phi, psi, branch).unwrap().z;
+        let (phi, psi) = (c.phi_rad(), c.psi_rad());
+        let (a, b) = (p(phi + h, psi), p(phi - h, psi));
+        let (e, f) = (p(phi, psi + h), p(phi, psi - h));
+        [
+            [(a[0] - b[0]) / (2.0 * h), (e[0] - f[0]) / (2.0 * h)],
+            [(a[1] - b[1]) / (2.0 * h), (e[1] - f[1]) / (2.0 * h)],
+        ]
+    }
+
+    /// The paper's Table 1 facts for Case 1, from an independent route: at the chosen
+    /// workspace point the two configurations differ in both working-mode signs (read from
+    /// the joints: ACP = cross(C − A, P − C), BDF = cross(D − B, F − D)), and their velocity
+    /// ellipses, from a finite-difference Jacobian of closed-form FK, have aspect 4:1 and
+    /// perpendicular major axes within the tolerances Table 1's rounding allows.
     #[test]
-    fn case1_candidates_differ_in_both_signs_and_measure_what_they_say() {
+    fn case1_pair_has_table1_s_ellipses_by_finite_differences() {
         let d = Design::builtin("case1").unwrap();
         let r = ellipse_candidates(&d, 4.0, 60).unwrap();
-        let sys = d.system();
-        for c in &r.candidates {
-            assert!(c.modes[0][0] != c.modes[1][0] && c.modes[0][1] != c.modes[1][1]);
-            // The configurations are IK solutions at the point with the stated signs.
-            for (k, cfg) in c.configs.iter().enumerate() {
-                assert!(
-                    (cfg.z[0] - c.point[0]).abs() < 1e-12 && (cfg.z[1] - c.point[1]).abs() < 1e-12
-                );
-                let s = d.singularities(cfg);
-                assert_eq!(
-                    (s.output_acp > 0.0, s.output_bdf > 0.0),
-                    (c.modes[k][0] > 0, c.modes[k][1] > 0)
-                );
-                let e = d.velocity_ellipse(&sys, cfg).unwrap();
-                assert!((e.aspect_ratio.unwrap() - c.aspect_ratios[k]).abs() < 1e-12);
-            }
-            assert!(c.tolerance.iter().all(|t| t.is_finite() && *t > 0.0));
+        let c = &r.candidates[r.chosen];
+        assert!(c.within_tolerance, "{c:?}");
+        let cross = |a: [f64; 2], b: [f64; 2]| a[0] * b[1] - a[1] * b[0];
+        let sub = |a: [f64; 2], b: [f64; 2]| [a[0] - b[0], a[1] - b[1]];
+        let mut signs = Vec::new();
+        let mut axes = Vec::new();
+        for cfg in &c.configs {
+            assert!((cfg.z[0] - c.point[0]).abs() < 1e-12 && (cfg.z[1] - c.point[1]).abs() < 1e-12);
+            let j = d.joints(cfg);
+            let acp = cross(sub(j.c, j.a), sub(j.p, j.c)).signum();
+            let bdf = cross(sub(j.d, j.b), sub(j.f, j.d)).signum();
+            let branch = cross(sub(j.f, j.c), sub(j.f, j.d)).signum() as i8;
+            signs.push((acp, bdf));
+            let e = VelocityEllipse::from_jacobian(&fd_jacobian(&d, cfg, branch));
+            axes.push((e.semi_major / e.semi_minor, e.major_axis_angle_rad));
         }
+        assert!(
+            signs[0].0 != signs[1].0 && signs[0].1 != signs[1].1,
+            "{signs:?}"
+        );
+        // 4:1 both: the search solves the two aspect equations at one point, so the
+        // finite-difference ellipses must show 4.000 (differences at h = 1e-6: ~1e-9 relative,
+        // amplified by the conditioning of σ₂ near a bound; 1e-5 is ample).
+        for (aspect, _) in &axes {
+            assert!((aspect - 4.0).abs() < 1e-5, "aspect {aspect}");
+        }
+        // The axes are perpendicular to within the rounding of Table 1's dimensions (the
+        // search's tolerance), and the search's own angle is the one the differences give.
+        let mut between = (axes[0].1 - axes[1].1).abs().to_degrees() % 180.0;
+        if between > 90.0 {
+            between = 180.0 - between;
+        }
+        assert!(
+            (between - c.angle_deg).abs() < 1e-4,
+            "{between} vs {}",
+            c.angle_deg
+        );
+        assert!(
+            (between - 90.0).abs() <= c.tolerance[2],
+            "axes {between}° apart (tolerance {}°)",
+            c.tolerance[2]
+        );
         // Best first.
         for w in r.candidates.windows(2) {
             assert!(w[0].normalised_deviation <= w[1].normalised_deviation);
