@@ -284,7 +284,9 @@ mod tests {
             signs[0].0 != signs[1].0 && signs[0].1 != signs[1].1,
             "{signs:?}"
         );
-        // 4:1 both: the search solves the two aspect equations at one point, so the
+        // 4:1 both. (Table 1's rounding leaves the first aspect loose: its tolerance is about
+        // 3.8, so 4.000 is an equation the search solves, not a sharp fact of the table.)
+        // The search solves the two aspect equations at one point, so the
         // finite-difference ellipses must show 4.000 (differences at h = 1e-6: ~1e-9 relative,
         // amplified by the conditioning of σ₂ near a bound; 1e-5 is ample).
         for (aspect, _) in &axes {
