@@ -234,10 +234,10 @@ fn runs_are_identical_on_any_thread_count_resume_and_record_failures() {
     }
 }
 
-/// The workspace area per working mode against an independent count: IK at the cell
-/// centres of a finer grid converges to the same areas.
+/// The workspace area per working mode against an independent count: Monte-Carlo IK over a
+/// box that holds the workspace.
 #[test]
-fn workspace_areas_agree_with_a_finer_grid() {
+fn workspace_areas_agree_with_monte_carlo_ik() {
     let area = |grid: usize| {
         let text = SMALL
             .replace("l1 = [0.49, 2.0]", "l1 = [0.46, 0.47]")
@@ -249,18 +249,60 @@ fn workspace_areas_agree_with_a_finer_grid() {
                 .unwrap();
         r.workspace.unwrap()
     };
-    let (coarse, fine) = (area(200), area(800));
-    for k in 0..4 {
-        let (a, b) = (
-            coarse.area_per_working_mode[k],
-            fine.area_per_working_mode[k],
+    let fine = area(800);
+    // An independent count: Monte-Carlo IK over the box |P − A| ≤ l1 + |CP| (which holds the
+    // workspace), 400 000 seeded points; each working mode's area is the box's area times the
+    // fraction of points it reaches.
+    let s = study(&SMALL.replace("l1 = [0.49, 2.0]", "l1 = [0.46, 0.47]")).unwrap();
+    let design = fivebar::model::Design::new("mc", s.design(0).params).unwrap();
+    let p = *design.params();
+    let reach = p.l1 + p.p.hypot(p.q);
+    let box_area = (2.0 * reach) * (2.0 * reach);
+    let n = 400_000;
+    let mut rng = common::Rng::new(7);
+    let mut hits = [0usize; 4];
+    let mut any = 0usize;
+    for _ in 0..n {
+        let (x, y) = (
+            p.a_x + rng.uniform(-reach, reach),
+            p.a_y + rng.uniform(-reach, reach),
         );
-        assert!(b > 0.0);
+        if let Ok(sols) = design.inverse_kinematics(x, y) {
+            any += 1;
+            for sol in sols {
+                let k = match (sol.left > 0, sol.right > 0) {
+                    (true, true) => 0,
+                    (true, false) => 1,
+                    (false, true) => 2,
+                    (false, false) => 3,
+                };
+                hits[k] += 1;
+            }
+        }
+    }
+    // Four standard errors of the binomial count, and the grid's boundary cells: at 800² a
+    // cell is h = 2·reach/800 wide, and a boundary of length ≲ 4π·reach straddles ~ its
+    // length / h cells, each off by at most half its area on average.
+    let h = 2.0 * reach / 800.0;
+    let boundary = 0.5 * 4.0 * std::f64::consts::PI * reach * h;
+    let check = |what: &str, grid: f64, count: usize| {
+        let frac = count as f64 / n as f64;
+        let mc = box_area * frac;
+        let se = box_area * (frac * (1.0 - frac) / n as f64).sqrt();
+        assert!(grid > 0.0, "{what}: nothing reachable");
         assert!(
-            (a - b).abs() <= 0.03 * b,
-            "mode {k}: {a} at 200², {b} at 800²"
+            (grid - mc).abs() <= 4.0 * se + boundary,
+            "{what}: grid {grid}, Monte-Carlo {mc} ± {se} (boundary {boundary})"
+        );
+    };
+    for k in 0..4 {
+        check(
+            &format!("working mode {k}"),
+            fine.area_per_working_mode[k],
+            hits[k],
         );
     }
+    check("reachable", fine.area_reachable, any);
     let sum: f64 = fine.area_per_output_mode.iter().sum();
     let all: f64 = fine.area_per_working_mode.iter().sum();
     assert!(
