@@ -3,17 +3,27 @@
 
 use fivebar::nag::benchmark_systems::{cyclic, dense_random, katsura};
 use fivebar::nag::rng::Rng;
-use fivebar::nag::{C64, Parallelism, PolySystem, SolveOptions, SolveResult, solve_total_degree};
+use fivebar::nag::{C64, Parallelism, SolveOptions, SolveResult, solve_total_degree};
 use fivebar::poly::Poly;
 
 /// max_i |f_i(x)| / (Σ|c_α| · (1 + ‖x‖∞)^{d_i}): the normwise backward error of x for f_i.
 /// (Relative to the coefficient norm, not to the terms at x: at a solution with a zero
 /// coordinate every term of some equation can vanish, leaving no scale of its own.)
+/// The polynomials are evaluated here term by term in plain complex arithmetic, not by the
+/// solver's compiled evaluator (an independent route to the residual).
 fn relative_residual(polys: &[Poly], x: &[C64]) -> f64 {
-    let sys = PolySystem::from_polys(polys, x.len(), 0);
-    let mut ws = sys.workspace();
-    let mut v = vec![C64::default(); polys.len()];
-    sys.evaluate_values(x, &[], &mut ws, &mut v);
+    let v: Vec<C64> = polys
+        .iter()
+        .map(|p| {
+            p.terms()
+                .map(|(e, c)| {
+                    e.iter()
+                        .zip(x)
+                        .fold(C64::new(c, 0.0), |acc, (&k, xi)| acc * xi.powu(k))
+                })
+                .sum()
+        })
+        .collect();
     let xn = 1.0 + x.iter().map(|z| z.norm()).fold(0.0, f64::max);
     polys
         .iter()
