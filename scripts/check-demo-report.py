@@ -3,8 +3,8 @@
 has both plans, ε = W/4 with W the documented bottleneck estimate (docs/manifold.md: Case 1
 0.24713, Case 2 0.23840, to five digits), its mode counts equal the exact topology's (`fivebar --json topology CASE
 --n 800`, run here), no kerf warning and no failed clearance path, both switches timed within the torque limits
-(the smoothed avoiding path keeping T), and every image it lists
-exists, decodes as a PNG or GIF and is not blank. Exits non-zero with the reason otherwise.
+(the smoothed avoiding path keeping T), and every image it lists exists, decodes as a PNG or
+GIF and is not blank, the overviews showing both paths in their colours. Exits non-zero with the reason otherwise.
 
 usage: check-demo-report.py DIR CASE FIVEBAR_BINARY
 """
@@ -21,27 +21,80 @@ def fail(why):
     sys.exit(1)
 
 
-def png_is_not_blank(path):
+def png_pixels(path):
+    """The RGB(A) pixels of an 8-bit PNG, by the PNG filters (no imaging library needed)."""
     data = path.read_bytes()
     if data[:8] != b"\x89PNG\r\n\x1a\n":
         fail(f"{path} is not a PNG")
-    at, idat, width, height = 8, b"", 0, 0
+    at, idat, width, height, color_type, depth = 8, b"", 0, 0, 0, 0
     while at < len(data):
         (n,) = struct.unpack(">I", data[at : at + 4])
         kind = data[at + 4 : at + 8]
         body = data[at + 8 : at + 8 + n]
         if kind == b"IHDR":
-            width, height = struct.unpack(">II", body[:8])
+            width, height, depth, color_type = struct.unpack(">IIBB", body[:10])
         elif kind == b"IDAT":
             idat += body
         at += 12 + n
+    if depth != 8 or color_type not in (2, 6):
+        fail(f"{path}: unexpected PNG format (depth {depth}, colour type {color_type})")
+    bpp = 3 if color_type == 2 else 4
     raw = zlib.decompress(idat)
+    stride = width * bpp
+    rows, prev = [], bytearray(stride)
+    for y in range(height):
+        f = raw[y * (stride + 1)]
+        line = bytearray(raw[y * (stride + 1) + 1 : (y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - bpp] if i >= bpp else 0
+            b = prev[i]
+            c = prev[i - bpp] if i >= bpp else 0
+            if f == 1:
+                line[i] = (line[i] + a) & 255
+            elif f == 2:
+                line[i] = (line[i] + b) & 255
+            elif f == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+                line[i] = (line[i] + pred) & 255
+        rows.append(bytes(line))
+        prev = line
+    return width, height, bpp, rows
+
+
+def count_color(rows, bpp, rgb, tol=6):
+    """Pixels within `tol` of `rgb` in every channel."""
+    n = 0
+    for line in rows:
+        for i in range(0, len(line), bpp):
+            if all(abs(line[i + k] - rgb[k]) <= tol for k in range(3)):
+                n += 1
+    return n
+
+
+def check_picture(path, both_paths):
+    """Not blank, and showing what it must: the points in several colours and, where the
+    picture draws the plans, the avoiding path in ink (15, 15, 15) and the other in grey
+    (140, 140, 140) (render::palette::PATH, PATH_NO_AVOID)."""
+    width, height, bpp, rows = png_pixels(path)
     if width < 100 or height < 100:
         fail(f"{path} is {width}x{height}")
-    # Filtered scanlines: a blank picture has (almost) one byte value after the filter bytes.
-    values = set(raw[i] for i in range(0, len(raw), 97))
-    if len(values) < 8:
-        fail(f"{path} looks blank ({len(values)} distinct sampled bytes)")
+    colours = set()
+    for line in rows[:: max(1, height // 60)]:
+        for i in range(0, len(line), bpp * max(1, width // 60)):
+            colours.add(bytes(line[i : i + 3]))
+    if len(colours) < 8:
+        fail(f"{path} looks blank ({len(colours)} distinct sampled colours)")
+    if both_paths:
+        ink = count_color(rows, bpp, (15, 15, 15))
+        grey = count_color(rows, bpp, (140, 140, 140))
+        if ink < 300 or grey < 300:
+            fail(f"{path}: the paths are not drawn ({ink} ink and {grey} grey pixels)")
+        return f"{path.name}: {ink} ink, {grey} grey path pixels"
+    return None
 
 
 def main():
@@ -97,7 +150,10 @@ def main():
         if not path.is_file() or path.stat().st_size < 10_000:
             fail(f"{path} missing or under 10 kB")
         if name.endswith(".png"):
-            png_is_not_blank(path)
+            # The overviews draw both plans in every view.
+            shown = check_picture(path, name.startswith("overview_"))
+            if shown:
+                print(f"check-demo-report: {shown}")
         elif path.read_bytes()[:6] not in (b"GIF87a", b"GIF89a"):
             fail(f"{path} is not a GIF")
     print(
