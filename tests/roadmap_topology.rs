@@ -77,13 +77,18 @@ fn modes_equal_the_exact_topology_and_no_edge_joins_the_branches() {
         // At ε ≈ W/2 a few nodes (1.2 % of one mode of ~90 on Case 2, 0.9 % on Case 1) of an
         // input/output mode fall in a neighbouring exact one; at ε = 0.06 none do (below).
         assert_matches(name, "io", &t.io, 0.02);
-        // Both input modes are single sheets: every node of a mode has one sign of g.
-        for b in &r.input_mode_branches[..2] {
-            assert!(
-                b[0] == 0 || b[1] == 0,
-                "{name}: an input mode mixes the branches {b:?}"
-            );
-        }
+        // The two input modes are the two sheets of C ∖ I, the assembly branches: every node
+        // of a mode has one sign of g, and the two modes have opposite signs.
+        let sheet = |b: &[usize; 2]| match (b[0] > 0, b[1] > 0) {
+            (true, false) => 0,
+            (false, true) => 1,
+            _ => panic!("{name}: an input mode mixes the branches {b:?}"),
+        };
+        let (first, second) = (
+            sheet(&r.input_mode_branches[0]),
+            sheet(&r.input_mode_branches[1]),
+        );
+        assert_ne!(first, second, "{name}: {:?}", r.input_mode_branches);
     }
 }
 
