@@ -1,6 +1,8 @@
 //! ε-samples: every point on C, coverage measured against an independent dense check set,
 //! no oversampling, and clear errors.
 
+mod common;
+
 use fivebar::manifold::kdtree::KdTree;
 use fivebar::manifold::sample::{SampleError, check_set, coverage_radius, epsilon_sample};
 use fivebar::model::Design;
@@ -29,6 +31,36 @@ fn samples_of_both_cases_are_epsilon_samples_of_c() {
             check.len()
         );
         assert!(r <= eps, "{name}: coverage radius {r} exceeds ε = {eps}");
+        // And against a check set that owes nothing to the sampler's charts: configurations
+        // of seeded random inputs (FK, both branches) and random workspace points (IK, every
+        // mode), which between them reach all of C (FK thins out near I, IK near the output
+        // bounds).
+        let mut rng = common::Rng::new(5);
+        let p = *d.params();
+        let reach = p.l1 + d.coupler_radius();
+        let mut random = Vec::new();
+        while random.len() < 150_000 {
+            let (phi, psi) = (
+                rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
+                rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
+            );
+            if let Ok(sols) = d.forward_kinematics(phi, psi) {
+                random.extend(sols.iter().map(|s| s.config.z));
+            }
+            let (x, y) = (
+                p.a_x + rng.uniform(-reach, reach),
+                p.a_y + rng.uniform(-reach, reach),
+            );
+            if let Ok(sols) = d.inverse_kinematics(x, y) {
+                random.extend(sols.iter().map(|s| s.config.z));
+            }
+        }
+        let r_random = coverage_radius(&s.points, &random);
+        assert!(
+            r_random <= eps,
+            "{name}: coverage radius {r_random} over {} random configurations exceeds ε = {eps}",
+            random.len()
+        );
         // Not oversampled: kept points are more than the greedy radius 2ε/3 apart.
         let tree = KdTree::new(&s.points);
         let mut near = Vec::new();
