@@ -295,13 +295,10 @@ fn workspace_areas_agree_with_monte_carlo_ik() {
             "{what}: grid {grid}, Monte-Carlo {mc} ± {se} (boundary {boundary})"
         );
     };
-    for k in 0..4 {
-        check(
-            &format!("working mode {k}"),
-            fine.area_per_working_mode[k],
-            hits[k],
-        );
+    for (k, (&grid, &count)) in fine.area_per_working_mode.iter().zip(&hits).enumerate() {
+        check(&format!("working mode {k}"), grid, count);
     }
+
     check("reachable", fine.area_reachable, any);
     let sum: f64 = fine.area_per_output_mode.iter().sum();
     let all: f64 = fine.area_per_working_mode.iter().sum();
