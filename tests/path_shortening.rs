@@ -12,16 +12,9 @@ use fivebar::roadmap::clearance::ClearanceSolver;
 use fivebar::roadmap::plan::Planner;
 use fivebar::roadmap::shorten::{ShortenOptions, Shortener};
 
-/// A small deterministic generator (splitmix64).
-struct Rng(u64);
-impl Rng {
-    fn below(&mut self, n: usize) -> usize {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) % n as u64) as usize
-    }
+/// An index below `n` from the shared SplitMix64 (the same draws as before it was shared).
+fn below(rng: &mut fivebar::nag::rng::SplitMix64, n: usize) -> usize {
+    (rng.next_u64() % n as u64) as usize
 }
 
 #[test]
@@ -43,7 +36,7 @@ fn shortened_paths_keep_t_stay_on_c_and_are_shorter_on_both_designs() {
         let in_mode: Vec<usize> = (0..b.graph().nodes.len())
             .filter(|&i| labels[i] == Some(0))
             .collect();
-        let mut rng = Rng(0x5407_2026);
+        let mut rng = fivebar::nag::rng::SplitMix64::new(0x5407_2026);
         let mut tested = 0;
         let mut tries = 0;
         let sys = design.system();
@@ -51,8 +44,8 @@ fn shortened_paths_keep_t_stay_on_c_and_are_shorter_on_both_designs() {
             tries += 1;
             assert!(tries < 50, "{name}: no usable pairs");
             let (i, j) = (
-                in_mode[rng.below(in_mode.len())],
-                in_mode[rng.below(in_mode.len())],
+                in_mode[below(&mut rng, in_mode.len())],
+                in_mode[below(&mut rng, in_mode.len())],
             );
             let (s, g) = (
                 Config {
