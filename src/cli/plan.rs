@@ -128,7 +128,6 @@ pub fn compute(a: &PlanArgs) -> Result<Planned> {
         Some(solver) => clearance_along_with(solver, &result.path, 24),
         None => clearance_along(&design, &result.path, 24, opts.seed)?,
     };
-    let min_clearance = clearance.iter().copied().fold(f64::INFINITY, f64::min);
     let warning = if avoid {
         kerf_warning(&clearance, roadmap.threshold())
     } else {
@@ -161,7 +160,6 @@ pub fn compute(a: &PlanArgs) -> Result<Planned> {
     } else {
         None
     };
-    let _ = min_clearance;
     Ok(Planned {
         result,
         clearance: (clearance, failures),

@@ -125,10 +125,11 @@ pub fn print_timing(t: &TimedPlan) {
         100.0 * s.length_change,
         s.knots,
         s.branch,
+        // a lower bound, rounded down
         s.min_clearance
-            .map_or("not checked (no threshold)".to_string(), |m| format!(
-                "≥ {m:.4} (exact)"
-            )),
+            .map_or("not checked (no threshold)".to_string(), |m| {
+                format!("≥ {:.4} (exact)", (m * 1e4).floor() / 1e4)
+            }),
         s.segments_checked,
         s.failed_paths,
         s.smooth_ms,

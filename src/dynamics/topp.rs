@@ -444,9 +444,8 @@ pub fn parametrize(
     let (points, poses, point_limits) = grid_limits(dynamics, path, &constraints, n)?;
     // Each stage's LP: its own point's limits and, with interpolation, the next point's at
     // x_{i+1} = x + 2Δu: a'u + b'(x + 2Δu) = (a' + 2Δb')u + b'x, and x + 2Δu ≤ x'_max.
-    let point_limits_copy = point_limits.clone();
     let stage_limits: Vec<StageLimits> = match options.discretization {
-        Discretization::Collocation => point_limits,
+        Discretization::Collocation => point_limits.clone(),
         Discretization::Interpolation => (0..n)
             .map(|i| {
                 let mut out = point_limits[i].clone();
@@ -488,7 +487,7 @@ pub fn parametrize(
             // Holding still (u = x = 0) needs 0 ∈ [lo, hi] of every row: name the one that
             // refuses it (gravity against a torque limit).
             let at_rest = [i, i + 1].into_iter().find_map(|k| {
-                point_limits_copy[k]
+                point_limits[k]
                     .rows
                     .iter()
                     .find(|r| r.lo > 0.0 || r.hi < 0.0)
