@@ -71,7 +71,8 @@ study=tests/studies/slurm-small.toml
 "$bin" study run "$study" --out "$work/whole" > /dev/null 2>&1 || fail "the uninterrupted study failed"
 "$bin" study run "$study" --out "$work/killed" > /dev/null 2>&1 & run=$!
 for _ in $(seq 600); do
-  n=$(find "$work/killed/results" -name '*.json' 2>/dev/null | wc -l)
+  # (the folder may not exist yet: find fails, and under pipefail so would the assignment)
+  n=$(find "$work/killed/results" -name '*.json' 2>/dev/null | wc -l || true)
   [ "$n" -ge 2 ] && break
   sleep 0.1
 done
